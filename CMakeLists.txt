@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.25)
+# C is enabled because Debian's PCL config pulls in VTK, whose MPI lookup needs it.
+project(pickcell VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(PICKCELL_BUILD_TESTS "Build unit tests and benchmarks" ON)
+option(PICKCELL_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+
+if(PICKCELL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
+# Only the PCL modules we use: common (types), io (PCD/PLY), surface (ConcaveHull reference).
+find_package(PCL 1.13 REQUIRED COMPONENTS common io surface)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+
+# Warnings are for our own targets only; third-party headers come in as SYSTEM.
+add_library(pickcell_warnings INTERFACE)
+target_compile_options(pickcell_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+
+# The include direction is enforced by the link graph: each folder exposes
+# include/pickcell/<folder>/ and only the libraries it links can be reached.
+#   core    -> (Eigen, OpenCV, PCL)
+#   drivers -> core
+#   db      -> core
+#   server  -> core, drivers, db
+add_subdirectory(core)
+add_subdirectory(drivers)
+add_subdirectory(server)
+
+if(PICKCELL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,37 @@
+#pragma once
+// Lowering the tool onto the surface: shared by the flat grasp and the rolling
+// lift ("moved in the z-direction to ensure full contact, similarly to the flat
+// grasp", meat paper IV-B).
+
+#include <array>
+
+#include "pickcell/core/grasp_plan.hpp"
+#include "pickcell/core/gripper.hpp"
+#include "pickcell/core/point_cloud.hpp"
+
+namespace pickcell {
+
+/// Where the tool goes along the PCA z axis and how each cup meets the surface.
+struct ContactResult {
+  /// Tool origin height in the PCA frame at the grasp pose: the deepest point
+  /// under any cup, minus the press depth.
+  double grasp_z_pca_m = 0.0;
+  std::array<CupContact, kCupCount> cups{};
+  std::vector<std::string> warnings;
+};
+
+/// Projects the points (already in the PCA frame) onto the cups of a tool placed at
+/// `offset_pca` in the PCA x-y plane, aligned with the PCA axes, and lowers it past
+/// the deepest contact by `press_depth_m`. Cup centres and rims in the result are
+/// left in the PCA frame; the planner maps them to the cloud frame.
+///
+/// Support is measured on a 5 mm occupancy raster of the projected points, a cell
+/// counting as meat when it or one of its 8 neighbours holds a point, so camera
+/// drop-outs smaller than a cell do not read as missing meat.
+ContactResult place_cups_on_surface(const Points& points_pca, const GripperSpec& gripper,
+                                    const Vec2& offset_pca, double press_depth_m);
+
+/// Cups with less support than this get a warning that they hang off the meat.
+inline constexpr double kMinCupSupport = 0.9;
+
+}  // namespace pickcell

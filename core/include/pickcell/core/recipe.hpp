@@ -1,0 +1,78 @@
+#pragma once
+// A product recipe: what is picked, how the gripper is set, and which grasp
+// strategy with which parameters. Recipes travel as JSON (files, REST); every
+// numeric field has a physical range and a bad value is rejected with the field,
+// the value and the allowed range.
+//
+// JSON units are SI and named in the key (`_m`, `_pa`), except angles, which are
+// in degrees (`_deg`) because people type them; inside they are radians.
+
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+#include <string_view>
+
+#include "pickcell/core/geometry.hpp"
+#include "pickcell/core/gripper.hpp"
+
+namespace pickcell {
+
+/// The meat products the paper handles, plus a catch-all.
+enum class ProductKind { kBellySkin, kBelly, kLoin, kBack, kOther };
+
+/// The two grasp strategies of the meat paper (section IV).
+enum class Strategy { kFlat, kRolling };
+
+std::string_view to_string(ProductKind kind);
+std::string_view to_string(Strategy strategy);
+/// Throw InvalidInput naming the accepted values when the text is not one of them.
+ProductKind product_kind_from_string(std::string_view text);
+Strategy strategy_from_string(std::string_view text);
+
+/// How the tool meets the meat; used by both strategies ("lowered to full contact
+/// exactly as in the flat grasp").
+struct ContactParams {
+  double approach_height_m = 0.10;  ///< approach frame height above the grasp frame
+  double press_depth_m = 0.040;     ///< extra lowering past the deepest cup contact
+};
+
+/// The rolling lift (meat paper, section IV-B).
+struct RollingParams {
+  double edge_resolution_m = 0.010;  ///< edge model resampling distance
+  double margin_m = 0.020;           ///< the 0.02 m margin of equations (1) and (2)
+  double outside_penalty = 1.0;      ///< cost of a rim point outside the meat edge
+  double via_tilt_rad = 25.0 * 3.14159265358979323846 / 180.0;
+  double lift_height_m = 0.150;           ///< lift frame: grasp frame moved this far along z
+  double hull_alpha_m = 0.025;            ///< concave-hull alpha (largest circumradius kept)
+  double optimizer_step_m = 0.020;        ///< first coordinate-descent step
+  double optimizer_tolerance_m = 0.0005;  ///< stop when the step falls below this
+};
+
+/// Where the piece is put down, in the robot base frame.
+struct PlacePose {
+  Vec3 position_m = Vec3(0.8, 0.0, 0.1);
+  double yaw_rad = 0.0;
+};
+
+/// A complete product recipe.
+struct Recipe {
+  std::string name = "belly-rolling";
+  ProductKind product = ProductKind::kBelly;
+  GripperSpec gripper;
+  Strategy strategy = Strategy::kRolling;
+  ContactParams contact;
+  RollingParams rolling;
+  PlacePose place;
+};
+
+/// Checks every field against its physical range and the cross-field rules
+/// (cups may not overlap, minor axis ≤ major axis, tolerance ≤ step). Throws
+/// InvalidInput whose field() is the JSON pointer of the first bad field.
+void validate(const Recipe& recipe);
+
+/// Parses a recipe from JSON. Missing fields keep their defaults; unknown fields,
+/// wrong types and out-of-range values throw InvalidInput naming the field.
+Recipe recipe_from_json(const nlohmann::json& json);
+/// Full JSON form of a recipe (every field present).
+nlohmann::json recipe_to_json(const Recipe& recipe);
+
+}  // namespace pickcell

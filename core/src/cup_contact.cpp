@@ -1,0 +1,155 @@
+#include "pickcell/core/cup_contact.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace pickcell {
+namespace {
+
+constexpr double kSupportCell_m = 0.005;
+
+/// Occupancy of the projected points on a square grid, dilated by one cell.
+class SupportRaster {
+ public:
+  explicit SupportRaster(const Points& points_pca) {
+    Eigen::AlignedBox2d box;
+    for (const auto& p : points_pca) box.extend(Vec2(p.x(), p.y()));
+    origin_ = box.min() - Vec2::Constant(kSupportCell_m);
+    nx_ = static_cast<int>(std::ceil(box.sizes().x() / kSupportCell_m)) + 3;
+    ny_ = static_cast<int>(std::ceil(box.sizes().y() / kSupportCell_m)) + 3;
+    std::vector<unsigned char> occupied(static_cast<std::size_t>(nx_ * ny_), 0);
+    for (const auto& p : points_pca) {
+      occupied[index(cell_of(Vec2(p.x(), p.y())))] = 1;
+    }
+    dilated_.assign(occupied.size(), 0);
+    for (int iy = 1; iy + 1 < ny_; ++iy) {
+      for (int ix = 1; ix + 1 < nx_; ++ix) {
+        if (!occupied[index({ix, iy})]) continue;
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) dilated_[index({ix + dx, iy + dy})] = 1;
+        }
+      }
+    }
+  }
+
+  bool over_meat(const Vec2& p) const {
+    const Eigen::Vector2i c = cell_of(p);
+    if (c.x() < 0 || c.y() < 0 || c.x() >= nx_ || c.y() >= ny_) return false;
+    return dilated_[index(c)] != 0;
+  }
+
+ private:
+  Eigen::Vector2i cell_of(const Vec2& p) const {
+    return ((p - origin_) / kSupportCell_m).array().floor().cast<int>();
+  }
+  std::size_t index(const Eigen::Vector2i& c) const {
+    return static_cast<std::size_t>(c.y() * nx_ + c.x());
+  }
+
+  Vec2 origin_;
+  int nx_ = 0;
+  int ny_ = 0;
+  std::vector<unsigned char> dilated_;
+};
+
+double cup_support(const SupportRaster& raster, const GripperSpec& gripper, std::size_t cup,
+                   const Vec2& offset_pca) {
+  const Vec2 center = gripper.cup_centers_tool()[cup];
+  const double semi_x = 0.5 * gripper.cup.minor_axis_m;
+  const double semi_y = 0.5 * gripper.cup.major_axis_m;
+  int inside = 0;
+  int over = 0;
+  for (double y = -semi_y; y <= semi_y; y += kSupportCell_m) {
+    for (double x = -semi_x; x <= semi_x; x += kSupportCell_m) {
+      const Vec2 p = center + Vec2(x, y);
+      if (!gripper.inside_cup(cup, p)) continue;
+      ++inside;
+      over += raster.over_meat(p + offset_pca) ? 1 : 0;
+    }
+  }
+  return inside > 0 ? static_cast<double>(over) / inside : 0.0;
+}
+
+std::string mm(double metres) {
+  return std::to_string(static_cast<int>(std::lround(metres * 1000.0)));
+}
+
+}  // namespace
+
+ContactResult place_cups_on_surface(const Points& points_pca, const GripperSpec& gripper,
+                                    const Vec2& offset_pca, double press_depth_m) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::array<double, kCupCount> lowest;
+  std::array<double, kCupCount> highest;
+  std::array<std::size_t, kCupCount> count{};
+  lowest.fill(kInf);
+  highest.fill(-kInf);
+
+  // The cups do not overlap along the rod (spacing ≥ minor axis, checked by the
+  // recipe), so only the cup whose centre is nearest in x can contain a point.
+  const double spacing = gripper.spacing_m;
+  const double inv_semi_x = 2.0 / gripper.cup.minor_axis_m;
+  const double inv_semi_y = 2.0 / gripper.cup.major_axis_m;
+  for (const auto& p : points_pca) {
+    const double x = p.x() - offset_pca.x();
+    const double y = p.y() - offset_pca.y();
+    const long nearest = std::lround(x / spacing) + 1;
+    if (nearest < 0 || nearest >= static_cast<long>(kCupCount)) continue;
+    const double u = (x - (static_cast<double>(nearest) - 1.0) * spacing) * inv_semi_x;
+    const double v = y * inv_semi_y;
+    if (u * u + v * v > 1.0) continue;
+    const auto i = static_cast<std::size_t>(nearest);
+    lowest[i] = std::min(lowest[i], static_cast<double>(p.z()));
+    highest[i] = std::max(highest[i], static_cast<double>(p.z()));
+    ++count[i];
+  }
+
+  ContactResult result;
+  double deepest = kInf;
+  for (std::size_t i = 0; i < kCupCount; ++i) deepest = std::min(deepest, lowest[i]);
+  if (!std::isfinite(deepest)) {
+    // No point under any cup: meet the lowest point of the cloud instead, and say so.
+    for (const auto& p : points_pca) deepest = std::min(deepest, static_cast<double>(p.z()));
+    result.warnings.push_back("no point of the cloud lies under any cup");
+  }
+  result.grasp_z_pca_m = deepest - press_depth_m;
+
+  const SupportRaster raster(points_pca);
+  const auto centers = gripper.cup_centers_tool();
+  for (std::size_t i = 0; i < kCupCount; ++i) {
+    CupContact& cup = result.cups[i];
+    const Vec2 c = centers[i] + offset_pca;
+    cup.center_cloud = Vec3(c.x(), c.y(), result.grasp_z_pca_m);
+    const auto rim = gripper.rim_points_tool(i);
+    for (std::size_t k = 0; k < kRimPointsPerCup; ++k) {
+      const Vec2 r = rim[k] + offset_pca;
+      cup.rim_cloud[k] = Vec3(r.x(), r.y(), result.grasp_z_pca_m);
+    }
+    cup.points_under = count[i];
+    cup.support = cup_support(raster, gripper, i, offset_pca);
+    if (count[i] == 0) {
+      result.warnings.push_back("cup " + std::to_string(i) + " has no meat under it");
+      continue;
+    }
+    cup.contact_depth_m = -lowest[i];
+    cup.surface_top_m = highest[i];
+    cup.stack_compression_m = highest[i] - result.grasp_z_pca_m;
+    cup.bellows_compression_m = std::min(cup.stack_compression_m, gripper.cup.bellows_stroke_m);
+    cup.piston_compression_m = cup.stack_compression_m - cup.bellows_compression_m;
+    if (cup.support < kMinCupSupport) {
+      result.warnings.push_back("cup " + std::to_string(i) + " hangs off the meat: only " +
+                                std::to_string(static_cast<int>(std::lround(cup.support * 100))) +
+                                "% of it lies over meat");
+    }
+    if (cup.piston_compression_m > gripper.piston.stroke_m) {
+      result.warnings.push_back(
+          "cup " + std::to_string(i) + " would need " + mm(cup.piston_compression_m) +
+          " mm of piston travel; the stroke is " + mm(gripper.piston.stroke_m) + " mm");
+    }
+  }
+  return result;
+}
+
+}  // namespace pickcell

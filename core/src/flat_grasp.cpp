@@ -1,0 +1,28 @@
+#include "pickcell/core/flat_grasp.hpp"
+
+#include "pickcell/core/cup_contact.hpp"
+#include "pickcell/core/pca_frame.hpp"
+#include "plan_frames.hpp"
+#include "plan_timer.hpp"
+
+namespace pickcell {
+
+GraspPlan plan_flat_grasp(const Points& points_cloud, const Recipe& recipe) {
+  detail::LapTimer timer;
+  GraspPlan plan;
+  plan.strategy = Strategy::kFlat;
+  plan.points_used = points_cloud.size();
+  plan.pca = compute_pca_frame(points_cloud);
+  const Points points_pca = to_pca_frame(points_cloud, plan.pca);
+  plan.timing.pca_ms = timer.lap_ms();
+
+  const ContactResult contact =
+      place_cups_on_surface(points_pca, recipe.gripper, Vec2::Zero(), recipe.contact.press_depth_m);
+  detail::set_grasp_from_contact(plan, contact, recipe);
+  plan.X_cloud_lift = plan.X_cloud_approach;
+  plan.timing.contact_ms = timer.lap_ms();
+  plan.timing.total_ms = timer.total_ms();
+  return plan;
+}
+
+}  // namespace pickcell

@@ -1,0 +1,232 @@
+#include "pickcell/core/recipe.hpp"
+
+#include <array>
+#include <cmath>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+#include "pickcell/core/errors.hpp"
+
+namespace pickcell {
+namespace {
+
+using json = nlohmann::json;
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+/// One numeric recipe field: where it lives in JSON, where in the struct, its
+/// allowed range in JSON units, and the factor from JSON units to SI.
+struct NumberField {
+  std::string_view pointer;
+  std::function<double&(Recipe&)> member;
+  double min;
+  double max;
+  std::string_view unit;
+  double to_si = 1.0;
+};
+
+const std::vector<NumberField>& number_fields() {
+  // clang-format off
+  static const std::vector<NumberField> fields = {
+    {"/gripper/spacing_m",          [](Recipe& r) -> double& { return r.gripper.spacing_m; },          0.05,  0.40, "m"},
+    {"/gripper/piston_pressure_pa", [](Recipe& r) -> double& { return r.gripper.piston.pressure_pa; }, 0.0,   6.0e5, "Pa"},
+    {"/gripper/cup_major_axis_m",   [](Recipe& r) -> double& { return r.gripper.cup.major_axis_m; },   0.03,  0.30, "m"},
+    {"/gripper/cup_minor_axis_m",   [](Recipe& r) -> double& { return r.gripper.cup.minor_axis_m; },   0.03,  0.30, "m"},
+    {"/contact/approach_height_m",  [](Recipe& r) -> double& { return r.contact.approach_height_m; },   0.02,  0.50, "m"},
+    {"/contact/press_depth_m",      [](Recipe& r) -> double& { return r.contact.press_depth_m; },       0.0,   0.10, "m"},
+    {"/rolling/edge_resolution_m",  [](Recipe& r) -> double& { return r.rolling.edge_resolution_m; },   0.002, 0.05, "m"},
+    {"/rolling/margin_m",           [](Recipe& r) -> double& { return r.rolling.margin_m; },            0.0,   0.10, "m"},
+    {"/rolling/outside_penalty",    [](Recipe& r) -> double& { return r.rolling.outside_penalty; },     0.0,   100.0, ""},
+    {"/rolling/via_tilt_deg",       [](Recipe& r) -> double& { return r.rolling.via_tilt_rad; },        0.0,   60.0, "deg", kDegToRad},
+    {"/rolling/lift_height_m",      [](Recipe& r) -> double& { return r.rolling.lift_height_m; },       0.02,  0.50, "m"},
+    {"/rolling/hull_alpha_m",       [](Recipe& r) -> double& { return r.rolling.hull_alpha_m; },        0.005, 0.20, "m"},
+    {"/rolling/optimizer_step_m",   [](Recipe& r) -> double& { return r.rolling.optimizer_step_m; },    0.0005, 0.10, "m"},
+    {"/rolling/optimizer_tolerance_m", [](Recipe& r) -> double& { return r.rolling.optimizer_tolerance_m; }, 1e-5, 0.01, "m"},
+    {"/place/position_m/0",         [](Recipe& r) -> double& { return r.place.position_m.x(); },        -3.0,  3.0, "m"},
+    {"/place/position_m/1",         [](Recipe& r) -> double& { return r.place.position_m.y(); },        -3.0,  3.0, "m"},
+    {"/place/position_m/2",         [](Recipe& r) -> double& { return r.place.position_m.z(); },        -3.0,  3.0, "m"},
+    {"/place/yaw_deg",              [](Recipe& r) -> double& { return r.place.yaw_rad; },               -180.0, 180.0, "deg", kDegToRad},
+  };
+  // clang-format on
+  return fields;
+}
+
+constexpr std::array<std::string_view, 3> kStringFields = {"/name", "/product", "/strategy"};
+constexpr std::size_t kMaxNameLength = 64;
+
+std::string format_number(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+[[noreturn]] void out_of_range(const NumberField& field, double json_value) {
+  std::string unit = field.unit.empty() ? "" : " " + std::string(field.unit);
+  throw InvalidInput(std::string(field.pointer.substr(1)) + " = " + format_number(json_value) +
+                         unit + " is out of range; allowed " + format_number(field.min) + " to " +
+                         format_number(field.max) + unit,
+                     std::string(field.pointer));
+}
+
+/// Every leaf of `value` must be a known field; arrays of numbers are leaves
+/// addressed by index.
+void reject_unknown_fields(const json& value, const std::string& pointer,
+                           const std::set<std::string, std::less<>>& known) {
+  if (value.is_object()) {
+    for (const auto& [key, child] : value.items()) {
+      reject_unknown_fields(child, pointer + "/" + key, known);
+    }
+    return;
+  }
+  if (value.is_array()) {
+    for (std::size_t i = 0; i < value.size(); ++i) {
+      reject_unknown_fields(value[i], pointer + "/" + std::to_string(i), known);
+    }
+    return;
+  }
+  if (!known.contains(pointer)) {
+    throw InvalidInput("unknown recipe field " + pointer.substr(1), pointer);
+  }
+}
+
+void validate_name(const std::string& name) {
+  if (name.empty() || name.size() > kMaxNameLength) {
+    throw InvalidInput("name must be 1 to " + std::to_string(kMaxNameLength) + " characters",
+                       "/name");
+  }
+  for (char c : name) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '-' || c == '_' || c == '.';
+    if (!ok) {
+      throw InvalidInput("name \"" + name + "\" may contain only letters, digits, '-', '_' and '.'",
+                         "/name");
+    }
+  }
+}
+
+}  // namespace
+
+std::string_view to_string(ProductKind kind) {
+  switch (kind) {
+    case ProductKind::kBellySkin:
+      return "belly_skin";
+    case ProductKind::kBelly:
+      return "belly";
+    case ProductKind::kLoin:
+      return "loin";
+    case ProductKind::kBack:
+      return "back";
+    case ProductKind::kOther:
+      return "other";
+  }
+  return "other";
+}
+
+std::string_view to_string(Strategy strategy) {
+  return strategy == Strategy::kFlat ? "flat" : "rolling";
+}
+
+ProductKind product_kind_from_string(std::string_view text) {
+  for (auto kind : {ProductKind::kBellySkin, ProductKind::kBelly, ProductKind::kLoin,
+                    ProductKind::kBack, ProductKind::kOther}) {
+    if (text == to_string(kind)) return kind;
+  }
+  throw InvalidInput(
+      "product \"" + std::string(text) + "\" is not one of belly_skin, belly, loin, back, other",
+      "/product");
+}
+
+Strategy strategy_from_string(std::string_view text) {
+  if (text == "flat") return Strategy::kFlat;
+  if (text == "rolling") return Strategy::kRolling;
+  throw InvalidInput("strategy \"" + std::string(text) + "\" is not one of flat, rolling",
+                     "/strategy");
+}
+
+void validate(const Recipe& recipe) {
+  validate_name(recipe.name);
+  Recipe copy = recipe;  // the accessors hand out references into a mutable recipe
+  for (const NumberField& field : number_fields()) {
+    const double si = field.member(copy);
+    const double json_value = si / field.to_si;
+    if (!std::isfinite(si) || json_value < field.min || json_value > field.max) {
+      out_of_range(field, json_value);
+    }
+  }
+  const GripperSpec& g = recipe.gripper;
+  if (g.cup.minor_axis_m > g.cup.major_axis_m) {
+    throw InvalidInput(
+        "gripper/cup_minor_axis_m = " + format_number(g.cup.minor_axis_m) +
+            " m is larger than cup_major_axis_m = " + format_number(g.cup.major_axis_m) + " m",
+        "/gripper/cup_minor_axis_m");
+  }
+  // The minor axis lies along the rod: cups closer than that would overlap.
+  if (g.spacing_m < g.cup.minor_axis_m) {
+    throw InvalidInput("gripper/spacing_m = " + format_number(g.spacing_m) +
+                           " m makes the cups overlap; allowed " +
+                           format_number(g.cup.minor_axis_m) + " m (the cup minor axis) to 0.4 m",
+                       "/gripper/spacing_m");
+  }
+  const RollingParams& r = recipe.rolling;
+  if (r.optimizer_tolerance_m > r.optimizer_step_m) {
+    throw InvalidInput(
+        "rolling/optimizer_tolerance_m = " + format_number(r.optimizer_tolerance_m) +
+            " m is larger than optimizer_step_m = " + format_number(r.optimizer_step_m) + " m",
+        "/rolling/optimizer_tolerance_m");
+  }
+}
+
+Recipe recipe_from_json(const json& value) {
+  if (!value.is_object()) throw InvalidInput("a recipe must be a JSON object", "");
+
+  std::set<std::string, std::less<>> known(kStringFields.begin(), kStringFields.end());
+  for (const NumberField& field : number_fields()) known.emplace(field.pointer);
+  reject_unknown_fields(value, "", known);
+
+  Recipe recipe;
+  if (value.contains("name")) {
+    if (!value["name"].is_string()) throw InvalidInput("name must be a string", "/name");
+    recipe.name = value["name"].get<std::string>();
+  }
+  if (value.contains("product")) {
+    if (!value["product"].is_string()) throw InvalidInput("product must be a string", "/product");
+    recipe.product = product_kind_from_string(value["product"].get<std::string>());
+  }
+  if (value.contains("strategy")) {
+    if (!value["strategy"].is_string()) {
+      throw InvalidInput("strategy must be a string", "/strategy");
+    }
+    recipe.strategy = strategy_from_string(value["strategy"].get<std::string>());
+  }
+  for (const NumberField& field : number_fields()) {
+    const json::json_pointer pointer{std::string(field.pointer)};
+    if (!value.contains(pointer)) continue;
+    const json& number = value.at(pointer);
+    if (!number.is_number()) {
+      throw InvalidInput(std::string(field.pointer.substr(1)) + " must be a number",
+                         std::string(field.pointer));
+    }
+    const double json_value = number.get<double>();
+    if (!(json_value >= field.min && json_value <= field.max)) out_of_range(field, json_value);
+    field.member(recipe) = json_value * field.to_si;
+  }
+  validate(recipe);
+  return recipe;
+}
+
+json recipe_to_json(const Recipe& recipe) {
+  json out;
+  out["name"] = recipe.name;
+  out["product"] = std::string(to_string(recipe.product));
+  out["strategy"] = std::string(to_string(recipe.strategy));
+  Recipe copy = recipe;
+  for (const NumberField& field : number_fields()) {
+    out[json::json_pointer{std::string(field.pointer)}] = field.member(copy) / field.to_si;
+  }
+  return out;
+}
+
+}  // namespace pickcell

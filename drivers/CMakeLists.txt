@@ -1,0 +1,12 @@
+# pickcell_drivers: adapters behind core's ports (sim/, file/, later real devices).
+# Links core; never server or db.
+add_library(pickcell_drivers
+  src/file/cloud_file.cpp
+  src/file/pcd_header.cpp
+  src/sim/synthetic_cloud.cpp
+)
+target_include_directories(pickcell_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(pickcell_drivers SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(pickcell_drivers
+  PUBLIC pickcell_core
+  PRIVATE pickcell_warnings ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES})

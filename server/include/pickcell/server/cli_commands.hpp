@@ -1,0 +1,22 @@
+#pragma once
+// The `pickcell` subcommands. Each registers itself on the CLI11 app and returns
+// the process exit code when run: 0 on success, 2 for bad input (unreadable file,
+// wrong format, bad recipe), 1 for anything unexpected.
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace pickcell::cli {
+
+/// Exit code for input the user can fix.
+inline constexpr int kExitBadInput = 2;
+/// Exit code for an unexpected internal error.
+inline constexpr int kExitInternal = 1;
+
+/// A registered subcommand: the parsed options live in the closure.
+using CommandRunner = std::function<int()>;
+
+CommandRunner add_plan_command(CLI::App& app);
+CommandRunner add_synth_command(CLI::App& app);
+
+}  // namespace pickcell::cli

@@ -1,0 +1,31 @@
+// pickcell: one executable, subcommands per job.
+
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <iostream>
+#include <map>
+
+#include "pickcell/server/cli_commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"pickcell — the suction-gripper picking cell"};
+  app.require_subcommand(1);
+  std::map<std::string, pickcell::cli::CommandRunner> commands;
+  commands["plan"] = pickcell::cli::add_plan_command(app);
+  commands["synth"] = pickcell::cli::add_synth_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return pickcell::cli::kExitBadInput;
+  }
+  try {
+    for (const CLI::App* sub : app.get_subcommands()) return commands.at(sub->get_name())();
+  } catch (const std::exception& e) {
+    std::cerr << "pickcell: internal error: " << e.what() << "\n";
+    return pickcell::cli::kExitInternal;
+  }
+  return pickcell::cli::kExitInternal;
+}

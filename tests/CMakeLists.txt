@@ -1,0 +1,38 @@
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+include(GoogleTest)
+
+# Shared test helpers (synthetic shapes, transforms).
+add_library(pickcell_test_support INTERFACE)
+target_include_directories(pickcell_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+
+function(pickcell_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE pickcell_server pickcell_test_support pickcell_warnings
+                                        GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE PICKCELL_BIN="$<TARGET_FILE:pickcell>"
+                                             PICKCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+pickcell_test(core_tests
+  core/geometry_test.cpp
+  core/point_cloud_test.cpp
+  core/pca_frame_test.cpp
+  core/recipe_test.cpp
+  core/flat_grasp_test.cpp
+  core/regret_test.cpp
+  core/rolling_lift_test.cpp
+  core/edge_model_test.cpp
+  core/plan_svg_test.cpp
+)
+pickcell_test(drivers_tests
+  drivers/cloud_file_test.cpp
+  drivers/synthetic_cloud_test.cpp
+)
+pickcell_test(server_tests
+  server/plan_cli_test.cpp
+)
+add_dependencies(server_tests pickcell)
+
+add_subdirectory(bench)

@@ -1,0 +1,7 @@
+add_executable(planner_bench planner_bench.cpp)
+target_link_libraries(planner_bench PRIVATE pickcell_core pickcell_drivers pickcell_warnings
+                                            benchmark::benchmark)
+# A smoke run keeps the benchmarks compiling and running; the numbers come from a
+# full run: build/release/tests/bench/planner_bench
+add_test(NAME bench_smoke_planner
+         COMMAND planner_bench --benchmark_filter=/10000 --benchmark_min_time=0.01)

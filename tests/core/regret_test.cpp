@@ -1,0 +1,93 @@
+#include "pickcell/core/regret.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace pickcell {
+namespace {
+
+/// Circular cups of radius 50 mm, 400 mm apart.
+GripperSpec round_cups() {
+  GripperSpec g;
+  g.cup.major_axis_m = 0.10;
+  g.cup.minor_axis_m = 0.10;
+  g.spacing_m = 0.40;
+  return g;
+}
+
+/// 16 edge points on a circle about the middle cup, at the rim points' angles.
+Polygon2 ring(double radius) {
+  Polygon2 edge;
+  for (int k = 0; k < 16; ++k) {
+    const double t = 2.0 * M_PI * k / 16;
+    edge.emplace_back(radius * std::cos(t), radius * std::sin(t));
+  }
+  return edge;
+}
+
+TEST(Regret, HandComputedCase) {
+  // Edge ring of radius 100 mm around the middle cup (radius 50 mm):
+  //  - its 16 rim points are inside, each 50 mm from the nearest edge point:
+  //    (0.05 - 0.02)^2 = 0.0009 each;
+  //  - the outer cups' 32 rim points are outside the meat: 1.0 each;
+  //    R_cups = (16 * 0.0009 + 32 * 1.0) / 48 = 0.666967
+  //  - every edge point is 50 mm from the nearest rim point: sqrt(0.05 - 0.02)
+  //    R_meat = sqrt(0.03) = 0.173205, R_meat^4 = 0.0009
+  //  R = 0.667867
+  const Regret r = compute_regret(round_cups(), ring(0.10), Vec2::Zero(), RollingParams{});
+  EXPECT_NEAR(r.cups, (16 * 0.0009 + 32.0) / 48.0, 1e-9);
+  EXPECT_NEAR(r.meat, std::sqrt(0.03), 1e-9);
+  EXPECT_NEAR(r.total, (16 * 0.0009 + 32.0) / 48.0 + 0.0009, 1e-9);
+}
+
+TEST(Regret, MarginClampsTheRootAtZero) {
+  // Ring of 60 mm: edge points are 10 mm from the rim, inside the 20 mm margin.
+  const Regret r = compute_regret(round_cups(), ring(0.06), Vec2::Zero(), RollingParams{});
+  EXPECT_DOUBLE_EQ(r.meat, 0.0);
+  EXPECT_NEAR(r.cups, (16 * 0.0001 + 32.0) / 48.0, 1e-9);
+}
+
+TEST(Regret, EdgePointsInsideACupCostNothing) {
+  // Ring of 40 mm lies inside the middle cup; the cup's own rim is outside the meat.
+  const Regret r = compute_regret(round_cups(), ring(0.04), Vec2::Zero(), RollingParams{});
+  EXPECT_DOUBLE_EQ(r.meat, 0.0);
+  EXPECT_DOUBLE_EQ(r.cups, 1.0);
+}
+
+TEST(Regret, ARimPointOutsideTheEdgeCostsThePenalty) {
+  // A large square meat; move the array until exactly one rim point (cup 2's
+  // outermost, at x = 0.45 + offset) crosses the +x edge at 0.5 m.
+  Polygon2 edge = resample({{-0.5, -0.5}, {0.5, -0.5}, {0.5, 0.5}, {-0.5, 0.5}}, 0.01);
+  RollingParams params;
+  const GripperSpec g = round_cups();
+  const Regret inside = compute_regret(g, edge, Vec2(0.045, 0.0), params);
+  const Regret across = compute_regret(g, edge, Vec2(0.052, 0.0), params);
+  // Rim point at x = 0.495 (5 mm inside) costs (0.005 - 0.02)^2; at 0.502 it costs 1.0.
+  const double before = (0.005 - 0.02) * (0.005 - 0.02);
+  const double delta = across.cups - inside.cups;
+  EXPECT_GT(delta, (1.0 - before) / 48.0 - 0.002);
+  EXPECT_LT(delta, (1.0 - before) / 48.0 + 0.002);
+  params.outside_penalty = 2.0;
+  EXPECT_GT(compute_regret(g, edge, Vec2(0.052, 0.0), params).cups, across.cups + 0.9 / 48.0);
+}
+
+TEST(Regret, CoordinateDescentLowersRegretAndHonoursTolerance) {
+  const Polygon2 edge = resample({{-0.3, -0.15}, {0.3, -0.15}, {0.3, 0.15}, {-0.3, 0.15}}, 0.01);
+  GripperSpec g;
+  RollingParams params;
+  const Regret start = compute_regret(g, edge, Vec2::Zero(), params);
+  const RegretOptimum opt = minimize_regret(g, edge, Vec2::Zero(), params);
+  EXPECT_LT(opt.regret.total, start.total);
+  EXPECT_LT(opt.evaluations, kMaxRegretEvaluations);
+  // No single step of the last size tried lowers R further: a local minimum at that scale.
+  for (const Vec2& d : {Vec2(1, 0), Vec2(-1, 0), Vec2(0, 1), Vec2(0, -1)}) {
+    // The smallest step tried: 20 mm halved until the next would fall below 0.5 mm.
+    const Regret r =
+        compute_regret(g, edge, opt.offset_pca + (params.optimizer_step_m / 32) * d, params);
+    EXPECT_GE(r.total, opt.regret.total);
+  }
+}
+
+}  // namespace
+}  // namespace pickcell
