@@ -14,14 +14,20 @@ constexpr double kSupportCell_m = 0.005;
 class SupportRaster {
  public:
   explicit SupportRaster(const Points& points_pca) {
-    Eigen::AlignedBox2d box;
-    for (const auto& p : points_pca) box.extend(Vec2(p.x(), p.y()));
-    origin_ = box.min() - Vec2::Constant(kSupportCell_m);
+    Eigen::AlignedBox2f box;
+    for (const auto& p : points_pca) box.extend(p.head<2>());
+    origin_ = box.min().cast<double>() - Vec2::Constant(kSupportCell_m);
     nx_ = static_cast<int>(std::ceil(box.sizes().x() / kSupportCell_m)) + 3;
     ny_ = static_cast<int>(std::ceil(box.sizes().y() / kSupportCell_m)) + 3;
     std::vector<unsigned char> occupied(static_cast<std::size_t>(nx_ * ny_), 0);
+    // Every point lies above and right of the origin, so truncation is floor here.
+    const auto ox = static_cast<float>(origin_.x());
+    const auto oy = static_cast<float>(origin_.y());
+    const auto inv_cell = static_cast<float>(1.0 / kSupportCell_m);
     for (const auto& p : points_pca) {
-      occupied[index(cell_of(Vec2(p.x(), p.y())))] = 1;
+      const auto ix = static_cast<int>((p.x() - ox) * inv_cell);
+      const auto iy = static_cast<int>((p.y() - oy) * inv_cell);
+      occupied[static_cast<std::size_t>(iy * nx_ + ix)] = 1;
     }
     dilated_.assign(occupied.size(), 0);
     for (int iy = 1; iy + 1 < ny_; ++iy) {
@@ -89,21 +95,40 @@ ContactResult place_cups_on_surface(const Points& points_pca, const GripperSpec&
 
   // The cups do not overlap along the rod (spacing ≥ minor axis, checked by the
   // recipe), so only the cup whose centre is nearest in x can contain a point.
-  const double spacing = gripper.spacing_m;
-  const double inv_semi_x = 2.0 / gripper.cup.minor_axis_m;
-  const double inv_semi_y = 2.0 / gripper.cup.major_axis_m;
+  // Single precision in this loop: it runs over every point of the cloud.
+  const auto spacing = static_cast<float>(gripper.spacing_m);
+  const float inv_spacing = 1.0f / spacing;
+  const auto inv_semi_x = static_cast<float>(2.0 / gripper.cup.minor_axis_m);
+  const auto inv_semi_y = static_cast<float>(2.0 / gripper.cup.major_axis_m);
+  const auto ox = static_cast<float>(offset_pca.x());
+  const auto oy = static_cast<float>(offset_pca.y());
+  // Branch-free: clouds often arrive in no particular order, and a branch per
+  // point on "which cup, if any" mispredicts half the time. Points under no cup
+  // update a fourth, discarded slot.
+  std::array<float, kCupCount + 1> low;
+  std::array<float, kCupCount + 1> high;
+  std::array<std::size_t, kCupCount + 1> hits{};
+  low.fill(std::numeric_limits<float>::infinity());
+  high.fill(-std::numeric_limits<float>::infinity());
   for (const auto& p : points_pca) {
-    const double x = p.x() - offset_pca.x();
-    const double y = p.y() - offset_pca.y();
-    const long nearest = std::lround(x / spacing) + 1;
-    if (nearest < 0 || nearest >= static_cast<long>(kCupCount)) continue;
-    const double u = (x - (static_cast<double>(nearest) - 1.0) * spacing) * inv_semi_x;
-    const double v = y * inv_semi_y;
-    if (u * u + v * v > 1.0) continue;
-    const auto i = static_cast<std::size_t>(nearest);
-    lowest[i] = std::min(lowest[i], static_cast<double>(p.z()));
-    highest[i] = std::max(highest[i], static_cast<double>(p.z()));
-    ++count[i];
+    const float x = p.x() - ox;
+    const float y = p.y() - oy;
+    // Nearest cup index is floor(x / spacing + 0.5) + 1; clamped, then checked.
+    const float t = std::clamp(x * inv_spacing + 1.5f, 0.0f, static_cast<float>(kCupCount) - 0.5f);
+    const auto nearest = static_cast<std::size_t>(t);
+    const float u = (x - (static_cast<float>(nearest) - 1.0f) * spacing) * inv_semi_x;
+    const float v = y * inv_semi_y;
+    const std::size_t slot = (u * u + v * v <= 1.0f) ? nearest : kCupCount;
+    low[slot] = std::min(low[slot], p.z());
+    high[slot] = std::max(high[slot], p.z());
+    ++hits[slot];
+  }
+  for (std::size_t i = 0; i < kCupCount; ++i) {
+    count[i] = hits[i];
+    if (hits[i] > 0) {
+      lowest[i] = low[i];
+      highest[i] = high[i];
+    }
   }
 
   ContactResult result;

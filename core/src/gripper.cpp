@@ -32,17 +32,19 @@ std::array<Vec2, kRimPointsPerCup> GripperSpec::rim_points_tool(std::size_t inde
 }
 
 bool GripperSpec::inside_cup(std::size_t index, const Vec2& p_tool) const {
-  const Vec2 d = p_tool - cup_centers_tool()[index];
+  const Vec2 d = p_tool - Vec2((static_cast<double>(index) - 1.0) * spacing_m, 0.0);
   const double u = d.x() / (0.5 * cup.minor_axis_m);
   const double v = d.y() / (0.5 * cup.major_axis_m);
   return u * u + v * v <= 1.0;
 }
 
 int GripperSpec::cup_containing(const Vec2& p_tool) const {
-  for (std::size_t i = 0; i < kCupCount; ++i) {
-    if (inside_cup(i, p_tool)) return static_cast<int>(i);
-  }
-  return -1;
+  // Cups do not overlap along the rod (spacing >= minor axis), so only the cup
+  // whose centre is nearest in x can contain the point.
+  const double t = p_tool.x() / spacing_m + 1.5;
+  if (t < 0.0 || t >= static_cast<double>(kCupCount)) return -1;
+  const auto index = static_cast<std::size_t>(t);
+  return inside_cup(index, p_tool) ? static_cast<int>(index) : -1;
 }
 
 }  // namespace pickcell

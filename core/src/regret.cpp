@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace pickcell {
 namespace {
@@ -29,29 +30,45 @@ Regret compute_regret(const GripperSpec& gripper, const Polygon2& edge, const Ve
   std::array<Vec2, rim_tool.size()> rim;
   for (std::size_t i = 0; i < rim.size(); ++i) rim[i] = rim_tool[i] + offset_pca;
 
-  // Equation (1): each rim point against its closest edge point.
+  // One pass over all rim-edge pairs gives both nearest-neighbour sets: each rim
+  // point's closest edge point (equation 1) and each edge point's closest rim
+  // point (equation 2).
+  const std::size_t m = edge.size();
+  std::vector<double> edge_nearest_sq(m, kInf);
+  std::array<double, rim.size()> rim_nearest_sq;
+  for (std::size_t i = 0; i < rim.size(); ++i) {
+    const double sx = rim[i].x();
+    const double sy = rim[i].y();
+    double nearest = kInf;
+    for (std::size_t j = 0; j < m; ++j) {
+      const double dx = sx - edge[j].x();
+      const double dy = sy - edge[j].y();
+      const double d2 = dx * dx + dy * dy;
+      nearest = std::min(nearest, d2);
+      edge_nearest_sq[j] = std::min(edge_nearest_sq[j], d2);
+    }
+    rim_nearest_sq[i] = nearest;
+  }
+
+  // Equation (1).
   double cups_sum = 0.0;
-  for (const Vec2& s : rim) {
-    if (!contains(edge, s)) {
+  for (std::size_t i = 0; i < rim.size(); ++i) {
+    if (!contains(edge, rim[i])) {
       cups_sum += params.outside_penalty;
       continue;
     }
-    double nearest_sq = kInf;
-    for (const Vec2& p : edge) nearest_sq = std::min(nearest_sq, (s - p).squaredNorm());
-    const double d = std::sqrt(nearest_sq) - params.margin_m;
+    const double d = std::sqrt(rim_nearest_sq[i]) - params.margin_m;
     cups_sum += d * d;
   }
   regret.cups = cups_sum / static_cast<double>(rim.size());
 
-  // Equation (2): each edge point outside the cups against its closest rim point.
+  // Equation (2): edge points inside a cup cost nothing.
   double meat_sum = 0.0;
-  for (const Vec2& p : edge) {
-    if (gripper.cup_containing(p - offset_pca) >= 0) continue;
-    double nearest_sq = kInf;
-    for (const Vec2& s : rim) nearest_sq = std::min(nearest_sq, (s - p).squaredNorm());
-    meat_sum += std::sqrt(std::max(0.0, std::sqrt(nearest_sq) - params.margin_m));
+  for (std::size_t j = 0; j < m; ++j) {
+    if (gripper.cup_containing(edge[j] - offset_pca) >= 0) continue;
+    meat_sum += std::sqrt(std::max(0.0, std::sqrt(edge_nearest_sq[j]) - params.margin_m));
   }
-  regret.meat = meat_sum / static_cast<double>(edge.size());
+  regret.meat = meat_sum / static_cast<double>(m);
 
   // Equation (3).
   const double meat_sq = regret.meat * regret.meat;
