@@ -1,7 +1,6 @@
 #include "pickcell/core/flat_grasp.hpp"
 
 #include "pickcell/core/cup_contact.hpp"
-#include "pickcell/core/pca_frame.hpp"
 #include "plan_frames.hpp"
 #include "plan_timer.hpp"
 
@@ -10,10 +9,7 @@ namespace pickcell {
 GraspPlan plan_flat_grasp(const Points& points_cloud, const Recipe& recipe) {
   detail::LapTimer timer;
   GraspPlan plan;
-  plan.strategy = Strategy::kFlat;
-  plan.points_used = points_cloud.size();
-  plan.pca = compute_pca_frame(points_cloud);
-  const Points points_pca = to_pca_frame(points_cloud, plan.pca);
+  const Points points_pca = detail::begin_plan(plan, Strategy::kFlat, points_cloud);
   plan.timing.pca_ms = timer.lap_ms();
 
   const ContactResult contact =

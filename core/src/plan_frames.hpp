@@ -1,12 +1,22 @@
 #pragma once
 // Private helper shared by the planners: turn a contact result in the PCA frame
-// into the plan's grasp and approach frames and cloud-frame cups.
+// into the plan's grasp and approach frames and cloud-frame cups; and the PCA
+// prologue both planners begin with.
 
 #include "pickcell/core/cup_contact.hpp"
 #include "pickcell/core/grasp_plan.hpp"
+#include "pickcell/core/pca_frame.hpp"
 #include "pickcell/core/recipe.hpp"
 
 namespace pickcell::detail {
+
+/// The start both planners share: the PCA frame and the points expressed in it.
+inline Points begin_plan(GraspPlan& plan, Strategy strategy, const Points& points_cloud) {
+  plan.strategy = strategy;
+  plan.points_used = points_cloud.size();
+  plan.pca = compute_pca_frame(points_cloud);
+  return to_pca_frame(points_cloud, plan.pca);
+}
 
 inline void set_grasp_from_contact(GraspPlan& plan, const ContactResult& contact,
                                    const Recipe& recipe) {

@@ -4,7 +4,6 @@
 #include <limits>
 
 #include "pickcell/core/cup_contact.hpp"
-#include "pickcell/core/pca_frame.hpp"
 #include "pickcell/core/regret.hpp"
 #include "plan_frames.hpp"
 #include "plan_timer.hpp"
@@ -31,10 +30,7 @@ GraspPlan plan_rolling_lift(const Points& points_cloud, const Recipe& recipe,
   detail::LapTimer timer;
   const RollingParams& params = recipe.rolling;
   GraspPlan plan;
-  plan.strategy = Strategy::kRolling;
-  plan.points_used = points_cloud.size();
-  plan.pca = compute_pca_frame(points_cloud);
-  const Points points_pca = to_pca_frame(points_cloud, plan.pca);
+  const Points points_pca = detail::begin_plan(plan, Strategy::kRolling, points_cloud);
   plan.timing.pca_ms = timer.lap_ms();
 
   plan.edge_pca =
