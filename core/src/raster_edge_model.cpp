@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 
 #include "pickcell/core/edge_model.hpp"
@@ -8,124 +9,115 @@
 namespace pickcell {
 namespace {
 
-/// The points of one raster cell that lie furthest along -x, +x, -y and +y.
-struct CellExtremes {
-  Eigen::Vector2f min_x, max_x, min_y, max_y;
-  int count = 0;
+/// The raster's placement: cell (c, r) covers origin + [c, c+1) × [r, r+1) cells.
+struct Grid {
+  Vec2 origin;
+  double cell_m;
+  int cols;
+  int rows;
 
-  void add(const Eigen::Vector2f& p) {
-    if (count++ == 0) {
-      min_x = max_x = min_y = max_y = p;
-      return;
-    }
-    if (p.x() < min_x.x()) min_x = p;
-    if (p.x() > max_x.x()) max_x = p;
-    if (p.y() < min_y.y()) min_y = p;
-    if (p.y() > max_y.y()) max_y = p;
+  /// Every point lies above and right of the origin, so truncation is floor.
+  int index_of(const Eigen::Vector3f& p) const {
+    const int c = static_cast<int>((p.x() - origin.x()) / cell_m);
+    const int r = static_cast<int>((p.y() - origin.y()) / cell_m);
+    return r * cols + c;
   }
-  Vec2 furthest(const Vec2& direction) const {
-    const Eigen::Vector2f* best = &min_x;
-    double best_dot = direction.dot(min_x.cast<double>());
-    for (const Eigen::Vector2f* p : {&max_x, &min_y, &max_y}) {
-      const double d = direction.dot(p->cast<double>());
-      if (d > best_dot) {
-        best_dot = d;
-        best = p;
-      }
-    }
-    return best->cast<double>();
+  Vec2 center(const cv::Point& q) const {
+    return origin + Vec2((q.x + 0.5) * cell_m, (q.y + 0.5) * cell_m);
   }
 };
+
+/// The largest outer contour of a binary image.
+std::vector<cv::Point> largest_contour(const cv::Mat& binary) {
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(binary, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  if (contours.empty()) throw InvalidInput("the cloud has no closed outline at this alpha");
+  return *std::max_element(contours.begin(), contours.end(), [](const auto& a, const auto& b) {
+    return cv::contourArea(a) < cv::contourArea(b);
+  });
+}
 
 }  // namespace
 
 Polygon2 RasterEdgeModel::outline(const Points& points_pca, double alpha_m) const {
   if (points_pca.size() < 3) throw InvalidInput("an edge model needs at least 3 points");
-  Eigen::AlignedBox2d box;
-  for (const auto& p : points_pca) box.extend(Vec2(p.x(), p.y()));
+  Eigen::AlignedBox2f box;
+  for (const auto& p : points_pca) box.extend(p.head<2>());
 
   // Pad by alpha and a few cells so that the dilation never reaches the border.
   const double alpha_cells = alpha_m / cell_m_;
   const int pad = static_cast<int>(std::ceil(alpha_cells)) + 3;
-  const Vec2 origin = box.min() - Vec2::Constant(pad * cell_m_);
-  const int cols = static_cast<int>(std::ceil(box.sizes().x() / cell_m_)) + 2 * pad + 1;
-  const int rows = static_cast<int>(std::ceil(box.sizes().y() / cell_m_)) + 2 * pad + 1;
+  Grid grid;
+  grid.cell_m = cell_m_;
+  grid.origin = box.min().cast<double>() - Vec2::Constant(pad * cell_m_);
+  grid.cols = static_cast<int>(std::ceil(box.sizes().x() / cell_m_)) + 2 * pad + 1;
+  grid.rows = static_cast<int>(std::ceil(box.sizes().y() / cell_m_)) + 2 * pad + 1;
 
   // 0 where a point falls, 255 elsewhere: the distance transform then gives every
-  // cell its distance to the nearest point. Each cell also keeps its extreme
-  // points along x and y, so the traced outline can run through real points.
-  cv::Mat empty(rows, cols, CV_8UC1, cv::Scalar(255));
-  std::vector<CellExtremes> extremes(static_cast<std::size_t>(rows * cols));
-  for (const auto& p : points_pca) {
-    const int c = static_cast<int>((p.x() - origin.x()) / cell_m_);
-    const int r = static_cast<int>((p.y() - origin.y()) / cell_m_);
-    empty.at<unsigned char>(r, c) = 0;
-    extremes[static_cast<std::size_t>(r * cols + c)].add(Eigen::Vector2f(p.x(), p.y()));
-  }
+  // cell its distance to the nearest point.
+  cv::Mat empty(grid.rows, grid.cols, CV_8UC1, cv::Scalar(255));
+  unsigned char* cells = empty.ptr<unsigned char>();
+  for (const auto& p : points_pca) cells[grid.index_of(p)] = 0;
 
   // Closing by a disc of radius alpha = dilation then erosion, each one exact
   // Euclidean distance transform and a threshold.
   cv::Mat distance_to_point;
   cv::distanceTransform(empty, distance_to_point, cv::DIST_L2, cv::DIST_MASK_5);
-  cv::Mat dilated = distance_to_point <= alpha_cells;
+  const cv::Mat dilated = distance_to_point <= alpha_cells;
   cv::Mat distance_to_outside;
   cv::distanceTransform(dilated, distance_to_outside, cv::DIST_L2, cv::DIST_MASK_5);
-  cv::Mat closed = distance_to_outside > alpha_cells;
+  const cv::Mat closed = distance_to_outside > alpha_cells;
 
-  std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(closed, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-  if (contours.empty()) throw InvalidInput("the cloud has no closed outline at this alpha");
-  std::size_t largest = 0;
-  double largest_area = -1.0;
-  for (std::size_t i = 0; i < contours.size(); ++i) {
-    const double area = cv::contourArea(contours[i]);
-    if (area > largest_area) {
-      largest_area = area;
-      largest = i;
-    }
-  }
-  const std::vector<cv::Point>& contour = contours[largest];
-
-  // Cell centres of the traced boundary, in metres, counter-clockwise.
+  // The traced boundary cells, counter-clockwise, with their outward normals.
+  std::vector<cv::Point> contour = largest_contour(closed);
   Polygon2 centers;
   centers.reserve(contour.size());
-  for (const cv::Point& q : contour) {
-    centers.emplace_back(origin.x() + (q.x + 0.5) * cell_m_, origin.y() + (q.y + 0.5) * cell_m_);
-  }
-  std::vector<cv::Point> cells(contour.begin(), contour.end());
+  for (const cv::Point& q : contour) centers.push_back(grid.center(q));
   if (signed_area(centers) < 0.0) {
     std::reverse(centers.begin(), centers.end());
-    std::reverse(cells.begin(), cells.end());
+    std::reverse(contour.begin(), contour.end());
+  }
+  const std::size_t n = centers.size();
+  constexpr std::size_t kTangentReach = 2;
+  std::vector<Eigen::Vector2f> normals(n);
+  std::vector<int> slot_of_cell(static_cast<std::size_t>(grid.rows * grid.cols), -1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 tangent = centers[(i + kTangentReach) % n] - centers[(i + n - kTangentReach) % n];
+    normals[i] = Eigen::Vector2f(static_cast<float>(tangent.y()), static_cast<float>(-tangent.x()));
+    slot_of_cell[static_cast<std::size_t>(contour[i].y * grid.cols + contour[i].x)] =
+        static_cast<int>(i);
   }
 
   // Move each boundary cell to its point furthest out along the outline's normal
   // (cells that a bridge closed have no points and keep their centre). This takes
   // out the pixel staircase and the half-cell bias of the centres.
-  Polygon2 polygon;
-  polygon.reserve(centers.size());
-  const std::size_t n = centers.size();
-  constexpr std::size_t kTangentReach = 2;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec2 tangent = centers[(i + kTangentReach) % n] - centers[(i + n - kTangentReach) % n];
-    const Vec2 outward(tangent.y(), -tangent.x());
-    const CellExtremes& cell = extremes[static_cast<std::size_t>(cells[i].y * cols + cells[i].x)];
-    const Vec2 p = cell.count > 0 ? cell.furthest(outward) : centers[i];
-    if (polygon.empty() || (p - polygon.back()).squaredNorm() > 1e-12) polygon.push_back(p);
+  std::vector<Eigen::Vector2f> best(n);
+  std::vector<float> best_score(n, -std::numeric_limits<float>::infinity());
+  for (const auto& p : points_pca) {
+    const int slot = slot_of_cell[static_cast<std::size_t>(grid.index_of(p))];
+    if (slot < 0) continue;
+    const float score = normals[static_cast<std::size_t>(slot)].dot(p.head<2>());
+    if (score > best_score[static_cast<std::size_t>(slot)]) {
+      best_score[static_cast<std::size_t>(slot)] = score;
+      best[static_cast<std::size_t>(slot)] = p.head<2>();
+    }
   }
-  while (polygon.size() > 1 && (polygon.front() - polygon.back()).squaredNorm() <= 1e-12) {
-    polygon.pop_back();
-  }
-  // Neighbouring cells pick points at slightly different depths. A Douglas-Peucker
-  // pass at a quarter cell takes out most of that zig-zag; a whole cell would cut
-  // corners inside the concave hull (see the header).
+
+  // A Douglas-Peucker pass at a quarter cell takes out most of the zig-zag between
+  // neighbouring cells' points; a whole cell would cut corners inside the hull.
   std::vector<cv::Point2f> snapped;
-  snapped.reserve(polygon.size());
-  for (const Vec2& p : polygon) {
-    snapped.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
+  snapped.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 p = std::isfinite(best_score[i]) ? best[i].cast<double>() : centers[i];
+    const cv::Point2f q(static_cast<float>(p.x()), static_cast<float>(p.y()));
+    if (snapped.empty() || q != snapped.back()) snapped.push_back(q);
   }
+  while (snapped.size() > 1 && snapped.front() == snapped.back()) snapped.pop_back();
   std::vector<cv::Point2f> simplified;
   cv::approxPolyDP(snapped, simplified, 0.25 * cell_m_, true);
-  polygon.clear();
+
+  Polygon2 polygon;
+  polygon.reserve(simplified.size());
   for (const cv::Point2f& p : simplified) polygon.emplace_back(p.x, p.y);
   if (polygon.size() < 3)
     throw InvalidInput("the cloud's outline collapsed to fewer than 3 vertices");

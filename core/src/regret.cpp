@@ -3,70 +3,120 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <opencv2/imgproc.hpp>
 #include <vector>
 
 namespace pickcell {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-/// The 48 rim points of the array in the tool frame, cup by cup.
-std::array<Vec2, kCupCount * kRimPointsPerCup> array_rim(const GripperSpec& gripper) {
-  std::array<Vec2, kCupCount * kRimPointsPerCup> rim;
-  for (std::size_t c = 0; c < kCupCount; ++c) {
-    const auto cup_rim = gripper.rim_points_tool(c);
-    std::copy(cup_rim.begin(), cup_rim.end(), rim.begin() + c * kRimPointsPerCup);
-  }
-  return rim;
-}
+constexpr double kMaskCell_m = 0.001;
 
 }  // namespace
 
-Regret compute_regret(const GripperSpec& gripper, const Polygon2& edge, const Vec2& offset_pca,
-                      const RollingParams& params) {
+RegretEvaluator::RegretEvaluator(const GripperSpec& gripper, const Polygon2& edge,
+                                 const RollingParams& params)
+    : gripper_(gripper), params_(params) {
+  const auto m = static_cast<Eigen::Index>(edge.size());
+  edge_x_.resize(m);
+  edge_y_.resize(m);
+  segment_ax_.resize(m);
+  segment_ay_.resize(m);
+  segment_by_.resize(m);
+  segment_inverse_slope_.resize(m);
+  edge_nearest_sq_.resize(m);
+  scratch_.resize(m);
+  for (Eigen::Index j = 0; j < m; ++j) {
+    const Vec2& a = edge[static_cast<std::size_t>(j)];
+    const Vec2& b = edge[static_cast<std::size_t>((j + 1) % m)];
+    edge_x_[j] = segment_ax_[j] = static_cast<float>(a.x());
+    edge_y_[j] = segment_ay_[j] = static_cast<float>(a.y());
+    segment_by_[j] = static_cast<float>(b.y());
+    // A horizontal segment never counts as a crossing; its slope is unused.
+    const double dy = b.y() - a.y();
+    segment_inverse_slope_[j] = dy != 0.0 ? static_cast<float>((b.x() - a.x()) / dy) : 0.0f;
+  }
+  for (std::size_t c = 0; c < kCupCount; ++c) {
+    const auto cup_rim = gripper.rim_points_tool(c);
+    for (std::size_t k = 0; k < kRimPointsPerCup; ++k) {
+      rim_x_[c * kRimPointsPerCup + k] = static_cast<float>(cup_rim[k].x());
+      rim_y_[c * kRimPointsPerCup + k] = static_cast<float>(cup_rim[k].y());
+    }
+  }
+  if (m < 3) return;
+
+  // A point further than half the longest segment plus two cells from every
+  // vertex is at least two cells from the polygon, where the raster is exact.
+  double longest_segment = 0.0;
+  Eigen::AlignedBox2d box;
+  std::vector<cv::Point> cells;
+  for (Eigen::Index j = 0; j < m; ++j) {
+    const Vec2& a = edge[static_cast<std::size_t>(j)];
+    longest_segment =
+        std::max(longest_segment, (edge[static_cast<std::size_t>((j + 1) % m)] - a).norm());
+    box.extend(a);
+  }
+  mask_origin_ = box.min() - Vec2::Constant(2 * kMaskCell_m);
+  mask_cols_ = static_cast<int>(std::ceil(box.sizes().x() / kMaskCell_m)) + 4;
+  mask_rows_ = static_cast<int>(std::ceil(box.sizes().y() / kMaskCell_m)) + 4;
+  for (const Vec2& a : edge) {
+    const Vec2 c = (a - mask_origin_) / kMaskCell_m;
+    cells.emplace_back(static_cast<int>(std::lround(c.x() - 0.5)),
+                       static_cast<int>(std::lround(c.y() - 0.5)));
+  }
+  cv::Mat mask(mask_rows_, mask_cols_, CV_8UC1, cv::Scalar(0));
+  cv::fillPoly(mask, std::vector<std::vector<cv::Point>>{cells}, cv::Scalar(1));
+  inside_mask_.assign(mask.datastart, mask.dataend);
+  const double safe = 0.5 * longest_segment + 2.0 * kMaskCell_m;
+  mask_safe_distance_sq_ = static_cast<float>(safe * safe);
+}
+
+bool RegretEvaluator::inside_edge(float x, float y, float nearest_sq) const {
+  if (!inside_mask_.empty() && nearest_sq > mask_safe_distance_sq_) {
+    const int c = static_cast<int>(std::floor((x - mask_origin_.x()) / kMaskCell_m));
+    const int r = static_cast<int>(std::floor((y - mask_origin_.y()) / kMaskCell_m));
+    if (c < 0 || r < 0 || c >= mask_cols_ || r >= mask_rows_) return false;
+    return inside_mask_[static_cast<std::size_t>(r * mask_cols_ + c)] != 0;
+  }
+  // Even-odd crossings over all segments at once (Eigen vectorises the arrays).
+  const auto spans = (segment_ay_ > y) != (segment_by_ > y);
+  const auto left_of_crossing = x < segment_ax_ + (y - segment_ay_) * segment_inverse_slope_;
+  return ((spans && left_of_crossing).count() & 1) != 0;
+}
+
+Regret RegretEvaluator::operator()(const Vec2& offset_pca) const {
   Regret regret;
-  if (edge.empty()) return regret;
-  const auto rim_tool = array_rim(gripper);
-  std::array<Vec2, rim_tool.size()> rim;
-  for (std::size_t i = 0; i < rim.size(); ++i) rim[i] = rim_tool[i] + offset_pca;
+  const Eigen::Index m = edge_x_.size();
+  if (m == 0) return regret;
+  const auto ox = static_cast<float>(offset_pca.x());
+  const auto oy = static_cast<float>(offset_pca.y());
 
   // One pass over all rim-edge pairs gives both nearest-neighbour sets: each rim
   // point's closest edge point (equation 1) and each edge point's closest rim
   // point (equation 2).
-  const std::size_t m = edge.size();
-  std::vector<double> edge_nearest_sq(m, kInf);
-  std::array<double, rim.size()> rim_nearest_sq;
-  for (std::size_t i = 0; i < rim.size(); ++i) {
-    const double sx = rim[i].x();
-    const double sy = rim[i].y();
-    double nearest = kInf;
-    for (std::size_t j = 0; j < m; ++j) {
-      const double dx = sx - edge[j].x();
-      const double dy = sy - edge[j].y();
-      const double d2 = dx * dx + dy * dy;
-      nearest = std::min(nearest, d2);
-      edge_nearest_sq[j] = std::min(edge_nearest_sq[j], d2);
-    }
-    rim_nearest_sq[i] = nearest;
-  }
-
-  // Equation (1).
+  edge_nearest_sq_.setConstant(std::numeric_limits<float>::infinity());
   double cups_sum = 0.0;
-  for (std::size_t i = 0; i < rim.size(); ++i) {
-    if (!contains(edge, rim[i])) {
-      cups_sum += params.outside_penalty;
-      continue;
+  for (std::size_t i = 0; i < rim_x_.size(); ++i) {
+    const float sx = rim_x_[i] + ox;
+    const float sy = rim_y_[i] + oy;
+    scratch_ = (edge_x_ - sx).square() + (edge_y_ - sy).square();
+    edge_nearest_sq_ = edge_nearest_sq_.min(scratch_);
+    // Equation (1): a rim point outside the meat costs the penalty.
+    const float nearest_sq = scratch_.minCoeff();
+    if (!inside_edge(sx, sy, nearest_sq)) {
+      cups_sum += params_.outside_penalty;
+    } else {
+      const double d = std::sqrt(static_cast<double>(nearest_sq)) - params_.margin_m;
+      cups_sum += d * d;
     }
-    const double d = std::sqrt(rim_nearest_sq[i]) - params.margin_m;
-    cups_sum += d * d;
   }
-  regret.cups = cups_sum / static_cast<double>(rim.size());
+  regret.cups = cups_sum / static_cast<double>(rim_x_.size());
 
   // Equation (2): edge points inside a cup cost nothing.
   double meat_sum = 0.0;
-  for (std::size_t j = 0; j < m; ++j) {
-    if (gripper.cup_containing(edge[j] - offset_pca) >= 0) continue;
-    meat_sum += std::sqrt(std::max(0.0, std::sqrt(edge_nearest_sq[j]) - params.margin_m));
+  for (Eigen::Index j = 0; j < m; ++j) {
+    if (gripper_.cup_containing(Vec2(edge_x_[j] - ox, edge_y_[j] - oy)) >= 0) continue;
+    const double d = std::sqrt(static_cast<double>(edge_nearest_sq_[j]));
+    meat_sum += std::sqrt(std::max(0.0, d - params_.margin_m));
   }
   regret.meat = meat_sum / static_cast<double>(m);
 
@@ -76,11 +126,18 @@ Regret compute_regret(const GripperSpec& gripper, const Polygon2& edge, const Ve
   return regret;
 }
 
-RegretOptimum minimize_regret(const GripperSpec& gripper, const Polygon2& edge,
-                              const Vec2& start_pca, const RollingParams& params) {
+Regret compute_regret(const GripperSpec& gripper, const Polygon2& edge, const Vec2& offset_pca,
+                      const RollingParams& params) {
+  return RegretEvaluator(gripper, edge, params)(offset_pca);
+}
+
+namespace {
+
+RegretOptimum descend(const RegretEvaluator& regret_at, const Vec2& start_pca,
+                      const RollingParams& params) {
   RegretOptimum best;
   best.offset_pca = start_pca;
-  best.regret = compute_regret(gripper, edge, start_pca, params);
+  best.regret = regret_at(start_pca);
   best.evaluations = 1;
 
   double step = params.optimizer_step_m;
@@ -93,8 +150,8 @@ RegretOptimum minimize_regret(const GripperSpec& gripper, const Polygon2& edge,
       Vec2 minus = best.offset_pca;
       plus[axis] += step;
       minus[axis] -= step;
-      const Regret r_plus = compute_regret(gripper, edge, plus, params);
-      const Regret r_minus = compute_regret(gripper, edge, minus, params);
+      const Regret r_plus = regret_at(plus);
+      const Regret r_minus = regret_at(minus);
       best.evaluations += 2;
       const bool go_plus = r_plus.total <= r_minus.total;
       const Regret& r_step = go_plus ? r_plus : r_minus;
@@ -107,7 +164,7 @@ RegretOptimum minimize_regret(const GripperSpec& gripper, const Polygon2& edge,
       while (best.evaluations < kMaxRegretEvaluations) {
         Vec2 candidate = best.offset_pca;
         candidate[axis] += direction * step;
-        const Regret r = compute_regret(gripper, edge, candidate, params);
+        const Regret r = regret_at(candidate);
         ++best.evaluations;
         if (r.total >= best.regret.total) break;
         best.offset_pca = candidate;
@@ -119,6 +176,13 @@ RegretOptimum minimize_regret(const GripperSpec& gripper, const Polygon2& edge,
   return best;
 }
 
+}  // namespace
+
+RegretOptimum minimize_regret(const GripperSpec& gripper, const Polygon2& edge,
+                              const Vec2& start_pca, const RollingParams& params) {
+  return descend(RegretEvaluator(gripper, edge, params), start_pca, params);
+}
+
 RegretOptimum place_cups_by_regret(const GripperSpec& gripper, const Polygon2& edge,
                                    const RollingParams& params) {
   Eigen::AlignedBox2d box;
@@ -127,10 +191,11 @@ RegretOptimum place_cups_by_regret(const GripperSpec& gripper, const Polygon2& e
   const double dx = std::max(0.0, 0.25 * (box.sizes().x() - array_length));
   const double dy = std::max(0.0, 0.25 * (box.sizes().y() - gripper.cup.major_axis_m));
   const Vec2 starts[] = {Vec2::Zero(), Vec2(dx, dy), Vec2(dx, -dy), Vec2(-dx, dy), Vec2(-dx, -dy)};
+  const RegretEvaluator regret_at(gripper, edge, params);
   RegretOptimum best;
   int evaluations = 0;
   for (const Vec2& start : starts) {
-    const RegretOptimum candidate = minimize_regret(gripper, edge, start, params);
+    const RegretOptimum candidate = descend(regret_at, start, params);
     evaluations += candidate.evaluations;
     if (evaluations == candidate.evaluations || candidate.regret.total < best.regret.total) {
       best = candidate;

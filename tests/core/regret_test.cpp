@@ -36,16 +36,17 @@ TEST(Regret, HandComputedCase) {
   //    R_meat = sqrt(0.03) = 0.173205, R_meat^4 = 0.0009
   //  R = 0.667867
   const Regret r = compute_regret(round_cups(), ring(0.10), Vec2::Zero(), RollingParams{});
-  EXPECT_NEAR(r.cups, (16 * 0.0009 + 32.0) / 48.0, 1e-9);
-  EXPECT_NEAR(r.meat, std::sqrt(0.03), 1e-9);
-  EXPECT_NEAR(r.total, (16 * 0.0009 + 32.0) / 48.0 + 0.0009, 1e-9);
+  EXPECT_NEAR(r.cups, (16 * 0.0009 + 32.0) / 48.0, 1e-6);  // distances are computed in float
+  EXPECT_NEAR(r.meat, std::sqrt(0.03), 1e-6);              // distances are computed in float
+  EXPECT_NEAR(r.total, (16 * 0.0009 + 32.0) / 48.0 + 0.0009,
+              1e-6);  // distances are computed in float
 }
 
 TEST(Regret, MarginClampsTheRootAtZero) {
   // Ring of 60 mm: edge points are 10 mm from the rim, inside the 20 mm margin.
   const Regret r = compute_regret(round_cups(), ring(0.06), Vec2::Zero(), RollingParams{});
   EXPECT_DOUBLE_EQ(r.meat, 0.0);
-  EXPECT_NEAR(r.cups, (16 * 0.0001 + 32.0) / 48.0, 1e-9);
+  EXPECT_NEAR(r.cups, (16 * 0.0001 + 32.0) / 48.0, 1e-6);  // distances are computed in float
 }
 
 TEST(Regret, EdgePointsInsideACupCostNothing) {

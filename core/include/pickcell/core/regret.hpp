@@ -12,12 +12,48 @@
 // Below the margin the root's argument in R_meat is negative; we clamp it at zero,
 // so an edge point within the margin of a cup costs nothing, as one inside does.
 
+#include <Eigen/Core>
+#include <array>
+#include <vector>
+
 #include "pickcell/core/geometry.hpp"
 #include "pickcell/core/grasp_plan.hpp"
 #include "pickcell/core/gripper.hpp"
 #include "pickcell/core/recipe.hpp"
 
 namespace pickcell {
+
+/// Evaluates the regret of one gripper against one edge model at many offsets,
+/// as the optimiser does: the edge is laid out once as flat float arrays, so that
+/// one evaluation is a vectorised pass over the 48 × M rim-edge pairs. The
+/// inside test reads a 1 mm raster of the polygon for rim points well away from
+/// the edge (exact there) and counts crossings only for those near it. Not
+/// thread-safe: it keeps scratch buffers; use one per thread.
+class RegretEvaluator {
+ public:
+  RegretEvaluator(const GripperSpec& gripper, const Polygon2& edge, const RollingParams& params);
+  /// Regret of the cup array translated by `offset_pca` in the PCA plane.
+  Regret operator()(const Vec2& offset_pca) const;
+
+ private:
+  /// `nearest_sq` is the squared distance to the nearest edge vertex.
+  bool inside_edge(float x, float y, float nearest_sq) const;
+
+  GripperSpec gripper_;
+  RollingParams params_;
+  Eigen::ArrayXf edge_x_, edge_y_;
+  Eigen::ArrayXf segment_ax_, segment_ay_, segment_by_, segment_inverse_slope_;
+  std::array<float, kCupCount * kRimPointsPerCup> rim_x_{}, rim_y_{};
+  // Raster of the polygon's inside, and how far from every vertex a point must be
+  // for the raster to answer for it.
+  std::vector<unsigned char> inside_mask_;
+  Vec2 mask_origin_ = Vec2::Zero();
+  int mask_cols_ = 0;
+  int mask_rows_ = 0;
+  float mask_safe_distance_sq_ = 0.0f;
+  mutable Eigen::ArrayXf edge_nearest_sq_;
+  mutable Eigen::ArrayXf scratch_;
+};
 
 /// Regret of the cup array translated by `offset_pca` in the PCA plane.
 Regret compute_regret(const GripperSpec& gripper, const Polygon2& edge, const Vec2& offset_pca,
