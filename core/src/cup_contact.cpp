@@ -13,26 +13,27 @@ constexpr double kSupportCell_m = 0.005;
 /// Occupancy of the projected points on a square grid, dilated by one cell.
 class SupportRaster {
  public:
-  explicit SupportRaster(const Points& points_pca) {
-    Eigen::AlignedBox2f box;
-    for (const auto& p : points_pca) box.extend(p.head<2>());
-    origin_ = box.min().cast<double>() - Vec2::Constant(kSupportCell_m);
-    nx_ = static_cast<int>(std::ceil(box.sizes().x() / kSupportCell_m)) + 3;
-    ny_ = static_cast<int>(std::ceil(box.sizes().y() / kSupportCell_m)) + 3;
-    std::vector<unsigned char> occupied(static_cast<std::size_t>(nx_ * ny_), 0);
-    // Every point lies above and right of the origin, so truncation is floor here.
-    const auto ox = static_cast<float>(origin_.x());
-    const auto oy = static_cast<float>(origin_.y());
-    const auto inv_cell = static_cast<float>(1.0 / kSupportCell_m);
-    for (const auto& p : points_pca) {
-      const auto ix = static_cast<int>((p.x() - ox) * inv_cell);
-      const auto iy = static_cast<int>((p.y() - oy) * inv_cell);
-      occupied[static_cast<std::size_t>(iy * nx_ + ix)] = 1;
-    }
-    dilated_.assign(occupied.size(), 0);
+  /// An empty raster over `box` (with a cell of margin); mark() the points, then dilate().
+  explicit SupportRaster(const Eigen::AlignedBox3d& box)
+      : origin_(box.min().head<2>() - Vec2::Constant(kSupportCell_m)),
+        nx_(static_cast<int>(std::ceil(box.sizes().x() / kSupportCell_m)) + 3),
+        ny_(static_cast<int>(std::ceil(box.sizes().y() / kSupportCell_m)) + 3),
+        ox_(static_cast<float>(origin_.x())),
+        oy_(static_cast<float>(origin_.y())),
+        occupied_(static_cast<std::size_t>(nx_ * ny_), 0) {}
+
+  void mark(float x, float y) {
+    // Clamped, because the box came from double-precision coordinates.
+    const int ix = std::clamp(static_cast<int>((x - ox_) * kInverseCell), 0, nx_ - 1);
+    const int iy = std::clamp(static_cast<int>((y - oy_) * kInverseCell), 0, ny_ - 1);
+    occupied_[static_cast<std::size_t>(iy * nx_ + ix)] = 1;
+  }
+
+  void dilate() {
+    dilated_.assign(occupied_.size(), 0);
     for (int iy = 1; iy + 1 < ny_; ++iy) {
       for (int ix = 1; ix + 1 < nx_; ++ix) {
-        if (!occupied[index({ix, iy})]) continue;
+        if (!occupied_[index({ix, iy})]) continue;
         for (int dy = -1; dy <= 1; ++dy) {
           for (int dx = -1; dx <= 1; ++dx) dilated_[index({ix + dx, iy + dy})] = 1;
         }
@@ -54,9 +55,13 @@ class SupportRaster {
     return static_cast<std::size_t>(c.y() * nx_ + c.x());
   }
 
+  static constexpr float kInverseCell = static_cast<float>(1.0 / kSupportCell_m);
   Vec2 origin_;
   int nx_ = 0;
   int ny_ = 0;
+  float ox_ = 0.0f;
+  float oy_ = 0.0f;
+  std::vector<unsigned char> occupied_;
   std::vector<unsigned char> dilated_;
 };
 
@@ -84,7 +89,8 @@ std::string mm(double metres) {
 
 }  // namespace
 
-ContactResult place_cups_on_surface(const Points& points_pca, const GripperSpec& gripper,
+ContactResult place_cups_on_surface(const Points& points, const Eigen::Isometry3f& X_pca_points,
+                                    const Eigen::AlignedBox3d& box_pca, const GripperSpec& gripper,
                                     const Vec2& offset_pca, double press_depth_m) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   std::array<double, kCupCount> lowest;
@@ -107,24 +113,29 @@ ContactResult place_cups_on_surface(const Points& points_pca, const GripperSpec&
   // update a fourth, discarded slot.
   std::array<float, kCupCount + 1> low;
   std::array<float, kCupCount + 1> high;
-  std::array<std::size_t, kCupCount + 1> hits{};
+  std::array<int, kCupCount + 1> hits{};
   low.fill(std::numeric_limits<float>::infinity());
   high.fill(-std::numeric_limits<float>::infinity());
-  for (const auto& p : points_pca) {
+  SupportRaster raster(box_pca);
+  const Eigen::Matrix3f R = X_pca_points.linear();
+  const Eigen::Vector3f t_pca = X_pca_points.translation();
+  for (const auto& point : points) {
+    const Eigen::Vector3f p = R * point + t_pca;
+    raster.mark(p.x(), p.y());
     const float x = p.x() - ox;
     const float y = p.y() - oy;
-    // Nearest cup index is floor(x / spacing + 0.5) + 1; clamped, then checked.
-    const float t = std::clamp(x * inv_spacing + 1.5f, 0.0f, static_cast<float>(kCupCount) - 0.5f);
-    const auto nearest = static_cast<std::size_t>(t);
-    const float u = (x - (static_cast<float>(nearest) - 1.0f) * spacing) * inv_semi_x;
+    // Nearest cup: floor(x / spacing + 0.5) + 1, clamped (via int: float to
+    // size_t conversion is slow on x86), then checked against its ellipse.
+    const int nearest = static_cast<int>(std::clamp(x * inv_spacing + 1.5f, 0.0f, 2.5f));
+    const float u = (x - static_cast<float>(nearest - 1) * spacing) * inv_semi_x;
     const float v = y * inv_semi_y;
-    const std::size_t slot = (u * u + v * v <= 1.0f) ? nearest : kCupCount;
+    const int slot = (u * u + v * v <= 1.0f) ? nearest : static_cast<int>(kCupCount);
     low[slot] = std::min(low[slot], p.z());
     high[slot] = std::max(high[slot], p.z());
     ++hits[slot];
   }
   for (std::size_t i = 0; i < kCupCount; ++i) {
-    count[i] = hits[i];
+    count[i] = static_cast<std::size_t>(hits[i]);
     if (hits[i] > 0) {
       lowest[i] = low[i];
       highest[i] = high[i];
@@ -136,12 +147,12 @@ ContactResult place_cups_on_surface(const Points& points_pca, const GripperSpec&
   for (std::size_t i = 0; i < kCupCount; ++i) deepest = std::min(deepest, lowest[i]);
   if (!std::isfinite(deepest)) {
     // No point under any cup: meet the lowest point of the cloud instead, and say so.
-    for (const auto& p : points_pca) deepest = std::min(deepest, static_cast<double>(p.z()));
+    deepest = box_pca.min().z();
     result.warnings.push_back("no point of the cloud lies under any cup");
   }
   result.grasp_z_pca_m = deepest - press_depth_m;
 
-  const SupportRaster raster(points_pca);
+  raster.dilate();
   const auto centers = gripper.cup_centers_tool();
   for (std::size_t i = 0; i < kCupCount; ++i) {
     CupContact& cup = result.cups[i];

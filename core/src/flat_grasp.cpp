@@ -1,6 +1,7 @@
 #include "pickcell/core/flat_grasp.hpp"
 
 #include "pickcell/core/cup_contact.hpp"
+#include "pickcell/core/pca_frame.hpp"
 #include "plan_frames.hpp"
 #include "plan_timer.hpp"
 
@@ -9,11 +10,15 @@ namespace pickcell {
 GraspPlan plan_flat_grasp(const Points& points_cloud, const Recipe& recipe) {
   detail::LapTimer timer;
   GraspPlan plan;
-  const Points points_pca = detail::begin_plan(plan, Strategy::kFlat, points_cloud);
+  plan.strategy = Strategy::kFlat;
+  plan.points_used = points_cloud.size();
+  plan.pca = compute_pca_frame(points_cloud);
   plan.timing.pca_ms = timer.lap_ms();
 
-  const ContactResult contact =
-      place_cups_on_surface(points_pca, recipe.gripper, Vec2::Zero(), recipe.contact.press_depth_m);
+  // The cloud is projected into the PCA frame inside the contact pass, not copied.
+  const ContactResult contact = place_cups_on_surface(
+      points_cloud, plan.pca.X_cloud_pca.inverse().cast<float>(), plan.pca.box_pca, recipe.gripper,
+      Vec2::Zero(), recipe.contact.press_depth_m);
   detail::set_grasp_from_contact(plan, contact, recipe);
   plan.X_cloud_lift = plan.X_cloud_approach;
   plan.timing.contact_ms = timer.lap_ms();

@@ -31,19 +31,28 @@ PcaFrame compute_pca_frame(const Points& points, const Vec3& up) {
   Vec3 z = solver.eigenvectors().col(0);
   if (z.dot(up) < 0.0) z = -z;
 
-  // Third central moment along x decides the x sign (see header).
+  // Third central moment along x decides the x sign (see header). The same pass
+  // measures the box in the provisional frame (x and y flip together below).
+  const Vec3 y_provisional = z.cross(x);
   double third_moment = 0.0;
+  Eigen::AlignedBox3d box;
   for (const auto& p : points) {
-    const double u = (p.cast<double>() - centroid).dot(x);
+    const Vec3 d = p.cast<double>() - centroid;
+    const double u = d.dot(x);
     third_moment += u * u * u;
+    box.extend(Vec3(u, d.dot(y_provisional), d.dot(z)));
   }
   third_moment /= n;
   const double sd_x = std::sqrt(std::max(solver.eigenvalues()(2), 0.0));
   const double skew = sd_x > 0.0 ? third_moment / (sd_x * sd_x * sd_x) : 0.0;
-  if (std::abs(skew) > 1e-3) {
-    if (skew < 0.0) x = -x;
-  } else if (x.x() < -1e-9 || (std::abs(x.x()) <= 1e-9 && x.y() < 0.0)) {
+  const bool flip = std::abs(skew) > 1e-3
+                        ? skew < 0.0
+                        : (x.x() < -1e-9 || (std::abs(x.x()) <= 1e-9 && x.y() < 0.0));
+  if (flip) {
     x = -x;
+    const Vec3 lo = box.min();
+    const Vec3 hi = box.max();
+    box = Eigen::AlignedBox3d(Vec3(-hi.x(), -hi.y(), lo.z()), Vec3(-lo.x(), -lo.y(), hi.z()));
   }
   const Vec3 y = z.cross(x);
 
@@ -54,6 +63,7 @@ PcaFrame compute_pca_frame(const Points& points, const Vec3& up) {
   R.col(2) = z;
   frame.X_cloud_pca.linear() = R;
   frame.X_cloud_pca.translation() = centroid;
+  frame.box_pca = box;
   frame.variances_m2 =
       Vec3(solver.eigenvalues()(2), solver.eigenvalues()(1), solver.eigenvalues()(0));
   return frame;

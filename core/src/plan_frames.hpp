@@ -1,7 +1,6 @@
 #pragma once
 // Private helper shared by the planners: turn a contact result in the PCA frame
-// into the plan's grasp and approach frames and cloud-frame cups; and the PCA
-// prologue both planners begin with.
+// into the plan's grasp and approach frames and cloud-frame cups.
 
 #include "pickcell/core/cup_contact.hpp"
 #include "pickcell/core/grasp_plan.hpp"
@@ -10,7 +9,7 @@
 
 namespace pickcell::detail {
 
-/// The start both planners share: the PCA frame and the points expressed in it.
+/// The rolling lift's start: the PCA frame and the points expressed in it.
 inline Points begin_plan(GraspPlan& plan, Strategy strategy, const Points& points_cloud) {
   plan.strategy = strategy;
   plan.points_used = points_cloud.size();

@@ -47,8 +47,9 @@ GraspPlan plan_rolling_lift(const Points& points_cloud, const Recipe& recipe,
   plan.regret_evaluations = optimum.evaluations;
   plan.timing.optimize_ms = timer.lap_ms();
 
-  const ContactResult contact = place_cups_on_surface(points_pca, recipe.gripper, plan.offset_pca,
-                                                      recipe.contact.press_depth_m);
+  const ContactResult contact =
+      place_cups_on_surface(points_pca, Eigen::Isometry3f::Identity(), plan.pca.box_pca,
+                            recipe.gripper, plan.offset_pca, recipe.contact.press_depth_m);
   detail::set_grasp_from_contact(plan, contact, recipe);
 
   const double minus_x_gap = cup_edge_distance(recipe.gripper, 0, plan.offset_pca, plan.edge_pca);

@@ -20,15 +20,18 @@ struct ContactResult {
   std::vector<std::string> warnings;
 };
 
-/// Projects the points (already in the PCA frame) onto the cups of a tool placed at
-/// `offset_pca` in the PCA x-y plane, aligned with the PCA axes, and lowers it past
-/// the deepest contact by `press_depth_m`. Cup centres and rims in the result are
-/// left in the PCA frame; the planner maps them to the cloud frame.
+/// Projects the points onto the cups of a tool placed at `offset_pca` in the PCA
+/// x-y plane, aligned with the PCA axes, and lowers it past the deepest contact by
+/// `press_depth_m`. The points are mapped into the PCA frame by `X_pca_points` on
+/// the fly (identity when they are there already), so the flat grasp never copies
+/// the cloud; `box_pca` bounds them in the PCA frame. Cup centres and rims in the
+/// result are left in the PCA frame; the planner maps them to the cloud frame.
 ///
 /// Support is measured on a 5 mm occupancy raster of the projected points, a cell
 /// counting as meat when it or one of its 8 neighbours holds a point, so camera
 /// drop-outs smaller than a cell do not read as missing meat.
-ContactResult place_cups_on_surface(const Points& points_pca, const GripperSpec& gripper,
+ContactResult place_cups_on_surface(const Points& points, const Eigen::Isometry3f& X_pca_points,
+                                    const Eigen::AlignedBox3d& box_pca, const GripperSpec& gripper,
                                     const Vec2& offset_pca, double press_depth_m);
 
 /// Cups with less support than this get a warning that they hang off the meat.

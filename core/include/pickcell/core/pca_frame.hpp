@@ -13,6 +13,8 @@ struct PcaFrame {
   Pose X_cloud_pca = Pose::Identity();
   /// Variances along x, y, z of the frame (m²), descending.
   Vec3 variances_m2 = Vec3::Zero();
+  /// Bounding box of the points in the PCA frame.
+  Eigen::AlignedBox3d box_pca;
 };
 
 /// Computes the PCA frame in one pass over the points.
