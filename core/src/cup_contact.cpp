@@ -99,41 +99,49 @@ ContactResult place_cups_on_surface(const Points& points, const Eigen::Isometry3
   lowest.fill(kInf);
   highest.fill(-kInf);
 
-  // The cups do not overlap along the rod (spacing ≥ minor axis, checked by the
-  // recipe), so only the cup whose centre is nearest in x can contain a point.
   // Single precision in this loop: it runs over every point of the cloud.
   const auto spacing = static_cast<float>(gripper.spacing_m);
-  const float inv_spacing = 1.0f / spacing;
   const auto inv_semi_x = static_cast<float>(2.0 / gripper.cup.minor_axis_m);
   const auto inv_semi_y = static_cast<float>(2.0 / gripper.cup.major_axis_m);
   const auto ox = static_cast<float>(offset_pca.x());
   const auto oy = static_cast<float>(offset_pca.y());
-  // Branch-free: clouds often arrive in no particular order, and a branch per
-  // point on "which cup, if any" mispredicts half the time. Points under no cup
-  // update a fourth, discarded slot.
-  std::array<float, kCupCount + 1> low;
-  std::array<float, kCupCount + 1> high;
-  std::array<int, kCupCount + 1> hits{};
-  low.fill(std::numeric_limits<float>::infinity());
-  high.fill(-std::numeric_limits<float>::infinity());
+  // Every point is tested against all three ellipses and each cup's extremes
+  // stay in registers. Picking "the cup under this point" first costs twice as
+  // much: on clouds in no particular order the index changes from point to
+  // point, and indexed updates of a cup's minimum stall on each other.
+  static_assert(kCupCount == 3, "the loop keeps three cups in registers");
+  constexpr float kInfF = std::numeric_limits<float>::infinity();
+  float low0 = kInfF, low1 = kInfF, low2 = kInfF;
+  float high0 = -kInfF, high1 = -kInfF, high2 = -kInfF;
+  int hits0 = 0, hits1 = 0, hits2 = 0;
   SupportRaster raster(box_pca);
   const Eigen::Matrix3f R = X_pca_points.linear();
   const Eigen::Vector3f t_pca = X_pca_points.translation();
   for (const auto& point : points) {
     const Eigen::Vector3f p = R * point + t_pca;
     raster.mark(p.x(), p.y());
-    const float x = p.x() - ox;
-    const float y = p.y() - oy;
-    // Nearest cup: floor(x / spacing + 0.5) + 1, clamped (via int: float to
-    // size_t conversion is slow on x86), then checked against its ellipse.
-    const int nearest = static_cast<int>(std::clamp(x * inv_spacing + 1.5f, 0.0f, 2.5f));
-    const float u = (x - static_cast<float>(nearest - 1) * spacing) * inv_semi_x;
-    const float v = y * inv_semi_y;
-    const int slot = (u * u + v * v <= 1.0f) ? nearest : static_cast<int>(kCupCount);
-    low[slot] = std::min(low[slot], p.z());
-    high[slot] = std::max(high[slot], p.z());
-    ++hits[slot];
+    const float u0 = (p.x() - ox + spacing) * inv_semi_x;
+    const float u1 = (p.x() - ox) * inv_semi_x;
+    const float u2 = (p.x() - ox - spacing) * inv_semi_x;
+    const float v = (p.y() - oy) * inv_semi_y;
+    const float vv = v * v;
+    const bool in0 = u0 * u0 + vv <= 1.0f;
+    const bool in1 = u1 * u1 + vv <= 1.0f;
+    const bool in2 = u2 * u2 + vv <= 1.0f;
+    const float z = p.z();
+    low0 = std::min(low0, in0 ? z : kInfF);
+    low1 = std::min(low1, in1 ? z : kInfF);
+    low2 = std::min(low2, in2 ? z : kInfF);
+    high0 = std::max(high0, in0 ? z : -kInfF);
+    high1 = std::max(high1, in1 ? z : -kInfF);
+    high2 = std::max(high2, in2 ? z : -kInfF);
+    hits0 += static_cast<int>(in0);
+    hits1 += static_cast<int>(in1);
+    hits2 += static_cast<int>(in2);
   }
+  const float low[] = {low0, low1, low2};
+  const float high[] = {high0, high1, high2};
+  const int hits[] = {hits0, hits1, hits2};
   for (std::size_t i = 0; i < kCupCount; ++i) {
     count[i] = static_cast<std::size_t>(hits[i]);
     if (hits[i] > 0) {
