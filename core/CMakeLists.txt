@@ -1,6 +1,9 @@
 # pickcell_core: pure logic. Links only Eigen, OpenCV and PCL; no sockets, files or threads.
 add_library(pickcell_core
   src/cup_contact.cpp
+  src/cycle/pick_cycle.cpp
+  src/cycle/trial_record.cpp
+  src/ports/lifecycle.cpp
   src/flat_grasp.cpp
   src/geometry.cpp
   src/grasp_plan.cpp
@@ -12,11 +15,14 @@ add_library(pickcell_core
   src/point_cloud.cpp
   src/raster_edge_model.cpp
   src/recipe.cpp
+  src/recipe_library.cpp
   src/regret.cpp
   src/rolling_lift.cpp
 )
 target_include_directories(pickcell_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_include_directories(pickcell_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+# OpenCV is public: the camera port hands out cv::Mat images.
+target_include_directories(pickcell_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_include_directories(pickcell_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(pickcell_core
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE pickcell_warnings ${OpenCV_LIBS} ${PCL_COMMON_LIBRARIES} ${PCL_SURFACE_LIBRARIES})
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ${OpenCV_LIBS}
+  PRIVATE pickcell_warnings ${PCL_COMMON_LIBRARIES} ${PCL_SURFACE_LIBRARIES})

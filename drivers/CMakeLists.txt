@@ -3,6 +3,10 @@
 add_library(pickcell_drivers
   src/file/cloud_file.cpp
   src/file/pcd_header.cpp
+  src/sim/product_physics.cpp
+  src/sim/sim_cell.cpp
+  src/sim/sim_pacer.cpp
+  src/sim/sim_world.cpp
   src/sim/synthetic_cloud.cpp
 )
 target_include_directories(pickcell_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,6 +1,7 @@
 # pickcell_server: the only library that knows all others (CLI today; HTTP later).
 add_library(pickcell_server
   src/cli/plan_command.cpp
+  src/cli/sim_command.cpp
   src/cli/synth_command.cpp
   src/recipe_file.cpp
 )

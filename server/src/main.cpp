@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   std::map<std::string, pickcell::cli::CommandRunner> commands;
   commands["plan"] = pickcell::cli::add_plan_command(app);
   commands["synth"] = pickcell::cli::add_synth_command(app);
+  commands["sim"] = pickcell::cli::add_sim_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,6 +1,7 @@
 #include "pickcell/drivers/sim/synthetic_cloud.hpp"
 
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <numbers>
 #include <random>
 #include <string>
@@ -114,7 +115,39 @@ SyntheticShape synthetic_shape_from_string(std::string_view text) {
                      "\" is not one of belly, loin, back, l-shape, holed, curved");
 }
 
+namespace {
+constexpr double kMaskCell_m = 0.001;
+}
+
+void SyntheticPiece::build_mask() {
+  Eigen::AlignedBox2d box;
+  for (const Vec2& p : outline) box.extend(p);
+  mask.origin = box.min() - Vec2::Constant(2 * kMaskCell_m);
+  mask.cols = static_cast<int>(std::ceil(box.sizes().x() / kMaskCell_m)) + 4;
+  mask.rows = static_cast<int>(std::ceil(box.sizes().y() / kMaskCell_m)) + 4;
+  auto to_cells = [&](const Polygon2& polygon) {
+    std::vector<cv::Point> cells;
+    for (const Vec2& p : polygon) {
+      const Vec2 c = (p - mask.origin) / kMaskCell_m;
+      cells.emplace_back(static_cast<int>(std::lround(c.x() - 0.5)), static_cast<int>(std::lround(c.y() - 0.5)));
+    }
+    return cells;
+  };
+  cv::Mat image(mask.rows, mask.cols, CV_8UC1, cv::Scalar(0));
+  cv::fillPoly(image, std::vector<std::vector<cv::Point>>{to_cells(outline)}, cv::Scalar(1));
+  for (const Polygon2& hole : holes) {
+    cv::fillPoly(image, std::vector<std::vector<cv::Point>>{to_cells(hole)}, cv::Scalar(0));
+  }
+  mask.cells.assign(image.datastart, image.dataend);
+}
+
 bool SyntheticPiece::inside(const Vec2& p) const {
+  if (!mask.cells.empty()) {
+    const int c = static_cast<int>(std::floor((p.x() - mask.origin.x()) / kMaskCell_m));
+    const int r = static_cast<int>(std::floor((p.y() - mask.origin.y()) / kMaskCell_m));
+    if (c < 0 || r < 0 || c >= mask.cols || r >= mask.rows) return false;
+    return mask.cells[static_cast<std::size_t>(r * mask.cols + c)] != 0;
+  }
   if (!contains(outline, p)) return false;
   for (const Polygon2& hole : holes) {
     if (contains(hole, p)) return false;
@@ -164,32 +197,29 @@ SyntheticPiece make_synthetic_piece(const SyntheticCloudOptions& options) {
     ridge.length_m = 0.05 + 0.10 * std::abs(unit(rng));
     piece.ridges.push_back(ridge);
   }
+  piece.build_mask();
   return piece;
 }
 
-Points generate_synthetic_cloud(const SyntheticCloudOptions& options) {
-  if (options.points == 0) return {};
-  const SyntheticPiece piece = make_synthetic_piece(options);
-  // A separate stream for sampling, so the piece does not change with the point count.
-  std::mt19937_64 rng(options.seed * 0x9E3779B97F4A7C15ULL + 1);
-
+Points sample_piece_surface(const SyntheticPiece& piece, const Pose& X_cloud_piece,
+                            const SurfaceSampling& sampling, std::mt19937_64& rng) {
   Eigen::AlignedBox2d box;
   for (const Vec2& p : piece.outline) box.extend(p);
   std::uniform_real_distribution<double> ux(box.min().x(), box.max().x());
   std::uniform_real_distribution<double> uy(box.min().y(), box.max().y());
-  std::normal_distribution<double> depth_noise(0.0, options.noise_m);
-  std::normal_distribution<double> lateral_noise(0.0, 0.3 * options.noise_m);
+  std::normal_distribution<double> depth_noise(0.0, sampling.noise_m);
+  std::normal_distribution<double> lateral_noise(0.0, 0.3 * sampling.noise_m);
 
   std::vector<Vec2> dropouts;
-  while (static_cast<int>(dropouts.size()) < options.dropouts) {
+  while (static_cast<int>(dropouts.size()) < sampling.dropouts) {
     const Vec2 c(ux(rng), uy(rng));
     if (piece.inside(c)) dropouts.push_back(c);
   }
-  const double dropout_sq = options.dropout_radius_m * options.dropout_radius_m;
+  const double dropout_sq = sampling.dropout_radius_m * sampling.dropout_radius_m;
 
   Points points;
-  points.reserve(options.points);
-  while (points.size() < options.points) {
+  points.reserve(sampling.points);
+  while (points.size() < sampling.points) {
     const Vec2 p(ux(rng), uy(rng));
     if (!piece.inside(p)) continue;
     bool dropped = false;
@@ -197,9 +227,20 @@ Points generate_synthetic_cloud(const SyntheticCloudOptions& options) {
     if (dropped) continue;
     const Vec3 local(p.x() + lateral_noise(rng), p.y() + lateral_noise(rng),
                      piece.surface_height(p.x(), p.y()) + depth_noise(rng));
-    points.push_back((options.X_cloud_piece * local).cast<float>());
+    points.push_back((X_cloud_piece * local).cast<float>());
   }
   return points;
+}
+
+Points generate_synthetic_cloud(const SyntheticCloudOptions& options) {
+  if (options.points == 0) return {};
+  const SyntheticPiece piece = make_synthetic_piece(options);
+  // A separate stream for sampling, so the piece does not change with the point count.
+  std::mt19937_64 rng(options.seed * 0x9E3779B97F4A7C15ULL + 1);
+  return sample_piece_surface(piece, options.X_cloud_piece,
+                              {options.points, options.noise_m, options.dropouts,
+                               options.dropout_radius_m},
+                              rng);
 }
 
 }  // namespace pickcell::sim

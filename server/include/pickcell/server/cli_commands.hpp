@@ -18,5 +18,6 @@ using CommandRunner = std::function<int()>;
 
 CommandRunner add_plan_command(CLI::App& app);
 CommandRunner add_synth_command(CLI::App& app);
+CommandRunner add_sim_command(CLI::App& app);
 
 }  // namespace pickcell::cli

@@ -4,6 +4,7 @@
 // drop-outs, in any pose.
 
 #include <cstdint>
+#include <random>
 #include <string_view>
 
 #include "pickcell/core/geometry.hpp"
@@ -54,7 +55,20 @@ struct SyntheticPiece {
   };
   std::vector<Ridge> ridges;
   double bend_per_m = 0.0;  ///< curvature of the bend along x (1/m)
+  /// Whether a point of the piece frame lies on the piece. Answered from a
+  /// 1 mm raster of the outline and holes (built by make_synthetic_piece), so
+  /// the edge is exact to a millimetre; without one, by polygon tests.
   bool inside(const Vec2& p) const;
+
+  /// The raster behind inside(): 1 where the piece is.
+  struct InsideMask {
+    Vec2 origin = Vec2::Zero();
+    int cols = 0;
+    int rows = 0;
+    std::vector<unsigned char> cells;
+  };
+  InsideMask mask;
+  void build_mask();
 };
 
 /// The piece the generator would draw for these options (same seed, same piece).
@@ -62,5 +76,18 @@ SyntheticPiece make_synthetic_piece(const SyntheticCloudOptions& options);
 
 /// Exactly `options.points` points on the piece's top surface, in the cloud frame.
 Points generate_synthetic_cloud(const SyntheticCloudOptions& options);
+
+/// How a camera sees a surface: how many points, their noise, its holes.
+struct SurfaceSampling {
+  std::size_t points = 10000;
+  double noise_m = 0.001;
+  int dropouts = 6;
+  double dropout_radius_m = 0.012;
+};
+
+/// Exactly `sampling.points` points on `piece`'s top surface, mapped by
+/// `X_cloud_piece`, drawn from `rng`.
+Points sample_piece_surface(const SyntheticPiece& piece, const Pose& X_cloud_piece,
+                            const SurfaceSampling& sampling, std::mt19937_64& rng);
 
 }  // namespace pickcell::sim

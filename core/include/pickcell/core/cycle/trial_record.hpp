@@ -1,0 +1,59 @@
+#pragma once
+// What one pick trial leaves behind: phase markers, the raw signals, the plan.
+// Only signals a real cell has; the simulator's ground truth is kept elsewhere.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "pickcell/core/grasp_plan.hpp"
+#include "pickcell/core/ports/robot_arm.hpp"
+#include "pickcell/core/ports/vacuum_system.hpp"
+
+namespace pickcell {
+
+/// The phases of one trial, in order.
+enum class Phase { kCapture, kPlan, kApproach, kAttach, kLift, kMove, kPlace, kRelease, kReturn };
+std::string_view to_string(Phase phase);
+
+/// When a phase ran, in cell time.
+struct PhaseMarker {
+  Phase phase = Phase::kCapture;
+  double start_s = 0.0;
+  double end_s = 0.0;
+};
+
+/// How a trial ended, as far as the cycle can tell (not the grasp outcome).
+enum class TrialEnd {
+  kCompleted,      ///< every phase ran
+  kAborted,        ///< an abort command stopped it
+  kCameraFailed,   ///< no usable capture
+  kPlanFailed,     ///< the planner rejected the cloud
+  kRobotStopped,   ///< protective stop or fault
+};
+std::string_view to_string(TrialEnd end);
+
+/// The record of one trial.
+struct TrialRecord {
+  std::uint64_t index = 0;
+  std::string recipe_name;
+  Strategy strategy = Strategy::kFlat;
+  double start_s = 0.0;
+  double end_s = 0.0;
+  std::optional<GraspPlan> plan;
+  /// Mass of the planned piece, from the cloud's area and the product's
+  /// thickness and density (kg); what the payload is compared with.
+  double expected_mass_kg = 0.0;
+  bool attach_timed_out = false;  ///< not every cup reached the hold level in time
+  std::vector<PhaseMarker> phases;
+  std::vector<VacuumSample> vacuum;
+  std::vector<PayloadSample> payload;
+  TrialEnd end = TrialEnd::kCompleted;
+  std::string message;
+
+  double duration_s() const { return end_s - start_s; }
+};
+
+}  // namespace pickcell

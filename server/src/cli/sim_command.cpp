@@ -1,0 +1,116 @@
+// `pickcell sim`: run trials on the simulated cell and print the sim's own
+// verdicts as the meat paper's Table I.
+
+#include <array>
+#include <map>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "pickcell/core/errors.hpp"
+#include "pickcell/core/recipe_library.hpp"
+#include "pickcell/drivers/sim/sim_cell.hpp"
+#include "pickcell/server/cli_commands.hpp"
+#include "pickcell/server/recipe_file.hpp"
+
+namespace pickcell::cli {
+namespace {
+
+struct SimOptions {
+  std::string recipe = "belly-rolling";
+  int trials = 20;
+  std::uint64_t seed = 1;
+  std::string speed = "max";
+  bool json = false;
+  bool verbose = false;
+};
+
+double parse_speed(const std::string& text) {
+  if (text == "max") return 0.0;
+  try {
+    std::size_t used = 0;
+    const double speed = std::stod(text, &used);
+    if (used == text.size() && speed > 0.0 && speed <= 1000.0) return speed;
+  } catch (const std::exception&) {
+  }
+  throw InvalidInput("speed \"" + text + "\" must be max or a factor between 0 and 1000");
+}
+
+Recipe load_recipe(const std::string& name_or_file) {
+  if (auto builtin = builtin_recipe(name_or_file)) return *builtin;
+  if (std::filesystem::exists(name_or_file)) return read_recipe_file(name_or_file);
+  std::string names;
+  for (const Recipe& r : builtin_recipes()) names += (names.empty() ? "" : ", ") + r.name;
+  throw InvalidInput("recipe \"" + name_or_file + "\" is neither a file nor one of " + names);
+}
+
+int run_sim(const SimOptions& options) {
+  try {
+    const Recipe recipe = load_recipe(options.recipe);
+    const double speed = parse_speed(options.speed);
+    sim::SimConfig config;
+    config.seed = options.seed;
+    config.product = recipe.product;
+    sim::SimCell cell(config, speed);
+    cell.apply_recipe(recipe);
+    cell.start();
+    const RasterEdgeModel edge_model;
+    PickCycle cycle(cell.ports(), CycleSettings{}, edge_model);
+
+    std::map<std::string, int> counts{{"S", 0}, {"FL", 0}, {"FM", 0}, {"FML", 0}, {"none", 0}};
+    double cycle_time_sum = 0.0;
+    int completed = 0;
+    for (int i = 0; i < options.trials; ++i) {
+      const TrialRecord record = cycle.run_trial(recipe, static_cast<std::uint64_t>(i));
+      const sim::GroundTruth truth = cell.world().ground_truth();
+      counts[std::string(sim::to_string(truth.outcome))]++;
+      if (record.end == TrialEnd::kCompleted) {
+        cycle_time_sum += record.duration_s();
+        ++completed;
+      }
+      if (options.verbose) {
+        std::cerr << "trial " << i << ": " << sim::to_string(truth.outcome) << " " << truth.reason
+                  << " (" << to_string(record.end) << ")\n";
+      }
+    }
+    const double mean_cycle = completed > 0 ? cycle_time_sum / completed : 0.0;
+    if (options.json) {
+      nlohmann::json out = {{"recipe", recipe.name},
+                            {"trials", options.trials},
+                            {"seed", options.seed},
+                            {"outcomes", {{"S", counts["S"]}, {"FL", counts["FL"]}, {"FM", counts["FM"]}, {"FML", counts["FML"]}}},
+                            {"unfinished", counts["none"]},
+                            {"mean_cycle_s", mean_cycle}};
+      std::cout << out.dump(2) << "\n";
+      return 0;
+    }
+    const double n = std::max(1, options.trials);
+    const int failures = counts["FL"] + counts["FM"] + counts["FML"];
+    std::printf("%-20s %6s %14s %14s %14s %14s\n", "recipe", "trials", "total failure", "FL", "FM", "FML");
+    std::printf("%-20s %6d %6d %6.1f%% %6d %6.1f%% %6d %6.1f%% %6d %6.1f%%\n", recipe.name.c_str(),
+                options.trials, failures, 100.0 * failures / n, counts["FL"], 100.0 * counts["FL"] / n,
+                counts["FM"], 100.0 * counts["FM"] / n, counts["FML"], 100.0 * counts["FML"] / n);
+    std::printf("mean cycle time %.2f s (cell time); ground truth from the simulator\n", mean_cycle);
+    return 0;
+  } catch (const pickcell::Error& e) {
+    std::cerr << "pickcell sim: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+}
+
+}  // namespace
+
+CommandRunner add_sim_command(CLI::App& app) {
+  auto options = std::make_shared<SimOptions>();
+  CLI::App* sim = app.add_subcommand("sim", "Run trials on the simulated cell and print Table I from ground truth");
+  sim->add_option("--recipe", options->recipe, "Built-in recipe name or recipe JSON file");
+  sim->add_option("--trials", options->trials, "Number of trials")->check(CLI::Range(1, 1000000));
+  sim->add_option("--seed", options->seed, "Random seed of the simulated world");
+  sim->add_option("--speed", options->speed, "max, or a multiple of real time (1 = real time)");
+  sim->add_flag("--json", options->json, "Print one JSON object");
+  sim->add_flag("--verbose", options->verbose, "Print each trial's verdict and reason to stderr");
+  return [options] { return run_sim(*options); };
+}
+
+}  // namespace pickcell::cli
