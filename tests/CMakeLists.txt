@@ -25,10 +25,13 @@ pickcell_test(core_tests
   core/rolling_lift_test.cpp
   core/edge_model_test.cpp
   core/plan_svg_test.cpp
+  core/lifecycle_test.cpp
+  core/pick_cycle_test.cpp
 )
 pickcell_test(drivers_tests
   drivers/cloud_file_test.cpp
   drivers/synthetic_cloud_test.cpp
+  drivers/sim_world_test.cpp
 )
 pickcell_test(server_tests
   server/plan_cli_test.cpp

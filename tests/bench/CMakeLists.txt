@@ -5,3 +5,7 @@ target_link_libraries(planner_bench PRIVATE pickcell_core pickcell_drivers pickc
 # full run: build/release/tests/bench/planner_bench
 add_test(NAME bench_smoke_planner
          COMMAND planner_bench --benchmark_filter=/10000 --benchmark_min_time=0.01)
+
+add_executable(sim_bench sim_bench.cpp)
+target_link_libraries(sim_bench PRIVATE pickcell_core pickcell_drivers pickcell_warnings benchmark::benchmark)
+add_test(NAME bench_smoke_sim COMMAND sim_bench --benchmark_filter=BM_SimBatch/20)

@@ -64,7 +64,7 @@ PortStatus SimRobot::move_segment(const Pose& from, const Pose& to, const Motion
   }
   const Trapezoid profile(v, a);
   const double dt = world_.sample_period_s();
-  for (double t = dt; ; t += dt) {
+  for (double t = dt;; t += dt) {
     if (stop_requested_) {
       state_ = RobotState::kIdle;
       return PortStatus::kStopped;
@@ -87,7 +87,8 @@ PortStatus SimRobot::move_segment(const Pose& from, const Pose& to, const Motion
   return PortStatus::kOk;
 }
 
-PortStatus SimRobot::move_through(const std::vector<Pose>& X_base_tool, const MotionLimits& limits) {
+PortStatus SimRobot::move_through(const std::vector<Pose>& X_base_tool,
+                                  const MotionLimits& limits) {
   if (!active()) return PortStatus::kNotActive;
   if (state_ == RobotState::kProtectiveStop) return PortStatus::kProtectiveStop;
   stop_requested_ = false;

@@ -18,8 +18,9 @@ void SimPacer::pace(double cell_time_s) {
     cell_anchor_s_ = cell_time_s;
     return;
   }
-  const auto due = wall_anchor_ + std::chrono::duration_cast<Clock::duration>(
-                                      std::chrono::duration<double>((cell_time_s - cell_anchor_s_) / speed_));
+  const auto due =
+      wall_anchor_ + std::chrono::duration_cast<Clock::duration>(
+                         std::chrono::duration<double>((cell_time_s - cell_anchor_s_) / speed_));
   // Sleep only when a millisecond or more ahead: the OS cannot do finer.
   if (due - now > std::chrono::milliseconds(1)) std::this_thread::sleep_until(due);
 }

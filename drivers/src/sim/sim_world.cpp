@@ -40,11 +40,16 @@ std::string mm(double m) {
 
 std::string_view to_string(GroundTruth::Outcome outcome) {
   switch (outcome) {
-    case GroundTruth::Outcome::kNone: return "none";
-    case GroundTruth::Outcome::kS: return "S";
-    case GroundTruth::Outcome::kFL: return "FL";
-    case GroundTruth::Outcome::kFM: return "FM";
-    case GroundTruth::Outcome::kFML: return "FML";
+    case GroundTruth::Outcome::kNone:
+      return "none";
+    case GroundTruth::Outcome::kS:
+      return "S";
+    case GroundTruth::Outcome::kFL:
+      return "FL";
+    case GroundTruth::Outcome::kFM:
+      return "FM";
+    case GroundTruth::Outcome::kFML:
+      return "FML";
   }
   return "none";
 }
@@ -74,7 +79,8 @@ SimWorld::Piece SimWorld::make_piece(int index, double base_z) {
   piece.mass_kg = piece.area_m2 * physics.thickness_m * kDensity_kg_per_m3;
   piece.underside_seal = std::min(0.9, physics.underside_seal_fraction * spread(rng));
   piece.top_bound_z = base_z + piece.shape.thickness_m;
-  for (const auto& ridge : piece.shape.ridges) piece.top_bound_z += std::max(0.0, ridge.amplitude_m);
+  for (const auto& ridge : piece.shape.ridges)
+    piece.top_bound_z += std::max(0.0, ridge.amplitude_m);
   return piece;
 }
 
@@ -118,13 +124,15 @@ void SimWorld::update_contact(std::size_t i, const Vec3& rim_center) {
 
   // Cheap exits: the tool and vacuum are as they were (the seal is too), or the
   // whole cup is above the highest point of the piece.
-  if (cup.seal_tool_pose.isApprox(X_base_tool_, 1e-12) && std::abs(cup.vacuum_pa - cup.seal_vacuum_pa) < 500.0) {
+  if (cup.seal_tool_pose.isApprox(X_base_tool_, 1e-12) &&
+      std::abs(cup.vacuum_pa - cup.seal_vacuum_pa) < 500.0) {
     return;
   }
   cup.seal_tool_pose = X_base_tool_;
   cup.seal_vacuum_pa = cup.vacuum_pa;
   const double reach = 0.5 * std::max(g.cup.major_axis_m, g.cup.minor_axis_m);
-  const double tilt_sin = std::sqrt(std::max(0.0, 1.0 - std::pow(X_base_tool_.rotation().col(2).z(), 2)));
+  const double tilt_sin =
+      std::sqrt(std::max(0.0, 1.0 - std::pow(X_base_tool_.rotation().col(2).z(), 2)));
   if (!cup.gripping && rim_center.z() - reach * tilt_sin > piece.top_bound_z) {
     cup.leak_m2 = hw.open_leak_m2;
     cup.contact_force_n = 0.0;
@@ -138,7 +146,8 @@ void SimWorld::update_contact(std::size_t i, const Vec3& rim_center) {
   double compression = -1.0;
   for (int k = 0; k < kRimSamples; ++k) {
     const double t = 2.0 * std::numbers::pi * k / kRimSamples;
-    const Vec2 r = center_tool + Vec2(0.5 * g.cup.minor_axis_m * std::cos(t), 0.5 * g.cup.major_axis_m * std::sin(t));
+    const Vec2 r = center_tool + Vec2(0.5 * g.cup.minor_axis_m * std::cos(t),
+                                      0.5 * g.cup.major_axis_m * std::sin(t));
     const Vec3 rim_base = X_base_tool_ * Vec3(r.x(), r.y(), 0.0);
     bool meat = false;
     const double h = piece_height_at(piece, rim_base.head<2>(), &meat);
@@ -147,7 +156,8 @@ void SimWorld::update_contact(std::size_t i, const Vec3& rim_center) {
     compression = std::max(compression, h - rim_base.z());
   }
   bool center_on_meat = false;
-  compression = std::max(compression, piece_height_at(piece, rim_center.head<2>(), &center_on_meat) - rim_center.z());
+  compression = std::max(
+      compression, piece_height_at(piece, rim_center.head<2>(), &center_on_meat) - rim_center.z());
   // A gripping cup holds the meat to its lip: only pressing it harder than when
   // the grip began re-seats it (the rolling lift's lowered end); rising does not
   // open it.
@@ -162,7 +172,8 @@ void SimWorld::update_contact(std::size_t i, const Vec3& rim_center) {
   // Bellows and piston in series: the bellows spring compresses until it
   // matches the piston's pressure force, then the piston gives.
   cup.contact_force_n = std::min(hw.bellows_stiffness_n_per_m * compression, g.piston.force_n());
-  if (compression > g.cup.bellows_stroke_m + g.piston.stroke_m) cup.contact_force_n *= 4.0;  // bottomed out
+  if (compression > g.cup.bellows_stroke_m + g.piston.stroke_m)
+    cup.contact_force_n *= 4.0;  // bottomed out
 
   // The bellows tilt to the mean plane of the surface under the rim; what is
   // left are ridges and folds the lip has to follow.
@@ -180,7 +191,8 @@ void SimWorld::update_contact(std::size_t i, const Vec3& rim_center) {
   if (meat_points >= 3) plane = normal.ldlt().solve(rhs);
   const double compliance = hw.lip_compliance_m + hw.lip_compliance_per_n * cup.contact_force_n +
                             hw.lip_compliance_per_pa * cup.vacuum_pa;
-  const double segment = std::numbers::pi * 0.25 * (g.cup.major_axis_m + g.cup.minor_axis_m) * 2.0 / kRimSamples;
+  const double segment =
+      std::numbers::pi * 0.25 * (g.cup.major_axis_m + g.cup.minor_axis_m) * 2.0 / kRimSamples;
   double leak = hw.micro_leak_m2;
   double worst = 0.0;
   for (int k = 0; k < kRimSamples; ++k) {
@@ -204,14 +216,18 @@ void SimWorld::update_vacuum(std::size_t i) {
     cup.vacuum_pa = std::max(0.0, cup.vacuum_pa - kBlowOffRate_pa_per_s * dt);
     return;
   }
-  const double supply = t_s_ < faults_.vacuum_supply_loss_at_s ? hw.ejector_free_flow_m3_per_s : 0.0;
+  const double supply =
+      t_s_ < faults_.vacuum_supply_loss_at_s ? hw.ejector_free_flow_m3_per_s : 0.0;
   const double gain = hw.atmosphere_pa / hw.cup_volume_m3 * dt;
-  const double leak_coeff = hw.orifice_discharge * cup.leak_m2 * std::sqrt(2.0 / hw.air_density_kg_per_m3);
+  const double backflow = cup.valve && supply == 0.0 ? hw.ejector_backflow_m2 : 0.0;
+  const double leak_coeff =
+      hw.orifice_discharge * (cup.leak_m2 + backflow) * std::sqrt(2.0 / hw.air_density_kg_per_m3);
   // Implicit step (the leak makes the equation stiff): solve
   //   p' = p + gain * (ejector(p') - leak(p'))  for p' by bisection; the right
   // side falls as p' rises, so there is one root.
   auto residual = [&](double p_next) {
-    const double ejector = cup.valve ? supply * std::max(0.0, 1.0 - p_next / hw.ejector_max_vacuum_pa) : 0.0;
+    const double ejector =
+        cup.valve ? supply * std::max(0.0, 1.0 - p_next / hw.ejector_max_vacuum_pa) : 0.0;
     const double leak = leak_coeff * std::sqrt(std::max(0.0, p_next));
     return p_next - cup.vacuum_pa - gain * (ejector - leak);
   };
@@ -248,8 +264,8 @@ void SimWorld::fail_cup(std::size_t i, const std::string& why) {
   cup.leak_m2 = config_.hardware.open_leak_m2;
   const bool lifted = lift_done_;
   record(lifted ? GroundTruth::Outcome::kFM : GroundTruth::Outcome::kFL, static_cast<int>(i),
-         "cup " + std::to_string(i) + " lost vacuum " + (lifted ? "during the motion" : "during the lift") +
-             ": " + why);
+         "cup " + std::to_string(i) + " lost vacuum " +
+             (lifted ? "during the motion" : "during the lift") + ": " + why);
 }
 
 void SimWorld::update_loads() {
@@ -257,7 +273,8 @@ void SimWorld::update_loads() {
   const GripperSpec& g = config_.gripper;
   const ProductPhysics physics = product_physics(config_.product);
   const Piece& piece = stack_.back();
-  const double area_eff = hw.effective_area_fraction * std::numbers::pi * 0.25 * g.cup.major_axis_m * g.cup.minor_axis_m;
+  const double area_eff = hw.effective_area_fraction * std::numbers::pi * 0.25 *
+                          g.cup.major_axis_m * g.cup.minor_axis_m;
 
   int holding = 0;
   for (const Cup& cup : cups_) holding += cup.gripping ? 1 : 0;
@@ -268,14 +285,17 @@ void SimWorld::update_loads() {
   if (state_ == PieceState::kPeeling) {
     // The air-tight fraction grows with the squeeze of the pistons at the grasp.
     const double squeeze = grasp_squeeze_n_ / (kCupCount * kReferencePistonForce_n);
-    const double sealed = std::min(0.95, piece.underside_seal * std::pow(std::max(squeeze, 0.0), 0.7));
+    const double sealed =
+        std::min(0.95, piece.underside_seal * std::pow(std::max(squeeze, 0.0), 0.7));
     const double strip_area = piece.area_m2 / kCupCount;
     std::array<double, kCupCount> pocket_n{};
     double lifted_fraction = 0.0;
     for (std::size_t i = 0; i < kCupCount; ++i) {
       Cup& cup = cups_[i];
-      const bool neighbour_vented = (i > 0 && cups_[i - 1].strip_vented) || (i + 1 < kCupCount && cups_[i + 1].strip_vented);
-      const double vent_rise = hw.pocket_vent_rise_m * (neighbour_vented ? hw.neighbour_vent_factor : 1.0);
+      const bool neighbour_vented =
+          (i > 0 && cups_[i - 1].strip_vented) || (i + 1 < kCupCount && cups_[i + 1].strip_vented);
+      const double vent_rise =
+          hw.pocket_vent_rise_m * (neighbour_vented ? hw.neighbour_vent_factor : 1.0);
       lifted_fraction += std::clamp(cup.rise_m / hw.pocket_vent_rise_m, 0.0, 1.0) / kCupCount;
       if (cup.strip_vented || cup.rise_m <= 0.0) continue;
       if (cup.rise_m >= vent_rise) {
@@ -295,7 +315,8 @@ void SimWorld::update_loads() {
       Cup& cup = cups_[i];
       if (pocket_n[i] <= 0.0) continue;
       const double v = cup.rise_speed_m_per_s;
-      const double suction = hw.pocket_max_suction_pa * sealed * v / (v + hw.pocket_half_speed_m_per_s);
+      const double suction =
+          hw.pocket_max_suction_pa * sealed * v / (v + hw.pocket_half_speed_m_per_s);
       pocket_n[i] *= suction * strip_area;
       pocket_total += pocket_n[i];
     }
@@ -326,8 +347,8 @@ void SimWorld::update_loads() {
         const double below_sealed = std::min(0.95, below.underside_seal * pressed);
         double speed = 0.0;
         for (const Cup& cup : cups_) speed = std::max(speed, cup.rise_speed_m_per_s);
-        hold_down = below.mass_kg * kGravity + hw.pocket_max_suction_pa * below_sealed *
-                                                   speed / (speed + hw.pocket_half_speed_m_per_s) *
+        hold_down = below.mass_kg * kGravity + hw.pocket_max_suction_pa * below_sealed * speed /
+                                                   (speed + hw.pocket_half_speed_m_per_s) *
                                                    below.area_m2;
       }
       bool cups_hold = true;
@@ -335,9 +356,9 @@ void SimWorld::update_loads() {
       if (pocket_total > hold_down && cups_hold) {
         lower_piece_attached_ = true;
         record(GroundTruth::Outcome::kFML, -1,
-               std::string(box_below ? "the box" : "the piece below") + " came along: pocket suction " +
-                   std::to_string(static_cast<int>(pocket_total)) + " N over " +
-                   std::to_string(static_cast<int>(hold_down)) + " N holding it down");
+               std::string(box_below ? "the box" : "the piece below") +
+                   " came along: pocket suction " + std::to_string(static_cast<int>(pocket_total)) +
+                   " N over " + std::to_string(static_cast<int>(hold_down)) + " N holding it down");
       }
     }
     payload_kg_ = (weight + pocket_total) / kGravity;
@@ -376,9 +397,11 @@ void SimWorld::settle_pick() {
   // Nothing holds the piece any more: it is on the belt, back in the box, or on the floor.
   const double x = X_base_tool_.translation().x();
   const bool over_belt = x >= config_.belt_min_x_m;
-  const bool released = std::none_of(cups_.begin(), cups_.end(), [](const Cup& c) { return c.valve; });
+  const bool released =
+      std::none_of(cups_.begin(), cups_.end(), [](const Cup& c) { return c.valve; });
   if (over_belt && released) {
-    if (truth_.outcome == GroundTruth::Outcome::kNone) record(GroundTruth::Outcome::kS, -1, "placed on the belt");
+    if (truth_.outcome == GroundTruth::Outcome::kNone)
+      record(GroundTruth::Outcome::kS, -1, "placed on the belt");
     stack_.pop_back();
     if (lower_piece_attached_ && !stack_.empty()) stack_.pop_back();
   } else if (lift_done_ && !over_belt) {
@@ -422,7 +445,8 @@ void SimWorld::step() {
     }
     if (cup.gripping) {
       // The pistons and bellows relax before the cup starts to pull the meat up.
-      const double rise = std::max(0.0, rim_center.z() - cup.rim_z_at_grip - cup.compression_at_grip);
+      const double rise =
+          std::max(0.0, rim_center.z() - cup.rim_z_at_grip - cup.compression_at_grip);
       cup.rise_speed_m_per_s = std::max(0.0, (rise - cup.rise_m) / dt);
       cup.rise_m = rise;
     }
@@ -449,7 +473,8 @@ void SimWorld::step() {
   }
   if (holding > 0) carried_rise_m_ = rise_sum / holding;
   // The lift is done once the piece hangs free this high; it stays done.
-  if (state_ == PieceState::kCarried && carried_rise_m_ >= config_.hardware.lift_complete_m) lift_done_ = true;
+  if (state_ == PieceState::kCarried && carried_rise_m_ >= config_.hardware.lift_complete_m)
+    lift_done_ = true;
   // No cup ever sealed, and the tool has left the piece: the vacuum was never made.
   bool any_contact = false;
   bool any_valve = false;
@@ -458,16 +483,18 @@ void SimWorld::step() {
     any_valve = any_valve || cup.valve;
   }
   if (state_ == PieceState::kResting && any_valve && any_contact) touched_with_vacuum_ = true;
-  if (state_ == PieceState::kResting && touched_with_vacuum_ && !any_contact && holding == 0 && pick_open_) {
+  if (state_ == PieceState::kResting && touched_with_vacuum_ && !any_contact && holding == 0 &&
+      pick_open_) {
     int worst = 0;
     for (std::size_t i = 1; i < kCupCount; ++i) {
-      if (cups_[i].leak_m2 > cups_[static_cast<std::size_t>(worst)].leak_m2) worst = static_cast<int>(i);
+      if (cups_[i].leak_m2 > cups_[static_cast<std::size_t>(worst)].leak_m2)
+        worst = static_cast<int>(i);
     }
     const Cup& w = cups_[static_cast<std::size_t>(worst)];
     record(GroundTruth::Outcome::kFL, worst,
            "no cup sealed; cup " + std::to_string(worst) + " leaked " +
-               std::to_string(static_cast<int>(w.leak_m2 * 1e6)) + " mm2 over ridges " + mm(w.worst_excess_m) +
-               " beyond what the lip follows");
+               std::to_string(static_cast<int>(w.leak_m2 * 1e6)) + " mm2 over ridges " +
+               mm(w.worst_excess_m) + " beyond what the lip follows");
     pick_open_ = false;
     touched_with_vacuum_ = false;
     const double base_z = stack_.back().X_base_piece.translation().z();
@@ -477,15 +504,19 @@ void SimWorld::step() {
   settle_pick();
 
   // Sensors at the sample rate.
-  const bool dropout = t_s_ >= faults_.sensor_dropout_from_s && t_s_ < faults_.sensor_dropout_until_s;
+  const bool dropout =
+      t_s_ >= faults_.sensor_dropout_from_s && t_s_ < faults_.sensor_dropout_until_s;
   if (!dropout) {
     for (std::size_t i = 0; i < kCupCount; ++i) {
-      const double noisy = cups_[i].vacuum_pa + config_.hardware.sensor_noise_pa * unit_noise_(rng_);
-      samples_.push_back({t_s_, static_cast<std::uint8_t>(i), static_cast<float>(std::max(0.0, noisy))});
+      const double noisy =
+          cups_[i].vacuum_pa + config_.hardware.sensor_noise_pa * unit_noise_(rng_);
+      samples_.push_back(
+          {t_s_, static_cast<std::uint8_t>(i), static_cast<float>(std::max(0.0, noisy))});
     }
   }
   payload_samples_.push_back(
-      {t_s_, static_cast<float>(std::max(0.0, payload_kg_ + config_.hardware.payload_noise_kg * unit_noise_(rng_)))});
+      {t_s_, static_cast<float>(std::max(
+                 0.0, payload_kg_ + config_.hardware.payload_noise_kg * unit_noise_(rng_)))});
 }
 
 void SimWorld::drain_samples(std::vector<VacuumSample>& out) {
@@ -526,15 +557,18 @@ CameraFrame SimWorld::capture() {
   constexpr int kRows = 120;
   constexpr double kCameraHeight_m = 1.5;
   constexpr double kPixel_m = 0.005;
-  frame.depth_m = cv::Mat(kRows, kCols, CV_32F, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
+  frame.depth_m =
+      cv::Mat(kRows, kCols, CV_32F, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
   frame.rgb = cv::Mat(kRows, kCols, CV_8UC3, cv::Scalar(40, 40, 40));
   for (const auto& p : frame.cloud_base) {
     const int c = static_cast<int>((p.x() - config_.box_center_m.x()) / kPixel_m) + kCols / 2;
     const int r = static_cast<int>((p.y() - config_.box_center_m.y()) / kPixel_m) + kRows / 2;
     if (c < 0 || r < 0 || c >= kCols || r >= kRows) continue;
     frame.depth_m.at<float>(r, c) = static_cast<float>(kCameraHeight_m - p.z());
-    const auto shade = static_cast<unsigned char>(std::clamp(120.0 + 2000.0 * (p.z() - top.X_base_piece.translation().z()), 0.0, 255.0));
-    frame.rgb.at<cv::Vec3b>(r, c) = cv::Vec3b(static_cast<unsigned char>(shade * 0.7), static_cast<unsigned char>(shade * 0.7), shade);
+    const auto shade = static_cast<unsigned char>(
+        std::clamp(120.0 + 2000.0 * (p.z() - top.X_base_piece.translation().z()), 0.0, 255.0));
+    frame.rgb.at<cv::Vec3b>(r, c) = cv::Vec3b(static_cast<unsigned char>(shade * 0.7),
+                                              static_cast<unsigned char>(shade * 0.7), shade);
   }
   return frame;
 }

@@ -1,8 +1,8 @@
 #include "pickcell/drivers/sim/synthetic_cloud.hpp"
 
 #include <cmath>
-#include <opencv2/imgproc.hpp>
 #include <numbers>
+#include <opencv2/imgproc.hpp>
 #include <random>
 #include <string>
 
@@ -129,7 +129,8 @@ void SyntheticPiece::build_mask() {
     std::vector<cv::Point> cells;
     for (const Vec2& p : polygon) {
       const Vec2 c = (p - mask.origin) / kMaskCell_m;
-      cells.emplace_back(static_cast<int>(std::lround(c.x() - 0.5)), static_cast<int>(std::lround(c.y() - 0.5)));
+      cells.emplace_back(static_cast<int>(std::lround(c.x() - 0.5)),
+                         static_cast<int>(std::lround(c.y() - 0.5)));
     }
     return cells;
   };
@@ -237,10 +238,9 @@ Points generate_synthetic_cloud(const SyntheticCloudOptions& options) {
   const SyntheticPiece piece = make_synthetic_piece(options);
   // A separate stream for sampling, so the piece does not change with the point count.
   std::mt19937_64 rng(options.seed * 0x9E3779B97F4A7C15ULL + 1);
-  return sample_piece_surface(piece, options.X_cloud_piece,
-                              {options.points, options.noise_m, options.dropouts,
-                               options.dropout_radius_m},
-                              rng);
+  return sample_piece_surface(
+      piece, options.X_cloud_piece,
+      {options.points, options.noise_m, options.dropouts, options.dropout_radius_m}, rng);
 }
 
 }  // namespace pickcell::sim

@@ -44,24 +44,27 @@ struct SimHardware {
   double ejector_max_vacuum_pa = 80e3;
   double ejector_free_flow_m3_per_s = 1.2e-3;  ///< 72 l/min of free air per cup
   double cup_volume_m3 = 0.5e-3;               ///< bellows and hose
-  double micro_leak_m2 = 2e-7;                 ///< a perfect seal still leaks a little
-  double open_leak_m2 = 4e-4;                  ///< cup off the surface
+  /// With its supply air gone, a venturi ejector without a non-return valve lets
+  /// atmosphere back through its nozzle into an open cup line.
+  double ejector_backflow_m2 = 1.5e-5;
+  double micro_leak_m2 = 2e-7;  ///< a perfect seal still leaks a little
+  double open_leak_m2 = 4e-4;   ///< cup off the surface
   double bellows_stiffness_n_per_m = 3000.0;
-  double lip_compliance_m = 0.003;             ///< ridge height the lip follows unloaded
-  double lip_compliance_per_n = 3.3e-5;        ///< more under contact force (3 mm at 92 N)
-  double lip_compliance_per_pa = 3.3e-8;       ///< and as vacuum draws the meat in (2 mm at 60 kPa)
+  double lip_compliance_m = 0.003;        ///< ridge height the lip follows unloaded
+  double lip_compliance_per_n = 3.3e-5;   ///< more under contact force (3 mm at 92 N)
+  double lip_compliance_per_pa = 3.3e-8;  ///< and as vacuum draws the meat in (2 mm at 60 kPa)
   double effective_area_fraction = 0.8;
-  double meat_peel_factor = 0.35;              ///< soft meat peels before it slides
-  double pocket_max_suction_pa = 5.0e3;         ///< air-tight pocket at fast separation
-  double pocket_half_speed_m_per_s = 0.05;     ///< separation speed for half of it
-  double pocket_vent_rise_m = 0.015;           ///< rise at which a strip has vented
-  double neighbour_vent_factor = 0.4;          ///< vents sooner beside a vented strip
-  double tilt_vent_rad = 0.35;                 ///< tilt that vents a strip from its edge
-  double swing_factor = 20.0;                  ///< dynamic peel of the swinging sheet
+  double meat_peel_factor = 0.35;           ///< soft meat peels before it slides
+  double pocket_max_suction_pa = 5.0e3;     ///< air-tight pocket at fast separation
+  double pocket_half_speed_m_per_s = 0.05;  ///< separation speed for half of it
+  double pocket_vent_rise_m = 0.015;        ///< rise at which a strip has vented
+  double neighbour_vent_factor = 0.4;       ///< vents sooner beside a vented strip
+  double tilt_vent_rad = 0.35;              ///< tilt that vents a strip from its edge
+  double swing_factor = 20.0;               ///< dynamic peel of the swinging sheet
   double sensor_noise_pa = 250.0;
   double payload_noise_kg = 0.03;
-  double grip_vacuum_pa = 5e3;                 ///< a cup at this vacuum holds the piece
-  double lift_complete_m = 0.05;               ///< hanging free this high: the lift is done
+  double grip_vacuum_pa = 5e3;    ///< a cup at this vacuum holds the piece
+  double lift_complete_m = 0.05;  ///< hanging free this high: the lift is done
 };
 
 /// Hooks for fault tests, in cell time.
@@ -154,10 +157,10 @@ class SimWorld {
     bool lost = false;           ///< let go of the piece after gripping it
     double rim_z_at_grip = 0.0;  ///< tool-extended rim height when the grip began
     double compression_at_grip = 0.0;
-    double rise_m = 0.0;         ///< how far its strip of the piece has risen
+    double rise_m = 0.0;  ///< how far its strip of the piece has risen
     double rise_speed_m_per_s = 0.0;
     bool strip_vented = false;
-    double worst_excess_m = 0.0; ///< tallest ridge beyond what the lip follows
+    double worst_excess_m = 0.0;  ///< tallest ridge beyond what the lip follows
     // The seal is recomputed only when the tool moved or the vacuum changed.
     Pose seal_tool_pose = Pose(Eigen::Translation3d(0.0, 0.0, 1e9));
     double seal_vacuum_pa = -1.0;
@@ -194,7 +197,8 @@ class SimWorld {
   GroundTruth truth_;
   bool pick_open_ = false;
   bool touched_with_vacuum_ = false;
-  bool lift_done_ = false;  ///< the piece has hung free lift_complete_m high  ///< a cup met the piece with its valve open
+  bool lift_done_ = false;  ///< the piece has hung free lift_complete_m high  ///< a cup met the
+                            ///< piece with its valve open
 };
 
 }  // namespace pickcell::sim

@@ -1,0 +1,89 @@
+// The pick cycle driven against the simulated cell (the mock behind the same ports).
+
+#include "pickcell/core/cycle/pick_cycle.hpp"
+
+#include <gtest/gtest.h>
+
+#include "pickcell/core/errors.hpp"
+#include "sim_runs.hpp"
+
+namespace pickcell {
+namespace {
+
+struct Fixture {
+  sim::SimCell cell{sim::SimConfig{}, 0.0};
+  RasterEdgeModel edge_model;
+  PickCycle cycle{cell.ports(), CycleSettings{}, edge_model};
+  Recipe recipe = test::recipe("belly-rolling");
+  Fixture() {
+    cell.apply_recipe(recipe);
+    cell.start();
+  }
+};
+
+TEST(PickCycle, RecordsEveryPhaseInOrderWithSignals) {
+  Fixture f;
+  const TrialRecord record = f.cycle.run_trial(f.recipe, 7);
+  ASSERT_EQ(record.end, TrialEnd::kCompleted) << record.message;
+  ASSERT_TRUE(record.plan.has_value());
+  EXPECT_TRUE(record.plan->X_cloud_via.has_value());
+  const std::vector<Phase> expected = {Phase::kCapture, Phase::kPlan,    Phase::kApproach,
+                                       Phase::kAttach,  Phase::kLift,    Phase::kMove,
+                                       Phase::kPlace,   Phase::kRelease, Phase::kReturn};
+  ASSERT_EQ(record.phases.size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(record.phases[i].phase, expected[i]);
+    EXPECT_LE(record.phases[i].start_s, record.phases[i].end_s);
+    if (i > 0) {
+      EXPECT_GE(record.phases[i].start_s, record.phases[i - 1].end_s - 1e-9);
+    }
+  }
+  // 500 Hz for three cups over the whole trial, in time order.
+  const double duration = record.duration_s();
+  EXPECT_NEAR(static_cast<double>(record.vacuum.size()), 3 * 500 * duration, 3 * 500 * 0.05);
+  for (std::size_t i = 3; i < record.vacuum.size(); ++i) {
+    ASSERT_GE(record.vacuum[i].t_s, record.vacuum[i - 3].t_s);
+  }
+  EXPECT_FALSE(record.payload.empty());
+  EXPECT_GT(record.expected_mass_kg, 2.0);
+  EXPECT_LT(record.expected_mass_kg, 8.0);
+}
+
+TEST(PickCycle, CameraTimeoutEndsTheTrialCleanly) {
+  Fixture f;
+  f.cell.world().faults().camera_timeout_next = true;
+  const TrialRecord record = f.cycle.run_trial(f.recipe, 0);
+  EXPECT_EQ(record.end, TrialEnd::kCameraFailed);
+  EXPECT_NE(record.message.find("timeout"), std::string::npos);
+  // The next trial runs normally.
+  EXPECT_EQ(f.cycle.run_trial(f.recipe, 1).end, TrialEnd::kCompleted);
+}
+
+TEST(PickCycle, ProtectiveStopEndsTheTrialAndIsNotClearedByTheCell) {
+  Fixture f;
+  f.cell.world().faults().protective_stop_at_s = f.cell.world().now_s() + 1.0;
+  const TrialRecord record = f.cycle.run_trial(f.recipe, 0);
+  EXPECT_EQ(record.end, TrialEnd::kRobotStopped);
+  EXPECT_EQ(f.cell.robot().robot_state(), RobotState::kProtectiveStop);
+  EXPECT_EQ(f.cycle.run_trial(f.recipe, 1).end, TrialEnd::kRobotStopped);  // still stopped
+  f.cell.robot().reset_protective_stop();
+  EXPECT_EQ(f.cycle.run_trial(f.recipe, 2).end, TrialEnd::kCompleted);
+}
+
+TEST(PickCycle, AbortStopsTheTrial) {
+  Fixture f;
+  f.cycle.request_abort();
+  EXPECT_EQ(f.cycle.run_trial(f.recipe, 0).end, TrialEnd::kAborted);
+  f.cycle.clear_abort();
+  EXPECT_EQ(f.cycle.run_trial(f.recipe, 1).end, TrialEnd::kCompleted);
+}
+
+TEST(PickCycle, InactivePortsAreMisuse) {
+  sim::SimCell cell{sim::SimConfig{}, 0.0};  // never started
+  RasterEdgeModel edge_model;
+  PickCycle cycle{cell.ports(), CycleSettings{}, edge_model};
+  EXPECT_THROW(cycle.run_trial(test::recipe("belly-flat"), 0), StateError);
+}
+
+}  // namespace
+}  // namespace pickcell
