@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <thread>
+
+#include "pickcell/core/cycle/cycle_runner.hpp"
 #include "pickcell/core/errors.hpp"
 #include "sim_runs.hpp"
 
@@ -74,8 +78,72 @@ TEST(PickCycle, AbortStopsTheTrial) {
   Fixture f;
   f.cycle.request_abort();
   EXPECT_EQ(f.cycle.run_trial(f.recipe, 0).end, TrialEnd::kAborted);
-  f.cycle.clear_abort();
+  f.cycle.clear_requests();
   EXPECT_EQ(f.cycle.run_trial(f.recipe, 1).end, TrialEnd::kCompleted);
+}
+
+TEST(PickCycle, StopBeforeTheCupsHoldEndsAtThatPhase) {
+  Fixture f;
+  f.cycle.request_stop();
+  const TrialRecord record = f.cycle.run_trial(f.recipe, 0);
+  EXPECT_EQ(record.end, TrialEnd::kStopped);
+  EXPECT_EQ(record.phases.back().phase, Phase::kCapture);
+}
+
+/// Requests a stop when the lift begins: the piece is then placed first.
+class StopAtLift : public CycleObserver {
+ public:
+  explicit StopAtLift(CycleRunner& runner) : runner_(runner) {}
+  void on_phase(std::uint64_t, const PhaseMarker& marker) override {
+    if (marker.phase == Phase::kAttach) runner_.stop();
+  }
+
+ private:
+  CycleRunner& runner_;
+};
+
+TEST(CycleRunner, RunsNTrialsAndStopsInAControlledWay) {
+  Fixture f;
+  CycleRunner runner(f.cycle, f.cell.ports().clock);
+  const CycleSummary all = runner.run(f.recipe, 3, 10);
+  EXPECT_EQ(all.end, CycleEnd::kCompleted);
+  EXPECT_EQ(all.trials_run, 3);
+  EXPECT_EQ(all.next_index, 13u);
+
+  StopAtLift stopper(runner);
+  const CycleSummary stopped = runner.run(f.recipe, 5, 13, &stopper);
+  EXPECT_EQ(stopped.end, CycleEnd::kStopped);
+  EXPECT_EQ(stopped.trials_run, 1);  // the held piece was placed, then the cycle stopped
+}
+
+TEST(CycleRunner, HoldPausesBetweenTrialsUntilResumed) {
+  Fixture f;
+  CycleRunner runner(f.cycle, f.cell.ports().clock);
+  runner.hold();
+  std::thread operator_thread([&] {
+    while (!runner.held()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    runner.resume();
+  });
+  const double before = f.cell.world().now_s();
+  const CycleSummary summary = runner.run(f.recipe, 1);
+  operator_thread.join();
+  EXPECT_EQ(summary.end, CycleEnd::kCompleted);
+  EXPECT_EQ(summary.trials_run, 1);
+  EXPECT_GT(f.cell.world().now_s(), before);
+}
+
+TEST(CycleRunner, EndsWhenTheCameraFindsNothing) {
+  Fixture f;
+  CycleRunner runner(f.cycle, f.cell.ports().clock);
+  struct BlindCamera : CycleObserver {
+    sim::SimWorld& world;
+    explicit BlindCamera(sim::SimWorld& w) : world(w) {}
+    void on_trial(const TrialRecord&) override { world.faults().camera_timeout_next = true; }
+  } blind(f.cell.world());
+  f.cell.world().faults().camera_timeout_next = true;
+  const CycleSummary summary = runner.run(f.recipe, 10, 0, &blind);
+  EXPECT_EQ(summary.end, CycleEnd::kNoPiece);
+  EXPECT_EQ(summary.trials_run, 3);
 }
 
 TEST(PickCycle, InactivePortsAreMisuse) {

@@ -65,11 +65,16 @@ double piece_area_m2(const GraspPlan& plan, const Points& cloud, const EdgeModel
 
 double nominal_thickness_m(ProductKind product) {
   switch (product) {
-    case ProductKind::kBellySkin: return 0.040;
-    case ProductKind::kBelly: return 0.030;
-    case ProductKind::kLoin: return 0.060;
-    case ProductKind::kBack: return 0.050;
-    case ProductKind::kOther: return 0.040;
+    case ProductKind::kBellySkin:
+      return 0.040;
+    case ProductKind::kBelly:
+      return 0.030;
+    case ProductKind::kLoin:
+      return 0.060;
+    case ProductKind::kBack:
+      return 0.050;
+    case ProductKind::kOther:
+      return 0.040;
   }
   return 0.04;
 }
@@ -82,12 +87,16 @@ void PickCycle::request_abort() {
   ports_.robot.stop();
 }
 
-void PickCycle::clear_abort() { abort_ = false; }
+void PickCycle::clear_requests() {
+  abort_ = false;
+  stop_ = false;
+}
 
-TrialRecord PickCycle::run_trial(const Recipe& recipe, std::uint64_t index, CycleObserver* observer) {
-  for (const Component* c : {static_cast<const Component*>(&ports_.robot),
-                             static_cast<const Component*>(&ports_.vacuum),
-                             static_cast<const Component*>(&ports_.camera)}) {
+TrialRecord PickCycle::run_trial(const Recipe& recipe, std::uint64_t index,
+                                 CycleObserver* observer) {
+  for (const Component* c :
+       {static_cast<const Component*>(&ports_.robot), static_cast<const Component*>(&ports_.vacuum),
+        static_cast<const Component*>(&ports_.camera)}) {
     if (!c->active()) throw StateError(c->name() + " is not active; cannot run a trial");
   }
   TrialRecord record;
@@ -109,8 +118,9 @@ TrialRecord PickCycle::run_trial(const Recipe& recipe, std::uint64_t index, Cycl
     return abort_ ? PortStatus::kStopped : ports_.robot.move_through(poses, limits);
   };
   auto motion_failed = [&](PortStatus status) {
-    return finish(abort_ || status == PortStatus::kStopped ? TrialEnd::kAborted : TrialEnd::kRobotStopped,
-                  std::string("robot: ") + std::string(to_string(status)));
+    return finish(
+        abort_ || status == PortStatus::kStopped ? TrialEnd::kAborted : TrialEnd::kRobotStopped,
+        std::string("robot: ") + std::string(to_string(status)));
   };
 
   CameraFrame frame;
@@ -119,21 +129,24 @@ TrialRecord PickCycle::run_trial(const Recipe& recipe, std::uint64_t index, Cycl
     frame = ports_.camera.capture();
   }
   if (frame.status != PortStatus::kOk) {
-    return finish(TrialEnd::kCameraFailed, std::string("camera: ") + std::string(to_string(frame.status)));
+    return finish(TrialEnd::kCameraFailed,
+                  std::string("camera: ") + std::string(to_string(frame.status)));
   }
+  if (stop_) return finish(TrialEnd::kStopped, "stopped after the capture");
   {
     PhaseScope phase(Phase::kPlan, record, ports_, observer);
     try {
       record.plan = plan_grasp(frame.cloud_base, recipe, edge_model_);
-      record.expected_mass_kg = piece_area_m2(*record.plan, frame.cloud_base, edge_model_,
-                                              recipe.rolling.hull_alpha_m) *
-                                nominal_thickness_m(recipe.product) * settings_.density_kg_per_m3;
+      record.expected_mass_kg =
+          piece_area_m2(*record.plan, frame.cloud_base, edge_model_, recipe.rolling.hull_alpha_m) *
+          nominal_thickness_m(recipe.product) * settings_.density_kg_per_m3;
     } catch (const InvalidInput& e) {
       record.plan.reset();
       record.message = e.what();
     }
   }
   if (!record.plan) return finish(TrialEnd::kPlanFailed, record.message);
+  if (stop_) return finish(TrialEnd::kStopped, "stopped after planning");
   const GraspPlan& plan = *record.plan;
 
   PortStatus status = PortStatus::kOk;
@@ -142,6 +155,10 @@ TrialRecord PickCycle::run_trial(const Recipe& recipe, std::uint64_t index, Cycl
     status = move({plan.X_cloud_approach}, settings_.approach);
   }
   if (status != PortStatus::kOk) return motion_failed(status);
+  if (stop_) {
+    move({settings_.X_base_home}, settings_.approach);
+    return finish(TrialEnd::kStopped, "stopped after the approach");
+  }
 
   {
     PhaseScope phase(Phase::kAttach, record, ports_, observer);
@@ -178,7 +195,8 @@ TrialRecord PickCycle::run_trial(const Recipe& recipe, std::uint64_t index, Cycl
   const Pose X_base_place = place_pose(recipe);
   {
     PhaseScope phase(Phase::kMove, record, ports_, observer);
-    status = move({translated_along_local_z(X_base_place, settings_.place_height_m)}, settings_.transfer);
+    status = move({translated_along_local_z(X_base_place, settings_.place_height_m)},
+                  settings_.transfer);
   }
   if (status != PortStatus::kOk) return motion_failed(status);
   {
@@ -196,8 +214,9 @@ TrialRecord PickCycle::run_trial(const Recipe& recipe, std::uint64_t index, Cycl
   }
   {
     PhaseScope phase(Phase::kReturn, record, ports_, observer);
-    status = move({translated_along_local_z(X_base_place, settings_.place_height_m), settings_.X_base_home},
-                  settings_.approach);
+    status = move(
+        {translated_along_local_z(X_base_place, settings_.place_height_m), settings_.X_base_home},
+        settings_.approach);
   }
   if (status != PortStatus::kOk) return motion_failed(status);
   return finish(TrialEnd::kCompleted, "");

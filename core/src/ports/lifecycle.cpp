@@ -6,22 +6,32 @@ namespace pickcell {
 
 std::string_view to_string(LifecycleState state) {
   switch (state) {
-    case LifecycleState::kUnconfigured: return "unconfigured";
-    case LifecycleState::kInactive: return "inactive";
-    case LifecycleState::kActive: return "active";
-    case LifecycleState::kError: return "error";
+    case LifecycleState::kUnconfigured:
+      return "unconfigured";
+    case LifecycleState::kInactive:
+      return "inactive";
+    case LifecycleState::kActive:
+      return "active";
+    case LifecycleState::kError:
+      return "error";
   }
   return "error";
 }
 
 std::string_view to_string(PortStatus status) {
   switch (status) {
-    case PortStatus::kOk: return "ok";
-    case PortStatus::kTimeout: return "timeout";
-    case PortStatus::kNotActive: return "not active";
-    case PortStatus::kProtectiveStop: return "protective stop";
-    case PortStatus::kFault: return "fault";
-    case PortStatus::kStopped: return "stopped";
+    case PortStatus::kOk:
+      return "ok";
+    case PortStatus::kTimeout:
+      return "timeout";
+    case PortStatus::kNotActive:
+      return "not active";
+    case PortStatus::kProtectiveStop:
+      return "protective stop";
+    case PortStatus::kFault:
+      return "fault";
+    case PortStatus::kStopped:
+      return "stopped";
   }
   return "fault";
 }
@@ -34,24 +44,24 @@ void Component::transition(LifecycleState from, LifecycleState to, std::string_v
   state_ = to;
 }
 
-void Component::configure() {
-  transition(LifecycleState::kUnconfigured, LifecycleState::kInactive, "configure");
+void Component::run_hook(void (Component::*hook)()) {
+  // A hook that throws leaves the component in Error, with the reason shown.
   try {
-    on_configure();
+    (this->*hook)();
   } catch (const std::exception& e) {
     fail(e.what());
     throw;
   }
 }
 
+void Component::configure() {
+  transition(LifecycleState::kUnconfigured, LifecycleState::kInactive, "configure");
+  run_hook(&Component::on_configure);
+}
+
 void Component::activate() {
   transition(LifecycleState::kInactive, LifecycleState::kActive, "activate");
-  try {
-    on_activate();
-  } catch (const std::exception& e) {
-    fail(e.what());
-    throw;
-  }
+  run_hook(&Component::on_activate);
 }
 
 void Component::deactivate() {

@@ -26,10 +26,10 @@ struct CellPorts {
 
 /// Timing and motion settings of the cycle (not part of a product recipe).
 struct CycleSettings {
-  MotionLimits approach;  ///< free-space moves
-  MotionLimits press{0.15, 1.0, 0.8, 3.0};     ///< approach → grasp and the lift
-  MotionLimits transfer{1.0, 3.0, 2.0, 6.0};   ///< lift frame → belt
-  double hold_threshold_pa = 40e3;  ///< attach waits until every cup reaches this
+  MotionLimits approach;                      ///< free-space moves
+  MotionLimits press{0.15, 1.0, 0.8, 3.0};    ///< approach → grasp and the lift
+  MotionLimits transfer{1.0, 3.0, 2.0, 6.0};  ///< lift frame → belt
+  double hold_threshold_pa = 40e3;            ///< attach waits until every cup reaches this
   double attach_timeout_s = 1.0;
   double blow_off_s = 0.25;
   double place_height_m = 0.08;  ///< above the place pose, before lowering onto the belt
@@ -55,18 +55,25 @@ class PickCycle {
   PickCycle(CellPorts ports, CycleSettings settings, const EdgeModel& edge_model);
 
   /// Runs one trial with the recipe. Ports must be active (throws StateError).
-  TrialRecord run_trial(const Recipe& recipe, std::uint64_t index, CycleObserver* observer = nullptr);
+  TrialRecord run_trial(const Recipe& recipe, std::uint64_t index,
+                        CycleObserver* observer = nullptr);
 
   /// Abort: stops motion at once; the running trial ends kAborted.
   void request_abort();
-  void clear_abort();
+  /// Controlled stop, at the end of a phase: before the cups take hold the
+  /// trial ends kStopped there; once they hold a piece, it is placed first.
+  void request_stop() { stop_ = true; }
+  /// Clears both requests, for the next cycle.
+  void clear_requests();
   bool abort_requested() const { return abort_.load(); }
+  bool stop_requested() const { return stop_.load(); }
 
  private:
   CellPorts ports_;
   CycleSettings settings_;
   const EdgeModel& edge_model_;
   std::atomic<bool> abort_{false};
+  std::atomic<bool> stop_{false};
 };
 
 /// Thickness the cycle assumes for a product when it estimates a piece's mass.

@@ -27,11 +27,12 @@ struct PhaseMarker {
 
 /// How a trial ended, as far as the cycle can tell (not the grasp outcome).
 enum class TrialEnd {
-  kCompleted,      ///< every phase ran
-  kAborted,        ///< an abort command stopped it
-  kCameraFailed,   ///< no usable capture
-  kPlanFailed,     ///< the planner rejected the cloud
-  kRobotStopped,   ///< protective stop or fault
+  kCompleted,     ///< every phase ran
+  kAborted,       ///< an abort command stopped it
+  kStopped,       ///< a stop command ended it before the cups took hold
+  kCameraFailed,  ///< no usable capture
+  kPlanFailed,    ///< the planner rejected the cloud
+  kRobotStopped,  ///< protective stop or fault
 };
 std::string_view to_string(TrialEnd end);
 

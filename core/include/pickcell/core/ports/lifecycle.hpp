@@ -71,6 +71,7 @@ class Component {
 
  private:
   void transition(LifecycleState from, LifecycleState to, std::string_view verb);
+  void run_hook(void (Component::*hook)());
 
   std::string name_;
   LifecycleState state_ = LifecycleState::kUnconfigured;

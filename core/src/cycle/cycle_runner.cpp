@@ -1,0 +1,74 @@
+#include "pickcell/core/cycle/cycle_runner.hpp"
+
+namespace pickcell {
+namespace {
+
+constexpr double kHeldPoll_s = 0.05;
+/// A camera that finds nothing this many times running means the box is empty.
+constexpr int kEmptyAfterFailedCaptures = 3;
+
+}  // namespace
+
+std::string_view to_string(CycleEnd end) {
+  switch (end) {
+    case CycleEnd::kCompleted:
+      return "completed";
+    case CycleEnd::kStopped:
+      return "stopped";
+    case CycleEnd::kAborted:
+      return "aborted";
+    case CycleEnd::kRobotStopped:
+      return "robot_stopped";
+    case CycleEnd::kNoPiece:
+      return "no_piece";
+  }
+  return "completed";
+}
+
+CycleSummary CycleRunner::run(const Recipe& recipe, int trials, std::uint64_t first_index,
+                              CycleObserver* observer) {
+  stop_ = false;
+  abort_ = false;
+  cycle_.clear_requests();
+  CycleSummary summary;
+  summary.next_index = first_index;
+  int failed_captures = 0;
+  while (summary.trials_run < trials) {
+    // Held: between trials, with nothing in the gripper.
+    while (hold_ && !stop_ && !abort_) {
+      held_ = true;
+      clock_.wait_for(kHeldPoll_s);
+    }
+    held_ = false;
+    if (abort_) return summary.end = CycleEnd::kAborted, summary;
+    if (stop_) return summary.end = CycleEnd::kStopped, summary;
+
+    const TrialRecord record = cycle_.run_trial(recipe, summary.next_index++, observer);
+    ++summary.trials_run;
+    switch (record.end) {
+      case TrialEnd::kAborted:
+        summary.end = CycleEnd::kAborted;
+        return summary;
+      case TrialEnd::kStopped:
+        summary.end = CycleEnd::kStopped;
+        return summary;
+      case TrialEnd::kRobotStopped:
+        summary.end = CycleEnd::kRobotStopped;
+        return summary;
+      case TrialEnd::kCameraFailed:
+        if (++failed_captures >= kEmptyAfterFailedCaptures) {
+          summary.end = CycleEnd::kNoPiece;
+          return summary;
+        }
+        break;
+      default:
+        failed_captures = 0;
+        break;
+    }
+    if (stop_) return summary.end = CycleEnd::kStopped, summary;
+  }
+  summary.end = CycleEnd::kCompleted;
+  return summary;
+}
+
+}  // namespace pickcell
