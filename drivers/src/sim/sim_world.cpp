@@ -289,6 +289,7 @@ void SimWorld::update_loads() {
         std::min(0.95, piece.underside_seal * std::pow(std::max(squeeze, 0.0), 0.7));
     const double strip_area = piece.area_m2 / kCupCount;
     std::array<double, kCupCount> pocket_n{};
+    double pocket_total = 0.0;
     double lifted_fraction = 0.0;
     for (std::size_t i = 0; i < kCupCount; ++i) {
       Cup& cup = cups_[i];
@@ -302,22 +303,16 @@ void SimWorld::update_loads() {
         cup.strip_vented = true;
         continue;
       }
-      // How enclosed this strip's pocket is: a strip beside a vented one, or one
-      // peeled up by tilting from the piece's end, lets air in from that side.
+      // How enclosed this strip's pocket is: a strip beside a vented one, or an
+      // end strip peeled up by tilting, lets air in from that side.
       double enclosure = neighbour_vented ? hw.neighbour_vent_factor : 1.0;
       if (i != 1) enclosure *= std::max(0.0, 1.0 - tilt / hw.tilt_vent_rad);
-      pocket_n[i] = enclosure;  // times the suction below
-    }
-    // Suction grows with the strip's separation speed: air has to flow in
-    // through the thin gap.
-    double pocket_total = 0.0;
-    for (std::size_t i = 0; i < kCupCount; ++i) {
-      Cup& cup = cups_[i];
-      if (pocket_n[i] <= 0.0) continue;
+      // Suction grows with the strip's separation speed: air has to flow in
+      // through the thin gap.
       const double v = cup.rise_speed_m_per_s;
       const double suction =
           hw.pocket_max_suction_pa * sealed * v / (v + hw.pocket_half_speed_m_per_s);
-      pocket_n[i] *= suction * strip_area;
+      pocket_n[i] = enclosure * suction * strip_area;
       pocket_total += pocket_n[i];
     }
     const double weight = piece.mass_kg * kGravity * lifted_fraction;
