@@ -27,6 +27,7 @@ pickcell_test(core_tests
   core/plan_svg_test.cpp
   core/lifecycle_test.cpp
   core/pick_cycle_test.cpp
+  core/bounded_queue_test.cpp
 )
 pickcell_test(drivers_tests
   drivers/cloud_file_test.cpp
