@@ -1,5 +1,7 @@
 # pickcell_core: pure logic. Links only Eigen, OpenCV and PCL; no sockets, files or threads.
 add_library(pickcell_core
+  src/classify/trace_analytics.cpp
+  src/classify/trial_classifier.cpp
   src/cup_contact.cpp
   src/cycle/cycle_runner.cpp
   src/cycle/pick_cycle.cpp

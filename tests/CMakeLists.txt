@@ -28,6 +28,7 @@ pickcell_test(core_tests
   core/lifecycle_test.cpp
   core/pick_cycle_test.cpp
   core/bounded_queue_test.cpp
+  core/trial_classifier_test.cpp
 )
 pickcell_test(drivers_tests
   drivers/cloud_file_test.cpp

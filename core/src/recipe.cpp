@@ -48,6 +48,12 @@ const std::vector<NumberField>& number_fields() {
     {"/place/position_m/0",         [](Recipe& r) -> double& { return r.place.position_m.x(); },        -3.0,  3.0, "m"},
     {"/place/position_m/1",         [](Recipe& r) -> double& { return r.place.position_m.y(); },        -3.0,  3.0, "m"},
     {"/place/position_m/2",         [](Recipe& r) -> double& { return r.place.position_m.z(); },        -3.0,  3.0, "m"},
+    {"/signals/part_present_pa",    [](Recipe& r) -> double& { return r.signals.part_present_pa; },     0.0,   9e4, "Pa"},
+    {"/signals/hold_pa",            [](Recipe& r) -> double& { return r.signals.hold_pa; },             5e2,   9e4, "Pa"},
+    {"/signals/hold_hysteresis_pa", [](Recipe& r) -> double& { return r.signals.hold_hysteresis_pa; },  0.0,   5e4, "Pa"},
+    {"/signals/double_lift_ratio",  [](Recipe& r) -> double& { return r.signals.double_lift_ratio; },   1.05,  5.0, ""},
+    {"/signals/t1_limit_s",         [](Recipe& r) -> double& { return r.signals.t1_limit_s; },          0.01,  10.0, "s"},
+    {"/signals/leak_limit_mbar_per_s", [](Recipe& r) -> double& { return r.signals.leak_limit_mbar_per_s; }, 1.0, 1000.0, "mbar/s"},
     {"/place/yaw_deg",              [](Recipe& r) -> double& { return r.place.yaw_rad; },               -180.0, 180.0, "deg", kDegToRad},
   };
   // clang-format on
@@ -169,6 +175,17 @@ void validate(const Recipe& recipe) {
                            " m makes the cups overlap; allowed " +
                            format_number(g.cup.minor_axis_m) + " m (the cup minor axis) to 0.4 m",
                        "/gripper/spacing_m");
+  }
+  const SignalThresholds& v = recipe.signals;
+  if (v.hold_hysteresis_pa >= v.hold_pa) {
+    throw InvalidInput("signals/hold_hysteresis_pa = " + format_number(v.hold_hysteresis_pa) +
+                           " Pa must be below hold_pa = " + format_number(v.hold_pa) + " Pa",
+                       "/signals/hold_hysteresis_pa");
+  }
+  if (v.part_present_pa > v.hold_pa) {
+    throw InvalidInput("signals/part_present_pa = " + format_number(v.part_present_pa) +
+                           " Pa must not exceed hold_pa = " + format_number(v.hold_pa) + " Pa",
+                       "/signals/part_present_pa");
   }
   const RollingParams& r = recipe.rolling;
   if (r.optimizer_tolerance_m > r.optimizer_step_m) {

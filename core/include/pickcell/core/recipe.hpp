@@ -47,6 +47,17 @@ struct RollingParams {
   double optimizer_tolerance_m = 0.0005;  ///< stop when the step falls below this
 };
 
+/// Switching points of the vacuum signal, as a smart ejector has them, and the
+/// payload margin that flags a double lift.
+struct SignalThresholds {
+  double part_present_pa = 3e3;          ///< H2: the cup has met a part
+  double hold_pa = 6e3;                  ///< H1: the cup holds
+  double hold_hysteresis_pa = 2e3;       ///< h1: lost when below H1 - h1
+  double double_lift_ratio = 1.35;       ///< FML when the payload exceeds this × the expected mass
+  double t1_limit_s = 0.5;               ///< flag a cup slower than this to reach H1
+  double leak_limit_mbar_per_s = 133.0;  ///< flag leakage above this (Schmalz class 3)
+};
+
 /// Where the piece is put down, in the robot base frame.
 struct PlacePose {
   Vec3 position_m = Vec3(0.8, 0.0, 0.1);
@@ -62,6 +73,7 @@ struct Recipe {
   ContactParams contact;
   RollingParams rolling;
   PlacePose place;
+  SignalThresholds signals;
 };
 
 /// Checks every field against its physical range and the cross-field rules
