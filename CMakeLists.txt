@@ -35,6 +35,7 @@ target_compile_options(pickcell_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsh
 #   server  -> core, drivers, db
 add_subdirectory(core)
 add_subdirectory(drivers)
+add_subdirectory(db)
 add_subdirectory(server)
 
 if(PICKCELL_BUILD_TESTS)

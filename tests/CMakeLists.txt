@@ -35,8 +35,12 @@ pickcell_test(drivers_tests
   drivers/synthetic_cloud_test.cpp
   drivers/sim_world_test.cpp
 )
+pickcell_test(db_tests
+  db/trial_store_test.cpp
+)
 pickcell_test(server_tests
   server/plan_cli_test.cpp
+  server/db_cli_test.cpp
 )
 add_dependencies(server_tests pickcell)
 

@@ -14,6 +14,9 @@ int main(int argc, char** argv) {
   commands["plan"] = pickcell::cli::add_plan_command(app);
   commands["synth"] = pickcell::cli::add_synth_command(app);
   commands["sim"] = pickcell::cli::add_sim_command(app);
+  commands["batch"] = pickcell::cli::add_batch_command(app);
+  commands["stats"] = pickcell::cli::add_stats_command(app);
+  commands["export"] = pickcell::cli::add_export_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -19,5 +19,8 @@ using CommandRunner = std::function<int()>;
 CommandRunner add_plan_command(CLI::App& app);
 CommandRunner add_synth_command(CLI::App& app);
 CommandRunner add_sim_command(CLI::App& app);
+CommandRunner add_batch_command(CLI::App& app);
+CommandRunner add_stats_command(CLI::App& app);
+CommandRunner add_export_command(CLI::App& app);
 
 }  // namespace pickcell::cli

@@ -1,0 +1,75 @@
+#pragma once
+// The SQLite trial store: recipes with immutable versions, cycles, trials with
+// their outcome and analytics, per-cup traces and phase events. WAL journal,
+// synchronous FULL, foreign keys on; the schema migrates forward at open.
+
+#include <SQLiteCpp/Database.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pickcell/core/classify/trial_classifier.hpp"
+#include "pickcell/core/cycle/trial_record.hpp"
+#include "pickcell/core/recipe.hpp"
+#include "pickcell/db/wilson.hpp"
+
+namespace pickcell::db {
+
+/// The schema version this build writes; open() upgrades older files to it.
+inline constexpr int kSchemaVersion = 1;
+
+/// One group of the failure-rate table (Table I of the meat paper).
+struct StatsRow {
+  std::string group;
+  long trials = 0;
+  long s = 0, fl = 0, fm = 0, fml = 0;
+  RateInterval failure, fl_rate, fm_rate, fml_rate;
+};
+
+/// How stats are grouped.
+enum class StatsGroup { kStrategy, kRecipe, kProduct, kDay };
+StatsGroup stats_group_from_string(const std::string& text);  ///< throws InvalidInput
+
+/// The store. Not thread-safe: one writer thread owns it.
+class TrialStore {
+ public:
+  /// Opens (creating if needed) and migrates. Throws IoError for a file that is
+  /// not a database or cannot be opened, and InvalidInput for a newer schema.
+  explicit TrialStore(const std::filesystem::path& path);
+
+  int schema_version();
+
+  /// Saves a recipe; a changed recipe becomes a new version. Returns the id of
+  /// the version row that matches it.
+  std::int64_t save_recipe(const Recipe& recipe);
+  /// The latest version of a recipe by name, if any.
+  std::optional<std::pair<std::int64_t, Recipe>> latest_recipe(const std::string& name);
+
+  std::int64_t start_cycle(std::int64_t recipe_version_id, int requested_trials);
+  void end_cycle(std::int64_t cycle_id, const std::string& reason);
+
+  /// Marks a trial as running (so a crash leaves a trace of it); returns its id.
+  std::int64_t begin_trial(std::int64_t cycle_id, std::int64_t recipe_version_id,
+                           const Recipe& recipe, std::uint64_t index);
+  /// Writes the finished trial, its traces and events in one transaction.
+  void complete_trial(std::int64_t trial_id, const TrialRecord& record,
+                      const Classification& verdict, const TrialAnalytics& analytics);
+
+  /// Trials left running by a crash become aborted; returns how many.
+  int abort_interrupted_trials();
+
+  std::vector<StatsRow> stats(StatsGroup group);
+  /// All completed trials as CSV (header first).
+  std::string export_csv();
+  long count_trials(const std::string& state = "");
+
+ private:
+  void migrate();
+  SQLite::Database db_;
+};
+
+}  // namespace pickcell::db

@@ -1,0 +1,392 @@
+#include "pickcell/db/trial_store.hpp"
+
+#include <SQLiteCpp/Statement.h>
+#include <SQLiteCpp/Transaction.h>
+
+#include <chrono>
+#include <ctime>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "pickcell/core/errors.hpp"
+#include "pickcell/db/trace_blob.hpp"
+
+namespace pickcell::db {
+namespace {
+
+using json = nlohmann::json;
+
+/// Each migration takes the schema from version i to i + 1.
+const std::vector<const char*>& migrations() {
+  static const std::vector<const char*> steps = {
+      // 0 -> 1
+      R"sql(
+      CREATE TABLE recipes (
+        id INTEGER PRIMARY KEY,
+        name TEXT NOT NULL UNIQUE,
+        created_utc TEXT NOT NULL
+      );
+      CREATE TABLE recipe_versions (
+        id INTEGER PRIMARY KEY,
+        recipe_id INTEGER NOT NULL REFERENCES recipes(id),
+        version INTEGER NOT NULL,
+        json TEXT NOT NULL,
+        created_utc TEXT NOT NULL,
+        UNIQUE (recipe_id, version)
+      );
+      CREATE TABLE cycles (
+        id INTEGER PRIMARY KEY,
+        recipe_version_id INTEGER NOT NULL REFERENCES recipe_versions(id),
+        requested_trials INTEGER NOT NULL,
+        started_utc TEXT NOT NULL,
+        ended_utc TEXT,
+        end_reason TEXT
+      );
+      CREATE TABLE trials (
+        id INTEGER PRIMARY KEY,
+        cycle_id INTEGER REFERENCES cycles(id),
+        recipe_version_id INTEGER NOT NULL REFERENCES recipe_versions(id),
+        trial_index INTEGER NOT NULL,
+        recipe_name TEXT NOT NULL,
+        strategy TEXT NOT NULL,
+        product TEXT NOT NULL,
+        started_utc TEXT NOT NULL,
+        ended_utc TEXT,
+        state TEXT NOT NULL CHECK (state IN ('running', 'completed', 'aborted')),
+        outcome TEXT CHECK (outcome IN ('S', 'FL', 'FM', 'FML', 'aborted')),
+        reason TEXT,
+        confidence REAL,
+        failed_cup INTEGER,
+        duration_s REAL,
+        expected_mass_kg REAL,
+        plan_json TEXT,
+        analytics_json TEXT
+      );
+      CREATE INDEX trials_by_time ON trials (started_utc, id);
+      CREATE INDEX trials_by_outcome ON trials (outcome, id);
+      CREATE TABLE traces (
+        trial_id INTEGER NOT NULL REFERENCES trials(id) ON DELETE CASCADE,
+        cup INTEGER NOT NULL,
+        sample_rate_hz REAL NOT NULL,
+        start_s REAL NOT NULL,
+        encoding TEXT NOT NULL,
+        samples BLOB NOT NULL,
+        PRIMARY KEY (trial_id, cup)
+      );
+      CREATE TABLE events (
+        trial_id INTEGER NOT NULL REFERENCES trials(id) ON DELETE CASCADE,
+        phase TEXT NOT NULL,
+        start_s REAL NOT NULL,
+        end_s REAL NOT NULL
+      );
+      CREATE INDEX events_by_trial ON events (trial_id);
+      )sql",
+  };
+  return steps;
+}
+
+std::string utc_now() {
+  const auto now = std::chrono::system_clock::now();
+  const std::time_t seconds = std::chrono::system_clock::to_time_t(now);
+  const auto millis =
+      std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
+  std::tm tm{};
+  gmtime_r(&seconds, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%S", &tm);
+  char out[40];
+  std::snprintf(out, sizeof out, "%s.%03dZ", buffer, static_cast<int>(millis));
+  return out;
+}
+
+SQLite::Database open_database(const std::filesystem::path& path) {
+  try {
+    SQLite::Database db(path.string(), SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
+    db.exec("PRAGMA journal_mode = WAL");
+    db.exec("PRAGMA synchronous = FULL");
+    db.exec("PRAGMA foreign_keys = ON");
+    db.exec("PRAGMA busy_timeout = 5000");
+    // Reading the schema fails on a file that is not a database.
+    db.execAndGet("SELECT count(*) FROM sqlite_master");
+    return db;
+  } catch (const SQLite::Exception& e) {
+    throw IoError(path.string() + ": cannot open the trial database (" + e.what() + ")");
+  }
+}
+
+json analytics_json(const TrialAnalytics& analytics) {
+  json cups = json::array();
+  for (const CupAnalytics& c : analytics.cups) {
+    cups.push_back({{"t0_s", c.t0_s ? json(*c.t0_s) : json()},
+                    {"t1_s", c.t1_s ? json(*c.t1_s) : json()},
+                    {"equilibrium_pa", c.equilibrium_pa},
+                    {"leak_mbar_per_s", c.leak_mbar_per_s},
+                    {"leakage_class", std::string(to_string(c.leakage))},
+                    {"min_during_move_pa", c.min_during_move_pa},
+                    {"t1_over_limit", c.t1_over_limit},
+                    {"leakage_over_limit", c.leakage_over_limit}});
+  }
+  return {{"cups", cups}};
+}
+
+}  // namespace
+
+StatsGroup stats_group_from_string(const std::string& text) {
+  if (text == "strategy") return StatsGroup::kStrategy;
+  if (text == "recipe") return StatsGroup::kRecipe;
+  if (text == "product") return StatsGroup::kProduct;
+  if (text == "day") return StatsGroup::kDay;
+  throw InvalidInput("group-by \"" + text + "\" is not one of strategy, recipe, product, day",
+                     "group_by");
+}
+
+TrialStore::TrialStore(const std::filesystem::path& path) : db_(open_database(path)) {
+  migrate();
+  abort_interrupted_trials();
+}
+
+int TrialStore::schema_version() { return db_.execAndGet("PRAGMA user_version").getInt(); }
+
+void TrialStore::migrate() {
+  const int current = schema_version();
+  if (current > kSchemaVersion) {
+    throw InvalidInput("the database has schema version " + std::to_string(current) +
+                       ", newer than this pickcell (" + std::to_string(kSchemaVersion) + ")");
+  }
+  for (int v = current; v < kSchemaVersion; ++v) {
+    SQLite::Transaction transaction(db_);
+    db_.exec(migrations()[static_cast<std::size_t>(v)]);
+    db_.exec("PRAGMA user_version = " + std::to_string(v + 1));
+    transaction.commit();
+  }
+}
+
+std::int64_t TrialStore::save_recipe(const Recipe& recipe) {
+  validate(recipe);
+  const std::string text = recipe_to_json(recipe).dump();
+  SQLite::Transaction transaction(db_);
+  SQLite::Statement find(db_, "SELECT id FROM recipes WHERE name = ?");
+  find.bind(1, recipe.name);
+  std::int64_t recipe_id = 0;
+  if (find.executeStep()) {
+    recipe_id = find.getColumn(0).getInt64();
+  } else {
+    SQLite::Statement insert(db_, "INSERT INTO recipes (name, created_utc) VALUES (?, ?)");
+    insert.bind(1, recipe.name);
+    insert.bind(2, utc_now());
+    insert.exec();
+    recipe_id = db_.getLastInsertRowid();
+  }
+  SQLite::Statement latest(db_,
+                           "SELECT id, version, json FROM recipe_versions WHERE recipe_id = ? "
+                           "ORDER BY version DESC LIMIT 1");
+  latest.bind(1, recipe_id);
+  int version = 0;
+  if (latest.executeStep()) {
+    if (latest.getColumn(2).getString() == text) {
+      const std::int64_t id = latest.getColumn(0).getInt64();
+      transaction.commit();
+      return id;
+    }
+    version = latest.getColumn(1).getInt();
+  }
+  SQLite::Statement insert(db_,
+                           "INSERT INTO recipe_versions (recipe_id, version, json, created_utc) "
+                           "VALUES (?, ?, ?, ?)");
+  insert.bind(1, recipe_id);
+  insert.bind(2, version + 1);
+  insert.bind(3, text);
+  insert.bind(4, utc_now());
+  insert.exec();
+  const std::int64_t id = db_.getLastInsertRowid();
+  transaction.commit();
+  return id;
+}
+
+std::optional<std::pair<std::int64_t, Recipe>> TrialStore::latest_recipe(const std::string& name) {
+  SQLite::Statement query(
+      db_,
+      "SELECT v.id, v.json FROM recipe_versions v JOIN recipes r ON r.id = v.recipe_id "
+      "WHERE r.name = ? ORDER BY v.version DESC LIMIT 1");
+  query.bind(1, name);
+  if (!query.executeStep()) return std::nullopt;
+  return std::make_pair(query.getColumn(0).getInt64(),
+                        recipe_from_json(json::parse(query.getColumn(1).getString())));
+}
+
+std::int64_t TrialStore::start_cycle(std::int64_t recipe_version_id, int requested_trials) {
+  SQLite::Statement insert(db_,
+                           "INSERT INTO cycles (recipe_version_id, requested_trials, started_utc) "
+                           "VALUES (?, ?, ?)");
+  insert.bind(1, recipe_version_id);
+  insert.bind(2, requested_trials);
+  insert.bind(3, utc_now());
+  insert.exec();
+  return db_.getLastInsertRowid();
+}
+
+void TrialStore::end_cycle(std::int64_t cycle_id, const std::string& reason) {
+  SQLite::Statement update(db_, "UPDATE cycles SET ended_utc = ?, end_reason = ? WHERE id = ?");
+  update.bind(1, utc_now());
+  update.bind(2, reason);
+  update.bind(3, cycle_id);
+  update.exec();
+}
+
+std::int64_t TrialStore::begin_trial(std::int64_t cycle_id, std::int64_t recipe_version_id,
+                                     const Recipe& recipe, std::uint64_t index) {
+  SQLite::Statement insert(
+      db_,
+      "INSERT INTO trials (cycle_id, recipe_version_id, trial_index, recipe_name, "
+      "strategy, product, started_utc, state) VALUES (?, ?, ?, ?, ?, ?, ?, 'running')");
+  insert.bind(1, cycle_id);
+  insert.bind(2, recipe_version_id);
+  insert.bind(3, static_cast<std::int64_t>(index));
+  insert.bind(4, recipe.name);
+  insert.bind(5, std::string(to_string(recipe.strategy)));
+  insert.bind(6, std::string(to_string(recipe.product)));
+  insert.bind(7, utc_now());
+  insert.exec();
+  return db_.getLastInsertRowid();
+}
+
+void TrialStore::complete_trial(std::int64_t trial_id, const TrialRecord& record,
+                                const Classification& verdict, const TrialAnalytics& analytics) {
+  SQLite::Transaction transaction(db_);
+  SQLite::Statement update(
+      db_,
+      "UPDATE trials SET ended_utc = ?, state = ?, outcome = ?, reason = ?, confidence = ?, "
+      "failed_cup = ?, duration_s = ?, expected_mass_kg = ?, plan_json = ?, "
+      "analytics_json = ? WHERE id = ?");
+  const bool aborted = verdict.outcome == TrialOutcome::kAborted;
+  update.bind(1, utc_now());
+  update.bind(2, aborted ? "aborted" : "completed");
+  update.bind(3, std::string(to_string(verdict.outcome)));
+  update.bind(4, verdict.reason);
+  update.bind(5, verdict.confidence);
+  if (verdict.cup >= 0) {
+    update.bind(6, verdict.cup);
+  } else {
+    update.bind(6);
+  }
+  update.bind(7, record.duration_s());
+  update.bind(8, record.expected_mass_kg);
+  update.bind(9, record.plan ? plan_to_json(*record.plan).dump() : std::string("null"));
+  update.bind(10, analytics_json(analytics).dump());
+  update.bind(11, trial_id);
+  update.exec();
+
+  // Traces: each cup's samples in time order.
+  std::map<int, std::vector<float>> samples;
+  std::map<int, std::pair<double, double>> span;
+  for (const VacuumSample& s : record.vacuum) {
+    samples[s.cup].push_back(s.vacuum_pa);
+    auto [it, inserted] = span.try_emplace(s.cup, s.t_s, s.t_s);
+    if (!inserted) it->second.second = s.t_s;
+  }
+  SQLite::Statement trace(
+      db_,
+      "INSERT INTO traces (trial_id, cup, sample_rate_hz, start_s, encoding, samples) "
+      "VALUES (?, ?, ?, ?, ?, ?)");
+  for (const auto& [cup, values] : samples) {
+    const auto [first, last] = span[cup];
+    const double rate =
+        values.size() > 1 && last > first ? (values.size() - 1) / (last - first) : 0.0;
+    const std::string blob = encode_f32le(values);
+    trace.bind(1, trial_id);
+    trace.bind(2, cup);
+    trace.bind(3, rate);
+    trace.bind(4, first);
+    trace.bind(5, kTraceEncoding);
+    trace.bind(6, blob.data(), static_cast<int>(blob.size()));
+    trace.exec();
+    trace.reset();
+  }
+  SQLite::Statement event(
+      db_, "INSERT INTO events (trial_id, phase, start_s, end_s) VALUES (?, ?, ?, ?)");
+  for (const PhaseMarker& m : record.phases) {
+    event.bind(1, trial_id);
+    event.bind(2, std::string(to_string(m.phase)));
+    event.bind(3, m.start_s);
+    event.bind(4, m.end_s);
+    event.exec();
+    event.reset();
+  }
+  transaction.commit();
+}
+
+int TrialStore::abort_interrupted_trials() {
+  return db_.exec(
+      "UPDATE trials SET state = 'aborted', outcome = 'aborted', "
+      "reason = 'interrupted: the process ended during the trial' WHERE state = 'running'");
+}
+
+long TrialStore::count_trials(const std::string& state) {
+  if (state.empty()) return db_.execAndGet("SELECT count(*) FROM trials").getInt64();
+  SQLite::Statement query(db_, "SELECT count(*) FROM trials WHERE state = ?");
+  query.bind(1, state);
+  query.executeStep();
+  return query.getColumn(0).getInt64();
+}
+
+std::vector<StatsRow> TrialStore::stats(StatsGroup group) {
+  const char* key = group == StatsGroup::kStrategy  ? "strategy"
+                    : group == StatsGroup::kRecipe  ? "recipe_name"
+                    : group == StatsGroup::kProduct ? "product"
+                                                    : "substr(started_utc, 1, 10)";
+  SQLite::Statement query(
+      db_, std::string("SELECT ") + key +
+               ", count(*), sum(outcome = 'S'), sum(outcome = 'FL'), sum(outcome = 'FM'), "
+               "sum(outcome = 'FML') FROM trials WHERE state = 'completed' GROUP BY 1 "
+               "ORDER BY 1");
+  std::vector<StatsRow> rows;
+  while (query.executeStep()) {
+    StatsRow row;
+    row.group = query.getColumn(0).getString();
+    row.trials = query.getColumn(1).getInt64();
+    row.s = query.getColumn(2).getInt64();
+    row.fl = query.getColumn(3).getInt64();
+    row.fm = query.getColumn(4).getInt64();
+    row.fml = query.getColumn(5).getInt64();
+    row.failure = wilson_interval(row.fl + row.fm + row.fml, row.trials);
+    row.fl_rate = wilson_interval(row.fl, row.trials);
+    row.fm_rate = wilson_interval(row.fm, row.trials);
+    row.fml_rate = wilson_interval(row.fml, row.trials);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+std::string TrialStore::export_csv() {
+  std::ostringstream out;
+  out << "id,cycle_id,trial_index,recipe,strategy,product,started_utc,ended_utc,state,outcome,"
+         "failed_cup,"
+         "confidence,duration_s,expected_mass_kg,reason\n";
+  SQLite::Statement query(
+      db_,
+      "SELECT id, cycle_id, trial_index, recipe_name, strategy, product, started_utc, "
+      "ended_utc, state, outcome, failed_cup, confidence, duration_s, expected_mass_kg, "
+      "reason FROM trials ORDER BY id");
+  auto quoted = [](std::string text) {
+    std::string q = "\"";
+    for (char c : text) q += (c == '"') ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+  };
+  while (query.executeStep()) {
+    for (int c = 0; c < 15; ++c) {
+      if (c) out << ',';
+      const SQLite::Column column = query.getColumn(c);
+      if (column.isNull()) continue;
+      if (c == 3 || c == 14 || c == 6 || c == 7) {
+        out << quoted(column.getString());
+      } else {
+        out << column.getString();
+      }
+    }
+    out << '\n';
+  }
+  return out.str();
+}
+
+}  // namespace pickcell::db

@@ -1,0 +1,194 @@
+// `pickcell batch`, `pickcell stats` and `pickcell export`: the trial record.
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "pickcell/core/classify/trial_classifier.hpp"
+#include "pickcell/core/cycle/cycle_runner.hpp"
+#include "pickcell/core/errors.hpp"
+#include "pickcell/core/recipe_library.hpp"
+#include "pickcell/db/trial_store.hpp"
+#include "pickcell/drivers/sim/sim_cell.hpp"
+#include "pickcell/server/cli_commands.hpp"
+#include "pickcell/server/recipe_file.hpp"
+
+namespace pickcell::cli {
+namespace {
+
+Recipe recipe_by_name_or_file(const std::string& name_or_file) {
+  if (auto builtin = builtin_recipe(name_or_file)) return *builtin;
+  if (std::filesystem::exists(name_or_file)) return read_recipe_file(name_or_file);
+  throw InvalidInput("recipe \"" + name_or_file + "\" is neither a file nor a built-in recipe");
+}
+
+/// Logs each finished trial: classify from its signals, then write it.
+class StoreObserver : public CycleObserver {
+ public:
+  StoreObserver(db::TrialStore& store, std::int64_t cycle, std::int64_t version,
+                const Recipe& recipe)
+      : store_(store), cycle_(cycle), version_(version), recipe_(recipe) {}
+  void on_phase(std::uint64_t trial, const PhaseMarker& marker) override {
+    if (marker.phase == Phase::kCapture)
+      current_ = store_.begin_trial(cycle_, version_, recipe_, trial);
+  }
+  void on_trial(const TrialRecord& record) override {
+    if (current_ == 0) current_ = store_.begin_trial(cycle_, version_, recipe_, record.index);
+    store_.complete_trial(current_, record, classify_trial(record, recipe_.signals),
+                          analyse_traces(record, recipe_.signals));
+    current_ = 0;
+    ++written_;
+  }
+  int written() const { return written_; }
+
+ private:
+  db::TrialStore& store_;
+  std::int64_t cycle_;
+  std::int64_t version_;
+  const Recipe& recipe_;
+  std::int64_t current_ = 0;
+  int written_ = 0;
+};
+
+struct BatchOptions {
+  std::string recipe;
+  int trials = 10;
+  std::string db;
+  std::uint64_t seed = 1;
+};
+
+int run_batch(const BatchOptions& options) {
+  try {
+    const Recipe recipe = recipe_by_name_or_file(options.recipe);
+    db::TrialStore store(options.db);
+    const std::int64_t version = store.save_recipe(recipe);
+    sim::SimConfig config;
+    config.seed = options.seed;
+    config.product = recipe.product;
+    sim::SimCell cell(config, 0.0);
+    cell.apply_recipe(recipe);
+    cell.start();
+    const RasterEdgeModel edge_model;
+    PickCycle cycle(cell.ports(), CycleSettings{}, edge_model);
+    CycleRunner runner(cycle, cell.ports().clock);
+    const std::int64_t cycle_id = store.start_cycle(version, options.trials);
+    StoreObserver observer(store, cycle_id, version, recipe);
+    const CycleSummary summary = runner.run(recipe, options.trials, 0, &observer);
+    store.end_cycle(cycle_id, std::string(to_string(summary.end)));
+    std::cout << "logged " << observer.written() << " trials of " << recipe.name << " to "
+              << options.db << "\n";
+    return 0;
+  } catch (const pickcell::Error& e) {
+    std::cerr << "pickcell batch: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+}
+
+struct StatsOptions {
+  std::string db;
+  std::string group_by = "strategy";
+  bool json = false;
+};
+
+int run_stats(const StatsOptions& options) {
+  try {
+    if (!std::filesystem::exists(options.db)) throw IoError(options.db + ": no such database");
+    const db::StatsGroup group = db::stats_group_from_string(options.group_by);
+    db::TrialStore store(options.db);
+    const auto rows = store.stats(group);
+    if (options.json) {
+      nlohmann::json out = nlohmann::json::array();
+      for (const auto& r : rows) {
+        auto cls = [&](long n, const db::RateInterval& i) {
+          return nlohmann::json{{"count", n}, {"rate", i.rate}, {"ci95", {i.low, i.high}}};
+        };
+        out.push_back({{"group", r.group},
+                       {"trials", r.trials},
+                       {"S", {{"count", r.s}, {"rate", r.trials ? double(r.s) / r.trials : 0.0}}},
+                       {"FL", cls(r.fl, r.fl_rate)},
+                       {"FM", cls(r.fm, r.fm_rate)},
+                       {"FML", cls(r.fml, r.fml_rate)},
+                       {"failure", cls(r.fl + r.fm + r.fml, r.failure)}});
+      }
+      std::cout << nlohmann::json{{"group_by", options.group_by}, {"groups", out}}.dump(2) << "\n";
+      return 0;
+    }
+    std::printf("%-20s %6s  %-22s %-22s %-22s %-22s\n", options.group_by.c_str(), "trials",
+                "total failure", "FL", "FM", "FML");
+    auto cell = [](long n, const db::RateInterval& i) {
+      char text[64];
+      std::snprintf(text, sizeof text, "%4ld %5.1f%% [%4.1f-%4.1f]", n, 100 * i.rate, 100 * i.low,
+                    100 * i.high);
+      return std::string(text);
+    };
+    for (const auto& r : rows) {
+      std::printf("%-20s %6ld  %-22s %-22s %-22s %-22s\n", r.group.c_str(), r.trials,
+                  cell(r.fl + r.fm + r.fml, r.failure).c_str(), cell(r.fl, r.fl_rate).c_str(),
+                  cell(r.fm, r.fm_rate).c_str(), cell(r.fml, r.fml_rate).c_str());
+    }
+    std::printf("rates with 95%% Wilson intervals, completed trials only\n");
+    return 0;
+  } catch (const pickcell::Error& e) {
+    std::cerr << "pickcell stats: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+}
+
+struct ExportOptions {
+  std::string db;
+  std::string csv;
+};
+
+int run_export(const ExportOptions& options) {
+  try {
+    if (!std::filesystem::exists(options.db)) throw IoError(options.db + ": no such database");
+    db::TrialStore store(options.db);
+    const std::string text = store.export_csv();
+    std::ofstream out(options.csv);
+    if (!out) throw IoError(options.csv + ": cannot write the CSV file");
+    out << text;
+    if (!out.flush()) throw IoError(options.csv + ": write failed");
+    std::cout << "exported " << store.count_trials() << " trials to " << options.csv << "\n";
+    return 0;
+  } catch (const pickcell::Error& e) {
+    std::cerr << "pickcell export: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+}
+
+}  // namespace
+
+CommandRunner add_batch_command(CLI::App& app) {
+  auto options = std::make_shared<BatchOptions>();
+  CLI::App* batch =
+      app.add_subcommand("batch", "Run trials on the simulated cell and log them to the database");
+  batch->add_option("--recipe", options->recipe, "Built-in recipe name or recipe JSON file")
+      ->required();
+  batch->add_option("--trials", options->trials, "Number of trials")->check(CLI::Range(1, 1000000));
+  batch->add_option("--db", options->db, "SQLite trial database")->required();
+  batch->add_option("--seed", options->seed, "Random seed of the simulated world");
+  return [options] { return run_batch(*options); };
+}
+
+CommandRunner add_stats_command(CLI::App& app) {
+  auto options = std::make_shared<StatsOptions>();
+  CLI::App* stats =
+      app.add_subcommand("stats", "Print the failure-rate table (Table I) from the database");
+  stats->add_option("--db", options->db, "SQLite trial database")->required();
+  stats->add_option("--group-by", options->group_by, "strategy, recipe, product or day")
+      ->check(CLI::IsMember({"strategy", "recipe", "product", "day"}));
+  stats->add_flag("--json", options->json, "Print JSON");
+  return [options] { return run_stats(*options); };
+}
+
+CommandRunner add_export_command(CLI::App& app) {
+  auto options = std::make_shared<ExportOptions>();
+  CLI::App* exp = app.add_subcommand("export", "Export the trials as CSV");
+  exp->add_option("--db", options->db, "SQLite trial database")->required();
+  exp->add_option("--csv", options->csv, "Output CSV file")->required();
+  return [options] { return run_export(*options); };
+}
+
+}  // namespace pickcell::cli

@@ -1,0 +1,153 @@
+#include "pickcell/db/trial_store.hpp"
+
+#include <SQLiteCpp/Database.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "pickcell/core/errors.hpp"
+#include "pickcell/db/trace_blob.hpp"
+#include "pickcell/db/wilson.hpp"
+#include "sim_runs.hpp"
+
+namespace pickcell {
+namespace {
+
+namespace fs = std::filesystem;
+
+class TrialStoreTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("pickcell-db-" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path path(const std::string& name) const { return dir_ / name; }
+  fs::path dir_;
+};
+
+TEST(Wilson, KnownIntervals) {
+  const db::RateInterval zero = db::wilson_interval(0, 54);
+  EXPECT_DOUBLE_EQ(zero.rate, 0.0);
+  EXPECT_NEAR(zero.high, 0.0664, 0.0005);
+  const db::RateInterval r = db::wilson_interval(8, 54);  // 14.8%
+  EXPECT_NEAR(r.low, 0.0771, 0.0005);
+  EXPECT_NEAR(r.high, 0.2657, 0.0005);
+  EXPECT_EQ(db::wilson_interval(0, 0).high, 1.0);
+}
+
+TEST(TraceBlob, RoundTripAndBadLength) {
+  const std::vector<float> v = {0.0f, 1.5f, -2.25f, 61234.5f};
+  EXPECT_EQ(db::decode_f32le(db::encode_f32le(v)), v);
+  EXPECT_EQ(db::encode_f32le(v).size(), 16u);
+  EXPECT_THROW(db::decode_f32le("abc"), InvalidInput);
+}
+
+TEST_F(TrialStoreTest, NewFileIsMigratedToTheCurrentSchema) {
+  db::TrialStore store(path("a.db"));
+  EXPECT_EQ(store.schema_version(), db::kSchemaVersion);
+  SQLite::Database raw(path("a.db").string());
+  EXPECT_EQ(raw.execAndGet("PRAGMA journal_mode").getString(), "wal");
+  EXPECT_TRUE(raw.tableExists("traces"));
+}
+
+TEST_F(TrialStoreTest, OlderSchemaVersionsAreUpgradedAndNewerRefused) {
+  {  // version 0: an empty SQLite file from before the first migration
+    SQLite::Database raw(path("v0.db").string(), SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
+    raw.exec("PRAGMA user_version = 0");
+  }
+  EXPECT_EQ(db::TrialStore(path("v0.db")).schema_version(), db::kSchemaVersion);
+  {
+    SQLite::Database raw(path("v9.db").string(), SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
+    raw.exec("PRAGMA user_version = 9");
+  }
+  EXPECT_THROW(db::TrialStore store(path("v9.db")), InvalidInput);
+}
+
+TEST_F(TrialStoreTest, CorruptFileIsAnIoErrorAndStaysUntouched) {
+  std::ofstream(path("junk.db")) << std::string(4096, 'x');
+  const auto before = fs::file_size(path("junk.db"));
+  EXPECT_THROW(db::TrialStore store(path("junk.db")), IoError);
+  EXPECT_EQ(fs::file_size(path("junk.db")), before);
+}
+
+TEST_F(TrialStoreTest, RecipeEditsMakeNewVersions) {
+  db::TrialStore store(path("r.db"));
+  Recipe recipe = test::recipe("belly-rolling");
+  const auto v1 = store.save_recipe(recipe);
+  EXPECT_EQ(store.save_recipe(recipe), v1);  // unchanged: same version
+  recipe.gripper.spacing_m = 0.16;
+  const auto v2 = store.save_recipe(recipe);
+  EXPECT_NE(v1, v2);
+  const auto latest = store.latest_recipe("belly-rolling");
+  ASSERT_TRUE(latest);
+  EXPECT_EQ(latest->first, v2);
+  EXPECT_DOUBLE_EQ(latest->second.gripper.spacing_m, 0.16);
+  recipe.gripper.spacing_m = 5.0;
+  EXPECT_THROW(store.save_recipe(recipe), InvalidInput);
+  EXPECT_EQ(store.latest_recipe("belly-rolling")->first, v2);  // nothing written
+}
+
+TEST_F(TrialStoreTest, TrialsRoundTripWithTracesEventsAndStats) {
+  db::TrialStore store(path("t.db"));
+  const Recipe recipe = test::recipe("belly-flat");
+  const auto version = store.save_recipe(recipe);
+  const auto cycle_id = store.start_cycle(version, 3);
+  sim::SimCell cell(sim::SimConfig{}, 0.0);
+  cell.apply_recipe(recipe);
+  cell.start();
+  const RasterEdgeModel edge_model;
+  PickCycle cycle(cell.ports(), CycleSettings{}, edge_model);
+  std::size_t cup0_samples = 0;
+  for (int i = 0; i < 3; ++i) {
+    const auto id = store.begin_trial(cycle_id, version, recipe, static_cast<std::uint64_t>(i));
+    EXPECT_EQ(store.count_trials("running"), 1);
+    const TrialRecord record = cycle.run_trial(recipe, static_cast<std::uint64_t>(i));
+    for (const auto& s : record.vacuum) cup0_samples += s.cup == 0 ? 1 : 0;
+    store.complete_trial(id, record, classify_trial(record, recipe.signals),
+                         analyse_traces(record, recipe.signals));
+  }
+  store.end_cycle(cycle_id, "completed");
+  EXPECT_EQ(store.count_trials("completed"), 3);
+  SQLite::Database raw(path("t.db").string());
+  EXPECT_EQ(raw.execAndGet("SELECT count(*) FROM traces").getInt(), 9);
+  EXPECT_EQ(raw.execAndGet("SELECT count(*) FROM events").getInt(), 27);
+  SQLite::Statement blob(raw, "SELECT samples, sample_rate_hz FROM traces WHERE cup = 0");
+  std::size_t decoded = 0;
+  while (blob.executeStep()) {
+    decoded += db::decode_f32le(blob.getColumn(0).getString()).size();
+    EXPECT_NEAR(blob.getColumn(1).getDouble(), 500.0, 1.0);
+  }
+  EXPECT_EQ(decoded, cup0_samples);
+  const auto rows = store.stats(db::StatsGroup::kStrategy);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].group, "flat");
+  EXPECT_EQ(rows[0].trials, 3);
+  EXPECT_EQ(rows[0].s + rows[0].fl + rows[0].fm + rows[0].fml, 3);
+  const std::string csv = store.export_csv();
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);
+}
+
+TEST_F(TrialStoreTest, InterruptedTrialsAreAbortedAtTheNextOpen) {
+  {
+    db::TrialStore store(path("i.db"));
+    const Recipe recipe = test::recipe("belly-flat");
+    const auto version = store.save_recipe(recipe);
+    store.begin_trial(store.start_cycle(version, 1), version, recipe, 0);
+  }  // the process "dies" with the trial running
+  db::TrialStore reopened(path("i.db"));
+  EXPECT_EQ(reopened.count_trials("running"), 0);
+  EXPECT_EQ(reopened.count_trials("aborted"), 1);
+}
+
+TEST(StatsGroup, Names) {
+  EXPECT_EQ(db::stats_group_from_string("day"), db::StatsGroup::kDay);
+  EXPECT_THROW(db::stats_group_from_string("colour"), InvalidInput);
+}
+
+}  // namespace
+}  // namespace pickcell
