@@ -82,6 +82,22 @@ const std::vector<const char*>& migrations() {
       );
       CREATE INDEX events_by_trial ON events (trial_id);
       )sql",
+      // 1 -> 2: outcome counts kept beside the trials, so that the failure-rate
+      // table reads a few hundred rows instead of every trial.
+      R"sql(
+      CREATE TABLE outcome_counts (
+        day TEXT NOT NULL,
+        recipe_name TEXT NOT NULL,
+        strategy TEXT NOT NULL,
+        product TEXT NOT NULL,
+        outcome TEXT NOT NULL,
+        n INTEGER NOT NULL,
+        PRIMARY KEY (day, recipe_name, strategy, product, outcome)
+      ) WITHOUT ROWID;
+      INSERT INTO outcome_counts
+        SELECT substr(started_utc, 1, 10), recipe_name, strategy, product, outcome, count(*)
+        FROM trials WHERE state = 'completed' GROUP BY 1, 2, 3, 4, 5;
+      )sql",
   };
   return steps;
 }
@@ -276,6 +292,16 @@ void TrialStore::complete_trial(std::int64_t trial_id, const TrialRecord& record
   update.bind(10, analytics_json(analytics).dump());
   update.bind(11, trial_id);
   update.exec();
+  if (!aborted) {
+    SQLite::Statement count(
+        db_,
+        "INSERT INTO outcome_counts (day, recipe_name, strategy, product, outcome, n) "
+        "SELECT substr(started_utc, 1, 10), recipe_name, strategy, product, outcome, 1 "
+        "FROM trials WHERE id = ? "
+        "ON CONFLICT (day, recipe_name, strategy, product, outcome) DO UPDATE SET n = n + 1");
+    count.bind(1, trial_id);
+    count.exec();
+  }
 
   // Traces: each cup's samples in time order.
   std::map<int, std::vector<float>> samples;
@@ -316,6 +342,16 @@ void TrialStore::complete_trial(std::int64_t trial_id, const TrialRecord& record
   transaction.commit();
 }
 
+void TrialStore::rebuild_outcome_counts() {
+  SQLite::Transaction transaction(db_);
+  db_.exec("DELETE FROM outcome_counts");
+  db_.exec(
+      "INSERT INTO outcome_counts SELECT substr(started_utc, 1, 10), recipe_name, strategy, "
+      "product, outcome, "
+      "count(*) FROM trials WHERE state = 'completed' GROUP BY 1, 2, 3, 4, 5");
+  transaction.commit();
+}
+
 int TrialStore::abort_interrupted_trials() {
   return db_.exec(
       "UPDATE trials SET state = 'aborted', outcome = 'aborted', "
@@ -334,12 +370,11 @@ std::vector<StatsRow> TrialStore::stats(StatsGroup group) {
   const char* key = group == StatsGroup::kStrategy  ? "strategy"
                     : group == StatsGroup::kRecipe  ? "recipe_name"
                     : group == StatsGroup::kProduct ? "product"
-                                                    : "substr(started_utc, 1, 10)";
-  SQLite::Statement query(
-      db_, std::string("SELECT ") + key +
-               ", count(*), sum(outcome = 'S'), sum(outcome = 'FL'), sum(outcome = 'FM'), "
-               "sum(outcome = 'FML') FROM trials WHERE state = 'completed' GROUP BY 1 "
-               "ORDER BY 1");
+                                                    : "day";
+  SQLite::Statement query(db_, std::string("SELECT ") + key +
+                                   ", sum(n), sum(n * (outcome = 'S')), sum(n * (outcome = 'FL')), "
+                                   "sum(n * (outcome = 'FM')), sum(n * (outcome = 'FML')) "
+                                   "FROM outcome_counts GROUP BY 1 ORDER BY 1");
   std::vector<StatsRow> rows;
   while (query.executeStep()) {
     StatsRow row;

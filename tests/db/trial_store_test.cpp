@@ -61,6 +61,24 @@ TEST_F(TrialStoreTest, OlderSchemaVersionsAreUpgradedAndNewerRefused) {
     raw.exec("PRAGMA user_version = 0");
   }
   EXPECT_EQ(db::TrialStore(path("v0.db")).schema_version(), db::kSchemaVersion);
+  {  // version 1, with a completed trial: upgrading to 2 counts it
+    db::TrialStore current(path("v1.db"));
+    const Recipe recipe = test::recipe("belly-flat");
+    const auto version = current.save_recipe(recipe);
+    const auto id = current.begin_trial(current.start_cycle(version, 1), version, recipe, 0);
+    SQLite::Database raw(path("v1.db").string(), SQLite::OPEN_READWRITE);
+    raw.exec("UPDATE trials SET state = 'completed', outcome = 'FL' WHERE id = " +
+             std::to_string(id));
+    raw.exec("DROP TABLE outcome_counts");
+    raw.exec("PRAGMA user_version = 1");
+  }
+  {
+    db::TrialStore upgraded(path("v1.db"));
+    EXPECT_EQ(upgraded.schema_version(), 2);
+    const auto rows = upgraded.stats(db::StatsGroup::kStrategy);
+    ASSERT_EQ(rows.size(), 1u);
+    EXPECT_EQ(rows[0].fl, 1);
+  }
   {
     SQLite::Database raw(path("v9.db").string(), SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
     raw.exec("PRAGMA user_version = 9");

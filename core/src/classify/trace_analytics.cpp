@@ -39,10 +39,9 @@ TrialAnalytics analyse_traces(const TrialRecord& record, const SignalThresholds&
   const auto attach = find_phase(record, Phase::kAttach);
   const auto lift = find_phase(record, Phase::kLift);
   const auto move = find_phase(record, Phase::kMove);
-  // The valves open when the tool has reached the grasp pose, part way into the
-  // attach phase: the first sample of rising vacuum is no better a start than
-  // the attach's start, so t0/t1 are measured from there (an upper bound).
-  const double valve_on = attach ? attach->start_s : record.start_s;
+  // t0 and t1 count from the moment the valves opened (at the grasp pose, part
+  // way into the attach phase); without that marker, from the attach's start.
+  const double valve_on = record.valves_on_s.value_or(attach ? attach->start_s : record.start_s);
   const double settle_end = lift ? lift->end_s : (attach ? attach->end_s : record.end_s);
 
   for (std::size_t c = 0; c < kCupCount; ++c) {

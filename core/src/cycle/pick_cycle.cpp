@@ -164,6 +164,7 @@ TrialRecord PickCycle::run_trial(const Recipe& recipe, std::uint64_t index,
     PhaseScope phase(Phase::kAttach, record, ports_, observer);
     status = move({plan.X_cloud_grasp}, settings_.press);
     if (status == PortStatus::kOk) {
+      record.valves_on_s = ports_.clock.now_s();
       for (std::size_t c = 0; c < ports_.vacuum.cup_count(); ++c) ports_.vacuum.set_valve(c, true);
       // Wait until every cup holds, or time out and lift anyway, as the paper's
       // cell did: a cup that never made vacuum then shows as FL.

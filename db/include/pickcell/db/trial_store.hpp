@@ -20,7 +20,7 @@
 namespace pickcell::db {
 
 /// The schema version this build writes; open() upgrades older files to it.
-inline constexpr int kSchemaVersion = 1;
+inline constexpr int kSchemaVersion = 2;
 
 /// One group of the failure-rate table (Table I of the meat paper).
 struct StatsRow {
@@ -62,7 +62,10 @@ class TrialStore {
   /// Trials left running by a crash become aborted; returns how many.
   int abort_interrupted_trials();
 
+  /// The failure-rate table, from the outcome counts kept with every trial.
   std::vector<StatsRow> stats(StatsGroup group);
+  /// Recounts the outcome counts from the trials (after a bulk import).
+  void rebuild_outcome_counts();
   /// All completed trials as CSV (header first).
   std::string export_csv();
   long count_trials(const std::string& state = "");

@@ -48,6 +48,8 @@ struct TrialRecord {
   /// thickness and density (kg); what the payload is compared with.
   double expected_mass_kg = 0.0;
   bool attach_timed_out = false;  ///< not every cup reached the hold level in time
+  /// When the cycle opened the cup valves (cell time), at the grasp pose.
+  std::optional<double> valves_on_s;
   std::vector<PhaseMarker> phases;
   std::vector<VacuumSample> vacuum;
   std::vector<PayloadSample> payload;
