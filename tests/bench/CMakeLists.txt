@@ -12,4 +12,4 @@ add_test(NAME bench_smoke_sim COMMAND sim_bench --benchmark_filter=BM_SimBatch/2
 
 add_executable(db_bench db_bench.cpp)
 target_link_libraries(db_bench PRIVATE pickcell_db pickcell_warnings benchmark::benchmark)
-add_test(NAME bench_smoke_db COMMAND db_bench --benchmark_filter=BM_LogTrial|BM_Stats/10000 --benchmark_min_time=0.05)
+add_test(NAME bench_smoke_db COMMAND db_bench "--benchmark_filter=BM_LogTrial|BM_Stats/10000$" --benchmark_min_time=0.05)
