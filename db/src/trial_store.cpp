@@ -424,4 +424,97 @@ std::string TrialStore::export_csv() {
   return out.str();
 }
 
+namespace {
+
+constexpr const char* kSummaryColumns =
+    "id, coalesce(cycle_id, 0), trial_index, recipe_name, strategy, product, started_utc, "
+    "coalesce(ended_utc, ''), state, coalesce(outcome, ''), coalesce(reason, ''), coalesce(duration_s, 0)";
+
+TrialSummary read_summary(SQLite::Statement& q) {
+  TrialSummary t;
+  t.id = q.getColumn(0).getInt64();
+  t.cycle_id = q.getColumn(1).getInt64();
+  t.trial_index = q.getColumn(2).getInt64();
+  t.recipe = q.getColumn(3).getString();
+  t.strategy = q.getColumn(4).getString();
+  t.product = q.getColumn(5).getString();
+  t.started_utc = q.getColumn(6).getString();
+  t.ended_utc = q.getColumn(7).getString();
+  t.state = q.getColumn(8).getString();
+  t.outcome = q.getColumn(9).getString();
+  t.reason = q.getColumn(10).getString();
+  t.duration_s = q.getColumn(11).getDouble();
+  return t;
+}
+
+}  // namespace
+
+TrialPage TrialStore::list_trials(const TrialFilter& filter, std::optional<std::int64_t> before_id, int limit) {
+  if (limit < 1 || limit > 1000) throw InvalidInput("limit must be 1 to 1000", "limit");
+  std::string sql = std::string("SELECT ") + kSummaryColumns + " FROM trials WHERE 1 = 1";
+  std::vector<std::string> values;
+  auto add = [&](const std::string& value, const char* clause) {
+    if (value.empty()) return;
+    sql += clause;
+    values.push_back(value);
+  };
+  add(filter.from_utc, " AND started_utc >= ?");
+  add(filter.to_utc, " AND started_utc < ?");
+  add(filter.recipe, " AND recipe_name = ?");
+  add(filter.strategy, " AND strategy = ?");
+  add(filter.outcome, " AND outcome = ?");
+  if (before_id) sql += " AND id < ?";
+  sql += " ORDER BY id DESC LIMIT ?";
+  SQLite::Statement query(db_, sql);
+  int index = 1;
+  for (const std::string& v : values) query.bind(index++, v);
+  if (before_id) query.bind(index++, *before_id);
+  query.bind(index, limit + 1);  // one more tells whether there is a next page
+  TrialPage page;
+  while (query.executeStep()) page.trials.push_back(read_summary(query));
+  if (static_cast<int>(page.trials.size()) > limit) {
+    page.trials.pop_back();
+    page.next_before_id = page.trials.back().id;
+  }
+  return page;
+}
+
+std::optional<TrialDetail> TrialStore::trial(std::int64_t id) {
+  SQLite::Statement query(db_, std::string("SELECT ") + kSummaryColumns +
+                                   ", coalesce(plan_json, 'null'), coalesce(analytics_json, 'null') "
+                                   "FROM trials WHERE id = ?");
+  query.bind(1, id);
+  if (!query.executeStep()) return std::nullopt;
+  TrialDetail detail;
+  detail.summary = read_summary(query);
+  detail.plan_json = query.getColumn(12).getString();
+  detail.analytics_json = query.getColumn(13).getString();
+  SQLite::Statement events(db_, "SELECT phase, start_s, end_s FROM events WHERE trial_id = ? ORDER BY start_s");
+  events.bind(1, id);
+  while (events.executeStep()) {
+    PhaseMarker m;
+    const std::string name = events.getColumn(0).getString();
+    for (Phase p : {Phase::kCapture, Phase::kPlan, Phase::kApproach, Phase::kAttach, Phase::kLift,
+                    Phase::kMove, Phase::kPlace, Phase::kRelease, Phase::kReturn}) {
+      if (name == to_string(p)) m.phase = p;
+    }
+    m.start_s = events.getColumn(1).getDouble();
+    m.end_s = events.getColumn(2).getDouble();
+    detail.events.push_back(m);
+  }
+  SQLite::Statement traces(db_,
+                           "SELECT cup, sample_rate_hz, start_s, samples FROM traces WHERE trial_id = ? "
+                           "ORDER BY cup");
+  traces.bind(1, id);
+  while (traces.executeStep()) {
+    StoredTrace t;
+    t.cup = traces.getColumn(0).getInt();
+    t.sample_rate_hz = traces.getColumn(1).getDouble();
+    t.start_s = traces.getColumn(2).getDouble();
+    t.vacuum_pa = decode_f32le(traces.getColumn(3).getString());
+    detail.traces.push_back(std::move(t));
+  }
+  return detail;
+}
+
 }  // namespace pickcell::db

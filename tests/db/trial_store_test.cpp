@@ -146,8 +146,56 @@ TEST_F(TrialStoreTest, TrialsRoundTripWithTracesEventsAndStats) {
   EXPECT_EQ(rows[0].group, "flat");
   EXPECT_EQ(rows[0].trials, 3);
   EXPECT_EQ(rows[0].s + rows[0].fl + rows[0].fm + rows[0].fml, 3);
+  const auto detail = store.trial(1);
+  ASSERT_TRUE(detail.has_value());
+  EXPECT_EQ(detail->traces.size(), 3u);
+  EXPECT_EQ(detail->events.size(), 9u);
+  EXPECT_EQ(detail->events.front().phase, Phase::kCapture);
+  EXPECT_NE(detail->plan_json.find("frames"), std::string::npos);
   const std::string csv = store.export_csv();
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);
+}
+
+TEST_F(TrialStoreTest, ListingFiltersAndPagesByKeyset) {
+  db::TrialStore store(path("p.db"));
+  const Recipe flat = test::recipe("belly-flat");
+  const Recipe rolling = test::recipe("belly-rolling");
+  const auto vf = store.save_recipe(flat);
+  const auto vr = store.save_recipe(rolling);
+  const auto cycle = store.start_cycle(vf, 25);
+  TrialRecord record;
+  record.end = TrialEnd::kCompleted;
+  for (int i = 0; i < 25; ++i) {
+    const Recipe& r = i % 5 == 0 ? rolling : flat;
+    const auto id = store.begin_trial(cycle, i % 5 == 0 ? vr : vf, r, static_cast<std::uint64_t>(i));
+    Classification verdict;
+    verdict.outcome = i % 3 == 0 ? TrialOutcome::kFL : TrialOutcome::kS;
+    store.complete_trial(id, record, verdict, TrialAnalytics{});
+  }
+  std::vector<std::int64_t> seen;
+  std::optional<std::int64_t> before;
+  do {
+    const db::TrialPage page = store.list_trials({}, before, 10);
+    for (const auto& t : page.trials) seen.push_back(t.id);
+    before = page.next_before_id;
+  } while (before);
+  ASSERT_EQ(seen.size(), 25u);
+  EXPECT_TRUE(std::is_sorted(seen.rbegin(), seen.rend()));
+  db::TrialFilter only_rolling;
+  only_rolling.strategy = "rolling";
+  EXPECT_EQ(store.list_trials(only_rolling, std::nullopt, 100).trials.size(), 5u);
+  db::TrialFilter failures;
+  failures.outcome = "FL";
+  failures.recipe = "belly-flat";
+  for (const auto& t : store.list_trials(failures, std::nullopt, 100).trials) {
+    EXPECT_EQ(t.outcome, "FL");
+    EXPECT_EQ(t.recipe, "belly-flat");
+  }
+  db::TrialFilter future;
+  future.from_utc = "2999";
+  EXPECT_TRUE(store.list_trials(future, std::nullopt, 10).trials.empty());
+  EXPECT_THROW(store.list_trials({}, std::nullopt, 0), InvalidInput);
+  EXPECT_FALSE(store.trial(9999).has_value());
 }
 
 TEST_F(TrialStoreTest, InterruptedTrialsAreAbortedAtTheNextOpen) {

@@ -30,6 +30,47 @@ struct StatsRow {
   RateInterval failure, fl_rate, fm_rate, fml_rate;
 };
 
+/// Which trials a listing returns. Empty fields do not filter.
+struct TrialFilter {
+  std::string from_utc;  ///< inclusive, ISO-8601 (a prefix like "2026-12-14" works)
+  std::string to_utc;    ///< exclusive
+  std::string recipe;
+  std::string strategy;
+  std::string outcome;
+};
+
+/// One trial in a listing.
+struct TrialSummary {
+  std::int64_t id = 0;
+  std::int64_t cycle_id = 0;
+  std::int64_t trial_index = 0;
+  std::string recipe, strategy, product, started_utc, ended_utc, state, outcome, reason;
+  double duration_s = 0.0;
+};
+
+/// A page of trials, newest first; `next_before_id` continues the listing.
+struct TrialPage {
+  std::vector<TrialSummary> trials;
+  std::optional<std::int64_t> next_before_id;
+};
+
+/// One cup's stored trace.
+struct StoredTrace {
+  int cup = 0;
+  double sample_rate_hz = 0.0;
+  double start_s = 0.0;
+  std::vector<float> vacuum_pa;
+};
+
+/// One trial with everything stored about it.
+struct TrialDetail {
+  TrialSummary summary;
+  std::string plan_json;
+  std::string analytics_json;
+  std::vector<PhaseMarker> events;
+  std::vector<StoredTrace> traces;
+};
+
 /// How stats are grouped.
 enum class StatsGroup { kStrategy, kRecipe, kProduct, kDay };
 StatsGroup stats_group_from_string(const std::string& text);  ///< throws InvalidInput
@@ -64,6 +105,11 @@ class TrialStore {
 
   /// The failure-rate table, from the outcome counts kept with every trial.
   std::vector<StatsRow> stats(StatsGroup group);
+  /// Trials matching the filter, newest first, at most `limit`, before the id
+  /// the previous page ended at (keyset pagination: stable while trials arrive).
+  TrialPage list_trials(const TrialFilter& filter, std::optional<std::int64_t> before_id, int limit);
+  /// One trial with its traces and events, if it exists.
+  std::optional<TrialDetail> trial(std::int64_t id);
   /// Recounts the outcome counts from the trials (after a bulk import).
   void rebuild_outcome_counts();
   /// All completed trials as CSV (header first).
