@@ -428,7 +428,8 @@ namespace {
 
 constexpr const char* kSummaryColumns =
     "id, coalesce(cycle_id, 0), trial_index, recipe_name, strategy, product, started_utc, "
-    "coalesce(ended_utc, ''), state, coalesce(outcome, ''), coalesce(reason, ''), coalesce(duration_s, 0)";
+    "coalesce(ended_utc, ''), state, coalesce(outcome, ''), coalesce(reason, ''), "
+    "coalesce(duration_s, 0)";
 
 TrialSummary read_summary(SQLite::Statement& q) {
   TrialSummary t;
@@ -449,7 +450,8 @@ TrialSummary read_summary(SQLite::Statement& q) {
 
 }  // namespace
 
-TrialPage TrialStore::list_trials(const TrialFilter& filter, std::optional<std::int64_t> before_id, int limit) {
+TrialPage TrialStore::list_trials(const TrialFilter& filter, std::optional<std::int64_t> before_id,
+                                  int limit) {
   if (limit < 1 || limit > 1000) throw InvalidInput("limit must be 1 to 1000", "limit");
   std::string sql = std::string("SELECT ") + kSummaryColumns + " FROM trials WHERE 1 = 1";
   std::vector<std::string> values;
@@ -480,16 +482,18 @@ TrialPage TrialStore::list_trials(const TrialFilter& filter, std::optional<std::
 }
 
 std::optional<TrialDetail> TrialStore::trial(std::int64_t id) {
-  SQLite::Statement query(db_, std::string("SELECT ") + kSummaryColumns +
-                                   ", coalesce(plan_json, 'null'), coalesce(analytics_json, 'null') "
-                                   "FROM trials WHERE id = ?");
+  SQLite::Statement query(db_,
+                          std::string("SELECT ") + kSummaryColumns +
+                              ", coalesce(plan_json, 'null'), coalesce(analytics_json, 'null') "
+                              "FROM trials WHERE id = ?");
   query.bind(1, id);
   if (!query.executeStep()) return std::nullopt;
   TrialDetail detail;
   detail.summary = read_summary(query);
   detail.plan_json = query.getColumn(12).getString();
   detail.analytics_json = query.getColumn(13).getString();
-  SQLite::Statement events(db_, "SELECT phase, start_s, end_s FROM events WHERE trial_id = ? ORDER BY start_s");
+  SQLite::Statement events(
+      db_, "SELECT phase, start_s, end_s FROM events WHERE trial_id = ? ORDER BY start_s");
   events.bind(1, id);
   while (events.executeStep()) {
     PhaseMarker m;
@@ -502,9 +506,10 @@ std::optional<TrialDetail> TrialStore::trial(std::int64_t id) {
     m.end_s = events.getColumn(2).getDouble();
     detail.events.push_back(m);
   }
-  SQLite::Statement traces(db_,
-                           "SELECT cup, sample_rate_hz, start_s, samples FROM traces WHERE trial_id = ? "
-                           "ORDER BY cup");
+  SQLite::Statement traces(
+      db_,
+      "SELECT cup, sample_rate_hz, start_s, samples FROM traces WHERE trial_id = ? "
+      "ORDER BY cup");
   traces.bind(1, id);
   while (traces.executeStep()) {
     StoredTrace t;

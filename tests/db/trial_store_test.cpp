@@ -6,8 +6,10 @@
 #include <filesystem>
 #include <fstream>
 
+#include "pickcell/core/cycle/cycle_runner.hpp"
 #include "pickcell/core/errors.hpp"
 #include "pickcell/db/trace_blob.hpp"
+#include "pickcell/db/trial_writer.hpp"
 #include "pickcell/db/wilson.hpp"
 #include "sim_runs.hpp"
 
@@ -167,7 +169,8 @@ TEST_F(TrialStoreTest, ListingFiltersAndPagesByKeyset) {
   record.end = TrialEnd::kCompleted;
   for (int i = 0; i < 25; ++i) {
     const Recipe& r = i % 5 == 0 ? rolling : flat;
-    const auto id = store.begin_trial(cycle, i % 5 == 0 ? vr : vf, r, static_cast<std::uint64_t>(i));
+    const auto id =
+        store.begin_trial(cycle, i % 5 == 0 ? vr : vf, r, static_cast<std::uint64_t>(i));
     Classification verdict;
     verdict.outcome = i % 3 == 0 ? TrialOutcome::kFL : TrialOutcome::kS;
     store.complete_trial(id, record, verdict, TrialAnalytics{});
@@ -208,6 +211,33 @@ TEST_F(TrialStoreTest, InterruptedTrialsAreAbortedAtTheNextOpen) {
   db::TrialStore reopened(path("i.db"));
   EXPECT_EQ(reopened.count_trials("running"), 0);
   EXPECT_EQ(reopened.count_trials("aborted"), 1);
+}
+
+TEST_F(TrialStoreTest, WriterThreadLogsEveryTrialOfACycle) {
+  const Recipe recipe = test::recipe("belly-rolling");
+  {
+    db::TrialWriter writer(path("w.db"));
+    sim::SimCell cell(sim::SimConfig{}, 0.0);
+    cell.apply_recipe(recipe);
+    cell.start();
+    const RasterEdgeModel edge_model;
+    PickCycle cycle(cell.ports(), CycleSettings{}, edge_model);
+    CycleRunner runner(cycle, cell.ports().clock);
+    writer.begin_cycle(recipe, 5);
+    runner.run(recipe, 5, 0, &writer);
+    writer.end_cycle("completed");
+    writer.flush();
+    EXPECT_EQ(writer.written(), 5u);
+    EXPECT_EQ(writer.rejected(), 0u);
+  }
+  db::TrialStore store(path("w.db"));
+  EXPECT_EQ(store.count_trials("completed"), 5);
+  EXPECT_EQ(store.list_trials({}, std::nullopt, 10).trials.front().trial_index, 4);
+}
+
+TEST_F(TrialStoreTest, WriterReportsAnUnopenableDatabase) {
+  std::ofstream(path("junk.db")) << std::string(4096, 'x');
+  EXPECT_THROW(db::TrialWriter writer(path("junk.db")), IoError);
 }
 
 TEST(StatsGroup, Names) {

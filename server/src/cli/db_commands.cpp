@@ -11,6 +11,7 @@
 #include "pickcell/core/errors.hpp"
 #include "pickcell/core/recipe_library.hpp"
 #include "pickcell/db/trial_store.hpp"
+#include "pickcell/db/trial_writer.hpp"
 #include "pickcell/drivers/sim/sim_cell.hpp"
 #include "pickcell/server/cli_commands.hpp"
 #include "pickcell/server/recipe_file.hpp"
@@ -24,34 +25,6 @@ Recipe recipe_by_name_or_file(const std::string& name_or_file) {
   throw InvalidInput("recipe \"" + name_or_file + "\" is neither a file nor a built-in recipe");
 }
 
-/// Logs each finished trial: classify from its signals, then write it.
-class StoreObserver : public CycleObserver {
- public:
-  StoreObserver(db::TrialStore& store, std::int64_t cycle, std::int64_t version,
-                const Recipe& recipe)
-      : store_(store), cycle_(cycle), version_(version), recipe_(recipe) {}
-  void on_phase(std::uint64_t trial, const PhaseMarker& marker) override {
-    if (marker.phase == Phase::kCapture)
-      current_ = store_.begin_trial(cycle_, version_, recipe_, trial);
-  }
-  void on_trial(const TrialRecord& record) override {
-    if (current_ == 0) current_ = store_.begin_trial(cycle_, version_, recipe_, record.index);
-    store_.complete_trial(current_, record, classify_trial(record, recipe_.signals),
-                          analyse_traces(record, recipe_.signals));
-    current_ = 0;
-    ++written_;
-  }
-  int written() const { return written_; }
-
- private:
-  db::TrialStore& store_;
-  std::int64_t cycle_;
-  std::int64_t version_;
-  const Recipe& recipe_;
-  std::int64_t current_ = 0;
-  int written_ = 0;
-};
-
 struct BatchOptions {
   std::string recipe;
   int trials = 10;
@@ -62,8 +35,7 @@ struct BatchOptions {
 int run_batch(const BatchOptions& options) {
   try {
     const Recipe recipe = recipe_by_name_or_file(options.recipe);
-    db::TrialStore store(options.db);
-    const std::int64_t version = store.save_recipe(recipe);
+    db::TrialWriter writer(options.db);
     sim::SimConfig config;
     config.seed = options.seed;
     config.product = recipe.product;
@@ -73,11 +45,16 @@ int run_batch(const BatchOptions& options) {
     const RasterEdgeModel edge_model;
     PickCycle cycle(cell.ports(), CycleSettings{}, edge_model);
     CycleRunner runner(cycle, cell.ports().clock);
-    const std::int64_t cycle_id = store.start_cycle(version, options.trials);
-    StoreObserver observer(store, cycle_id, version, recipe);
-    const CycleSummary summary = runner.run(recipe, options.trials, 0, &observer);
-    store.end_cycle(cycle_id, std::string(to_string(summary.end)));
-    std::cout << "logged " << observer.written() << " trials of " << recipe.name << " to "
+    writer.begin_cycle(recipe, options.trials);
+    const CycleSummary summary = runner.run(recipe, options.trials, 0, &writer);
+    writer.end_cycle(std::string(to_string(summary.end)));
+    writer.flush();
+    if (writer.rejected() > 0) {
+      std::cerr << "pickcell batch: the database fell behind; " << writer.rejected()
+                << " records were refused\n";
+      return kExitInternal;
+    }
+    std::cout << "logged " << writer.written() << " trials of " << recipe.name << " to "
               << options.db << "\n";
     return 0;
   } catch (const pickcell::Error& e) {

@@ -107,7 +107,8 @@ class TrialStore {
   std::vector<StatsRow> stats(StatsGroup group);
   /// Trials matching the filter, newest first, at most `limit`, before the id
   /// the previous page ended at (keyset pagination: stable while trials arrive).
-  TrialPage list_trials(const TrialFilter& filter, std::optional<std::int64_t> before_id, int limit);
+  TrialPage list_trials(const TrialFilter& filter, std::optional<std::int64_t> before_id,
+                        int limit);
   /// One trial with its traces and events, if it exists.
   std::optional<TrialDetail> trial(std::int64_t id);
   /// Recounts the outcome counts from the trials (after a bulk import).

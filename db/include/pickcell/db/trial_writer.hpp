@@ -1,0 +1,77 @@
+#pragma once
+// The database writer: one thread owns the TrialStore and writes each trial in
+// one transaction; the cycle hands it work through a bounded queue and never
+// waits on the disk.
+
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+#include <variant>
+
+#include "pickcell/core/cycle/pick_cycle.hpp"
+#include "pickcell/db/trial_store.hpp"
+
+namespace pickcell::db {
+
+/// A CycleObserver that logs trials to the store on its own thread.
+///
+/// When the queue is full the cycle is not made to wait: the trial is refused
+/// and counted in rejected(), which the cell runtime must treat as an alarm
+/// (hold the cell), since losing trials silently is not an option.
+class TrialWriter final : public CycleObserver {
+ public:
+  /// Opens the store on the writer thread; throws what TrialStore throws.
+  TrialWriter(const std::filesystem::path& path, std::size_t capacity = 64);
+  ~TrialWriter() override;
+  TrialWriter(const TrialWriter&) = delete;
+  TrialWriter& operator=(const TrialWriter&) = delete;
+
+  /// The cycle whose trials follow, and the recipe version they run.
+  void begin_cycle(const Recipe& recipe, int requested_trials);
+  void end_cycle(const std::string& reason);
+
+  void on_phase(std::uint64_t trial, const PhaseMarker& marker) override;
+  void on_trial(const TrialRecord& record) override;
+
+  /// Blocks until everything queued is written (for shutdown and tests).
+  void flush();
+  std::size_t written() const;
+  std::size_t rejected() const;
+
+ private:
+  struct BeginCycle {
+    Recipe recipe;
+    int requested;
+  };
+  struct EndCycle {
+    std::string reason;
+  };
+  struct BeginTrial {
+    std::uint64_t index;
+  };
+  struct CompleteTrial {
+    TrialRecord record;
+  };
+  using Job = std::variant<BeginCycle, EndCycle, BeginTrial, CompleteTrial>;
+
+  bool enqueue(Job job);
+  void run();
+
+  const std::size_t capacity_;
+  mutable std::mutex mutex_;
+  std::condition_variable work_ready_;
+  std::condition_variable drained_;
+  std::deque<Job> jobs_;
+  bool busy_ = false;
+  bool stopping_ = false;
+  std::size_t written_ = 0;
+  std::size_t rejected_ = 0;
+  std::exception_ptr open_error_;
+  std::filesystem::path path_;
+  std::thread thread_;
+};
+
+}  // namespace pickcell::db

@@ -1,0 +1,118 @@
+#include "pickcell/db/trial_writer.hpp"
+
+#include <future>
+
+#include "pickcell/core/classify/trial_classifier.hpp"
+
+namespace pickcell::db {
+
+TrialWriter::TrialWriter(const std::filesystem::path& path, std::size_t capacity)
+    : capacity_(capacity), path_(path) {
+  std::promise<void> opened;
+  auto ready = opened.get_future();
+  thread_ = std::thread([this, &opened] {
+    std::unique_ptr<TrialStore> store;
+    try {
+      store = std::make_unique<TrialStore>(path_);
+      opened.set_value();
+    } catch (...) {
+      opened.set_exception(std::current_exception());
+      return;
+    }
+    // Writer state lives on this thread only.
+    std::int64_t cycle_id = 0;
+    std::int64_t version_id = 0;
+    Recipe recipe;
+    std::int64_t trial_id = 0;
+    for (;;) {
+      Job job;
+      {
+        std::unique_lock lock(mutex_);
+        work_ready_.wait(lock, [&] { return stopping_ || !jobs_.empty(); });
+        if (jobs_.empty()) return;  // stopping, and everything written
+        job = std::move(jobs_.front());
+        jobs_.pop_front();
+        busy_ = true;
+      }
+      if (auto* begin = std::get_if<BeginCycle>(&job)) {
+        recipe = begin->recipe;
+        version_id = store->save_recipe(recipe);
+        cycle_id = store->start_cycle(version_id, begin->requested);
+      } else if (auto* end = std::get_if<EndCycle>(&job)) {
+        if (cycle_id) store->end_cycle(cycle_id, end->reason);
+      } else if (auto* trial = std::get_if<BeginTrial>(&job)) {
+        trial_id = store->begin_trial(cycle_id, version_id, recipe, trial->index);
+      } else if (auto* complete = std::get_if<CompleteTrial>(&job)) {
+        const TrialRecord& record = complete->record;
+        if (!trial_id) trial_id = store->begin_trial(cycle_id, version_id, recipe, record.index);
+        store->complete_trial(trial_id, record, classify_trial(record, recipe.signals),
+                              analyse_traces(record, recipe.signals));
+        trial_id = 0;
+        std::lock_guard lock(mutex_);
+        ++written_;
+      }
+      {
+        std::lock_guard lock(mutex_);
+        busy_ = false;
+        if (jobs_.empty()) drained_.notify_all();
+      }
+    }
+  });
+  try {
+    ready.get();
+  } catch (...) {
+    thread_.join();
+    throw;
+  }
+}
+
+TrialWriter::~TrialWriter() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  work_ready_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+bool TrialWriter::enqueue(Job job) {
+  {
+    std::lock_guard lock(mutex_);
+    if (jobs_.size() >= capacity_) {
+      ++rejected_;
+      return false;
+    }
+    jobs_.push_back(std::move(job));
+  }
+  work_ready_.notify_one();
+  return true;
+}
+
+void TrialWriter::begin_cycle(const Recipe& recipe, int requested_trials) {
+  enqueue(BeginCycle{recipe, requested_trials});
+}
+
+void TrialWriter::end_cycle(const std::string& reason) { enqueue(EndCycle{reason}); }
+
+void TrialWriter::on_phase(std::uint64_t trial, const PhaseMarker& marker) {
+  if (marker.phase == Phase::kCapture) enqueue(BeginTrial{trial});
+}
+
+void TrialWriter::on_trial(const TrialRecord& record) { enqueue(CompleteTrial{record}); }
+
+void TrialWriter::flush() {
+  std::unique_lock lock(mutex_);
+  drained_.wait(lock, [&] { return jobs_.empty() && !busy_; });
+}
+
+std::size_t TrialWriter::written() const {
+  std::lock_guard lock(mutex_);
+  return written_;
+}
+
+std::size_t TrialWriter::rejected() const {
+  std::lock_guard lock(mutex_);
+  return rejected_;
+}
+
+}  // namespace pickcell::db
