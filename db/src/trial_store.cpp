@@ -98,6 +98,19 @@ const std::vector<const char*>& migrations() {
         SELECT substr(started_utc, 1, 10), recipe_name, strategy, product, outcome, count(*)
         FROM trials WHERE state = 'completed' GROUP BY 1, 2, 3, 4, 5;
       )sql",
+      // 2 -> 3: samples of a running trial, written as they arrive, so that a
+      // trial cut short by a crash keeps the traces it had.
+      R"sql(
+      CREATE TABLE trace_chunks (
+        trial_id INTEGER NOT NULL REFERENCES trials(id) ON DELETE CASCADE,
+        cup INTEGER NOT NULL,
+        seq INTEGER NOT NULL,
+        first_s REAL NOT NULL,
+        last_s REAL NOT NULL,
+        samples BLOB NOT NULL,
+        PRIMARY KEY (trial_id, cup, seq)
+      ) WITHOUT ROWID;
+      )sql",
   };
   return steps;
 }
@@ -352,10 +365,81 @@ void TrialStore::rebuild_outcome_counts() {
   transaction.commit();
 }
 
+void TrialStore::append_samples(std::int64_t trial_id, const std::vector<VacuumSample>& samples) {
+  std::map<int, std::vector<float>> values;
+  std::map<int, std::pair<double, double>> span;
+  for (const VacuumSample& s : samples) {
+    values[s.cup].push_back(s.vacuum_pa);
+    auto [it, inserted] = span.try_emplace(s.cup, s.t_s, s.t_s);
+    if (!inserted) it->second.second = s.t_s;
+  }
+  SQLite::Transaction transaction(db_);
+  SQLite::Statement insert(
+      db_,
+      "INSERT INTO trace_chunks (trial_id, cup, seq, first_s, last_s, samples) VALUES "
+      "(?, ?, (SELECT coalesce(max(seq), -1) + 1 FROM trace_chunks WHERE trial_id = ? "
+      "AND cup = ?), ?, ?, ?)");
+  for (const auto& [cup, v] : values) {
+    const std::string blob = encode_f32le(v);
+    insert.bind(1, trial_id);
+    insert.bind(2, cup);
+    insert.bind(3, trial_id);
+    insert.bind(4, cup);
+    insert.bind(5, span[cup].first);
+    insert.bind(6, span[cup].second);
+    insert.bind(7, blob.data(), static_cast<int>(blob.size()));
+    insert.exec();
+    insert.reset();
+  }
+  transaction.commit();
+}
+
 int TrialStore::abort_interrupted_trials() {
-  return db_.exec(
+  SQLite::Transaction transaction(db_);
+  // Keep what a cut-short trial had: its chunks become its traces.
+  SQLite::Statement running(db_, "SELECT id FROM trials WHERE state = 'running'");
+  std::vector<std::int64_t> ids;
+  while (running.executeStep()) ids.push_back(running.getColumn(0).getInt64());
+  for (const std::int64_t id : ids) {
+    SQLite::Statement chunks(
+        db_,
+        "SELECT cup, first_s, last_s, samples FROM trace_chunks WHERE trial_id = ? "
+        "ORDER BY cup, seq");
+    chunks.bind(1, id);
+    std::map<int, std::vector<float>> values;
+    std::map<int, std::pair<double, double>> span;
+    while (chunks.executeStep()) {
+      const int cup = chunks.getColumn(0).getInt();
+      const auto v = decode_f32le(chunks.getColumn(3).getString());
+      values[cup].insert(values[cup].end(), v.begin(), v.end());
+      auto [it, inserted] =
+          span.try_emplace(cup, chunks.getColumn(1).getDouble(), chunks.getColumn(2).getDouble());
+      if (!inserted) it->second.second = chunks.getColumn(2).getDouble();
+    }
+    SQLite::Statement trace(
+        db_,
+        "INSERT OR REPLACE INTO traces (trial_id, cup, sample_rate_hz, start_s, encoding, "
+        "samples) VALUES (?, ?, ?, ?, ?, ?)");
+    for (const auto& [cup, v] : values) {
+      const auto [first, last] = span[cup];
+      const std::string blob = encode_f32le(v);
+      trace.bind(1, id);
+      trace.bind(2, cup);
+      trace.bind(3, v.size() > 1 && last > first ? (v.size() - 1) / (last - first) : 0.0);
+      trace.bind(4, first);
+      trace.bind(5, kTraceEncoding);
+      trace.bind(6, blob.data(), static_cast<int>(blob.size()));
+      trace.exec();
+      trace.reset();
+    }
+  }
+  db_.exec(
+      "DELETE FROM trace_chunks WHERE trial_id IN (SELECT id FROM trials WHERE state = 'running')");
+  const int aborted = db_.exec(
       "UPDATE trials SET state = 'aborted', outcome = 'aborted', "
       "reason = 'interrupted: the process ended during the trial' WHERE state = 'running'");
+  transaction.commit();
+  return aborted;
 }
 
 long TrialStore::count_trials(const std::string& state) {

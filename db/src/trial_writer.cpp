@@ -32,6 +32,7 @@ TrialWriter::TrialWriter(const std::filesystem::path& path, std::size_t capacity
         if (jobs_.empty()) return;  // stopping, and everything written
         job = std::move(jobs_.front());
         jobs_.pop_front();
+        if (std::holds_alternative<Samples>(job)) --queued_samples_;
         busy_ = true;
       }
       if (auto* begin = std::get_if<BeginCycle>(&job)) {
@@ -42,6 +43,8 @@ TrialWriter::TrialWriter(const std::filesystem::path& path, std::size_t capacity
         if (cycle_id) store->end_cycle(cycle_id, end->reason);
       } else if (auto* trial = std::get_if<BeginTrial>(&job)) {
         trial_id = store->begin_trial(cycle_id, version_id, recipe, trial->index);
+      } else if (auto* samples = std::get_if<Samples>(&job)) {
+        if (trial_id) store->append_samples(trial_id, samples->samples);
       } else if (auto* complete = std::get_if<CompleteTrial>(&job)) {
         const TrialRecord& record = complete->record;
         if (!trial_id) trial_id = store->begin_trial(cycle_id, version_id, recipe, record.index);
@@ -75,17 +78,19 @@ TrialWriter::~TrialWriter() {
   if (thread_.joinable()) thread_.join();
 }
 
-bool TrialWriter::enqueue(Job job) {
+void TrialWriter::enqueue(Job job) {
   {
     std::lock_guard lock(mutex_);
-    if (jobs_.size() >= capacity_) {
-      ++rejected_;
-      return false;
+    if (std::holds_alternative<Samples>(job)) {
+      if (queued_samples_ >= capacity_) {
+        ++samples_dropped_;
+        return;
+      }
+      ++queued_samples_;
     }
     jobs_.push_back(std::move(job));
   }
   work_ready_.notify_one();
-  return true;
 }
 
 void TrialWriter::begin_cycle(const Recipe& recipe, int requested_trials) {
@@ -96,6 +101,10 @@ void TrialWriter::end_cycle(const std::string& reason) { enqueue(EndCycle{reason
 
 void TrialWriter::on_phase(std::uint64_t trial, const PhaseMarker& marker) {
   if (marker.phase == Phase::kCapture) enqueue(BeginTrial{trial});
+}
+
+void TrialWriter::on_vacuum(std::uint64_t, const std::vector<VacuumSample>& batch) {
+  enqueue(Samples{batch});
 }
 
 void TrialWriter::on_trial(const TrialRecord& record) { enqueue(CompleteTrial{record}); }
@@ -110,9 +119,9 @@ std::size_t TrialWriter::written() const {
   return written_;
 }
 
-std::size_t TrialWriter::rejected() const {
+std::size_t TrialWriter::samples_dropped() const {
   std::lock_guard lock(mutex_);
-  return rejected_;
+  return samples_dropped_;
 }
 
 }  // namespace pickcell::db

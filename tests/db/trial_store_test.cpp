@@ -72,11 +72,12 @@ TEST_F(TrialStoreTest, OlderSchemaVersionsAreUpgradedAndNewerRefused) {
     raw.exec("UPDATE trials SET state = 'completed', outcome = 'FL' WHERE id = " +
              std::to_string(id));
     raw.exec("DROP TABLE outcome_counts");
+    raw.exec("DROP TABLE trace_chunks");
     raw.exec("PRAGMA user_version = 1");
   }
   {
     db::TrialStore upgraded(path("v1.db"));
-    EXPECT_EQ(upgraded.schema_version(), 2);
+    EXPECT_EQ(upgraded.schema_version(), db::kSchemaVersion);
     const auto rows = upgraded.stats(db::StatsGroup::kStrategy);
     ASSERT_EQ(rows.size(), 1u);
     EXPECT_EQ(rows[0].fl, 1);
@@ -208,9 +209,27 @@ TEST_F(TrialStoreTest, InterruptedTrialsAreAbortedAtTheNextOpen) {
     const auto version = store.save_recipe(recipe);
     store.begin_trial(store.start_cycle(version, 1), version, recipe, 0);
   }  // the process "dies" with the trial running
+  {
+    db::TrialStore store(path("i.db"));  // the next run's trial, cut short after some samples
+    const Recipe recipe = test::recipe("belly-flat");
+    const auto version = store.save_recipe(recipe);
+    const auto id = store.begin_trial(store.start_cycle(version, 1), version, recipe, 0);
+    std::vector<VacuumSample> batch;
+    for (int k = 0; k < 100; ++k) {
+      for (std::uint8_t c = 0; c < 3; ++c)
+        batch.push_back({k * 0.002, c, 1000.0f * static_cast<float>(k)});
+    }
+    store.append_samples(id, batch);
+    store.append_samples(id, batch);
+  }
   db::TrialStore reopened(path("i.db"));
   EXPECT_EQ(reopened.count_trials("running"), 0);
-  EXPECT_EQ(reopened.count_trials("aborted"), 1);
+  EXPECT_EQ(reopened.count_trials("aborted"), 2);
+  const auto partial = reopened.trial(2);
+  ASSERT_TRUE(partial.has_value());
+  EXPECT_EQ(partial->summary.outcome, "aborted");
+  ASSERT_EQ(partial->traces.size(), 3u);
+  EXPECT_EQ(partial->traces[0].vacuum_pa.size(), 200u);
 }
 
 TEST_F(TrialStoreTest, WriterThreadLogsEveryTrialOfACycle) {
@@ -228,7 +247,7 @@ TEST_F(TrialStoreTest, WriterThreadLogsEveryTrialOfACycle) {
     writer.end_cycle("completed");
     writer.flush();
     EXPECT_EQ(writer.written(), 5u);
-    EXPECT_EQ(writer.rejected(), 0u);
+    // Partial-trace batches may be dropped at full simulation speed; trials never.
   }
   db::TrialStore store(path("w.db"));
   EXPECT_EQ(store.count_trials("completed"), 5);

@@ -15,6 +15,8 @@
 #include <random>
 #include <thread>
 
+#include "pickcell/db/trial_store.hpp"
+
 namespace pickcell {
 namespace {
 
@@ -103,12 +105,16 @@ TEST_F(DbCli, KilledBatchesLoseNoCompletedTrial) {
     waitpid(child, &status, 0);
     ASSERT_TRUE(WIFSIGNALED(status)) << "the batch ended before it was killed";
 
-    // Opening marks interrupted trials aborted; nothing completed is lost.
+    // The next start marks interrupted trials aborted, keeping their samples as
+    // partial traces; nothing completed is lost.
+    { db::TrialStore next_start(db); }
     SQLite::Database raw(db, SQLite::OPEN_READWRITE);
     ASSERT_EQ(raw.execAndGet("PRAGMA integrity_check").getString(), "ok");
     const long completed =
         raw.execAndGet("SELECT count(*) FROM trials WHERE state = 'completed'").getInt64();
     EXPECT_GE(completed, completed_before);
+    EXPECT_EQ(raw.execAndGet("SELECT count(*) FROM trace_chunks").getInt(), 0);
+    EXPECT_EQ(raw.execAndGet("SELECT count(*) FROM trials WHERE state = 'running'").getInt(), 0);
     completed_before = completed;
     // Every completed trial has its three traces and its events.
     EXPECT_EQ(raw.execAndGet("SELECT count(*) FROM trials t WHERE state = 'completed' AND "

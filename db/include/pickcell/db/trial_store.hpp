@@ -20,7 +20,7 @@
 namespace pickcell::db {
 
 /// The schema version this build writes; open() upgrades older files to it.
-inline constexpr int kSchemaVersion = 2;
+inline constexpr int kSchemaVersion = 3;
 
 /// One group of the failure-rate table (Table I of the meat paper).
 struct StatsRow {
@@ -100,7 +100,10 @@ class TrialStore {
   void complete_trial(std::int64_t trial_id, const TrialRecord& record,
                       const Classification& verdict, const TrialAnalytics& analytics);
 
-  /// Trials left running by a crash become aborted; returns how many.
+  /// Stores samples of a running trial as they arrive (one transaction).
+  void append_samples(std::int64_t trial_id, const std::vector<VacuumSample>& samples);
+  /// Trials left running by a crash become aborted, keeping the samples they
+  /// had as their traces; returns how many.
   int abort_interrupted_trials();
 
   /// The failure-rate table, from the outcome counts kept with every trial.

@@ -18,9 +18,10 @@ namespace pickcell::db {
 
 /// A CycleObserver that logs trials to the store on its own thread.
 ///
-/// When the queue is full the cycle is not made to wait: the trial is refused
-/// and counted in rejected(), which the cell runtime must treat as an alarm
-/// (hold the cell), since losing trials silently is not an option.
+/// Sample batches of a running trial (kept only so that a crash leaves partial
+/// traces) are bounded: past `capacity` queued batches, new ones are dropped and
+/// counted, and the cycle is never made to wait. Trial starts and completions
+/// are few and always queued: a completed trial is never dropped.
 class TrialWriter final : public CycleObserver {
  public:
   /// Opens the store on the writer thread; throws what TrialStore throws.
@@ -34,12 +35,14 @@ class TrialWriter final : public CycleObserver {
   void end_cycle(const std::string& reason);
 
   void on_phase(std::uint64_t trial, const PhaseMarker& marker) override;
+  void on_vacuum(std::uint64_t trial, const std::vector<VacuumSample>& batch) override;
   void on_trial(const TrialRecord& record) override;
 
   /// Blocks until everything queued is written (for shutdown and tests).
   void flush();
   std::size_t written() const;
-  std::size_t rejected() const;
+  /// Sample batches dropped because the disk fell behind (partial traces only).
+  std::size_t samples_dropped() const;
 
  private:
   struct BeginCycle {
@@ -52,12 +55,15 @@ class TrialWriter final : public CycleObserver {
   struct BeginTrial {
     std::uint64_t index;
   };
+  struct Samples {
+    std::vector<VacuumSample> samples;
+  };
   struct CompleteTrial {
     TrialRecord record;
   };
-  using Job = std::variant<BeginCycle, EndCycle, BeginTrial, CompleteTrial>;
+  using Job = std::variant<BeginCycle, EndCycle, BeginTrial, Samples, CompleteTrial>;
 
-  bool enqueue(Job job);
+  void enqueue(Job job);
   void run();
 
   const std::size_t capacity_;
@@ -68,7 +74,8 @@ class TrialWriter final : public CycleObserver {
   bool busy_ = false;
   bool stopping_ = false;
   std::size_t written_ = 0;
-  std::size_t rejected_ = 0;
+  std::size_t queued_samples_ = 0;
+  std::size_t samples_dropped_ = 0;
   std::exception_ptr open_error_;
   std::filesystem::path path_;
   std::thread thread_;
