@@ -342,6 +342,10 @@ void TrialStore::complete_trial(std::int64_t trial_id, const TrialRecord& record
     trace.exec();
     trace.reset();
   }
+  // The complete traces replace the chunks written while the trial ran.
+  SQLite::Statement drop_chunks(db_, "DELETE FROM trace_chunks WHERE trial_id = ?");
+  drop_chunks.bind(1, trial_id);
+  drop_chunks.exec();
   SQLite::Statement event(
       db_, "INSERT INTO events (trial_id, phase, start_s, end_s) VALUES (?, ?, ?, ?)");
   for (const PhaseMarker& m : record.phases) {
