@@ -170,9 +170,27 @@ StatsGroup stats_group_from_string(const std::string& text) {
                      "group_by");
 }
 
-TrialStore::TrialStore(const std::filesystem::path& path) : db_(open_database(path)) {
-  migrate();
-  abort_interrupted_trials();
+TrialStore::TrialStore(const std::filesystem::path& path, StoreLimits limits)
+    : path_(path.string()), db_(open_database(path)) {
+  if (limits.max_size_bytes > 0) {
+    const std::int64_t page = db_.execAndGet("PRAGMA page_size").getInt64();
+    db_.exec("PRAGMA max_page_count = " +
+             std::to_string(std::max<std::int64_t>(1, limits.max_size_bytes / page)));
+  }
+  guarded("prepare the database", [&] {
+    migrate();
+    abort_interrupted_trials();
+  });
+}
+
+template <typename Write>
+auto TrialStore::guarded(const char* what, Write&& write) -> decltype(write()) {
+  try {
+    return write();
+  } catch (const SQLite::Exception& e) {
+    // The failed write's transaction has been rolled back by its guard.
+    throw IoError(path_ + ": cannot " + what + " (" + e.what() + ")");
+  }
 }
 
 int TrialStore::schema_version() { return db_.execAndGet("PRAGMA user_version").getInt(); }
@@ -192,45 +210,47 @@ void TrialStore::migrate() {
 }
 
 std::int64_t TrialStore::save_recipe(const Recipe& recipe) {
-  validate(recipe);
-  const std::string text = recipe_to_json(recipe).dump();
-  SQLite::Transaction transaction(db_);
-  SQLite::Statement find(db_, "SELECT id FROM recipes WHERE name = ?");
-  find.bind(1, recipe.name);
-  std::int64_t recipe_id = 0;
-  if (find.executeStep()) {
-    recipe_id = find.getColumn(0).getInt64();
-  } else {
-    SQLite::Statement insert(db_, "INSERT INTO recipes (name, created_utc) VALUES (?, ?)");
-    insert.bind(1, recipe.name);
-    insert.bind(2, utc_now());
-    insert.exec();
-    recipe_id = db_.getLastInsertRowid();
-  }
-  SQLite::Statement latest(db_,
-                           "SELECT id, version, json FROM recipe_versions WHERE recipe_id = ? "
-                           "ORDER BY version DESC LIMIT 1");
-  latest.bind(1, recipe_id);
-  int version = 0;
-  if (latest.executeStep()) {
-    if (latest.getColumn(2).getString() == text) {
-      const std::int64_t id = latest.getColumn(0).getInt64();
-      transaction.commit();
-      return id;
+  return guarded("save the recipe", [&] {
+    validate(recipe);
+    const std::string text = recipe_to_json(recipe).dump();
+    SQLite::Transaction transaction(db_);
+    SQLite::Statement find(db_, "SELECT id FROM recipes WHERE name = ?");
+    find.bind(1, recipe.name);
+    std::int64_t recipe_id = 0;
+    if (find.executeStep()) {
+      recipe_id = find.getColumn(0).getInt64();
+    } else {
+      SQLite::Statement insert(db_, "INSERT INTO recipes (name, created_utc) VALUES (?, ?)");
+      insert.bind(1, recipe.name);
+      insert.bind(2, utc_now());
+      insert.exec();
+      recipe_id = db_.getLastInsertRowid();
     }
-    version = latest.getColumn(1).getInt();
-  }
-  SQLite::Statement insert(db_,
-                           "INSERT INTO recipe_versions (recipe_id, version, json, created_utc) "
-                           "VALUES (?, ?, ?, ?)");
-  insert.bind(1, recipe_id);
-  insert.bind(2, version + 1);
-  insert.bind(3, text);
-  insert.bind(4, utc_now());
-  insert.exec();
-  const std::int64_t id = db_.getLastInsertRowid();
-  transaction.commit();
-  return id;
+    SQLite::Statement latest(db_,
+                             "SELECT id, version, json FROM recipe_versions WHERE recipe_id = ? "
+                             "ORDER BY version DESC LIMIT 1");
+    latest.bind(1, recipe_id);
+    int version = 0;
+    if (latest.executeStep()) {
+      if (latest.getColumn(2).getString() == text) {
+        const std::int64_t id = latest.getColumn(0).getInt64();
+        transaction.commit();
+        return id;
+      }
+      version = latest.getColumn(1).getInt();
+    }
+    SQLite::Statement insert(db_,
+                             "INSERT INTO recipe_versions (recipe_id, version, json, created_utc) "
+                             "VALUES (?, ?, ?, ?)");
+    insert.bind(1, recipe_id);
+    insert.bind(2, version + 1);
+    insert.bind(3, text);
+    insert.bind(4, utc_now());
+    insert.exec();
+    const std::int64_t id = db_.getLastInsertRowid();
+    transaction.commit();
+    return id;
+  });
 }
 
 std::optional<std::pair<std::int64_t, Recipe>> TrialStore::latest_recipe(const std::string& name) {
@@ -245,118 +265,127 @@ std::optional<std::pair<std::int64_t, Recipe>> TrialStore::latest_recipe(const s
 }
 
 std::int64_t TrialStore::start_cycle(std::int64_t recipe_version_id, int requested_trials) {
-  SQLite::Statement insert(db_,
-                           "INSERT INTO cycles (recipe_version_id, requested_trials, started_utc) "
-                           "VALUES (?, ?, ?)");
-  insert.bind(1, recipe_version_id);
-  insert.bind(2, requested_trials);
-  insert.bind(3, utc_now());
-  insert.exec();
-  return db_.getLastInsertRowid();
+  return guarded("start the cycle", [&] {
+    SQLite::Statement insert(
+        db_,
+        "INSERT INTO cycles (recipe_version_id, requested_trials, started_utc) "
+        "VALUES (?, ?, ?)");
+    insert.bind(1, recipe_version_id);
+    insert.bind(2, requested_trials);
+    insert.bind(3, utc_now());
+    insert.exec();
+    return db_.getLastInsertRowid();
+  });
 }
 
 void TrialStore::end_cycle(std::int64_t cycle_id, const std::string& reason) {
-  SQLite::Statement update(db_, "UPDATE cycles SET ended_utc = ?, end_reason = ? WHERE id = ?");
-  update.bind(1, utc_now());
-  update.bind(2, reason);
-  update.bind(3, cycle_id);
-  update.exec();
+  guarded("end the cycle", [&] {
+    SQLite::Statement update(db_, "UPDATE cycles SET ended_utc = ?, end_reason = ? WHERE id = ?");
+    update.bind(1, utc_now());
+    update.bind(2, reason);
+    update.bind(3, cycle_id);
+    update.exec();
+  });
 }
 
 std::int64_t TrialStore::begin_trial(std::int64_t cycle_id, std::int64_t recipe_version_id,
                                      const Recipe& recipe, std::uint64_t index) {
-  SQLite::Statement insert(
-      db_,
-      "INSERT INTO trials (cycle_id, recipe_version_id, trial_index, recipe_name, "
-      "strategy, product, started_utc, state) VALUES (?, ?, ?, ?, ?, ?, ?, 'running')");
-  insert.bind(1, cycle_id);
-  insert.bind(2, recipe_version_id);
-  insert.bind(3, static_cast<std::int64_t>(index));
-  insert.bind(4, recipe.name);
-  insert.bind(5, std::string(to_string(recipe.strategy)));
-  insert.bind(6, std::string(to_string(recipe.product)));
-  insert.bind(7, utc_now());
-  insert.exec();
-  return db_.getLastInsertRowid();
+  return guarded("start the trial", [&] {
+    SQLite::Statement insert(
+        db_,
+        "INSERT INTO trials (cycle_id, recipe_version_id, trial_index, recipe_name, "
+        "strategy, product, started_utc, state) VALUES (?, ?, ?, ?, ?, ?, ?, 'running')");
+    insert.bind(1, cycle_id);
+    insert.bind(2, recipe_version_id);
+    insert.bind(3, static_cast<std::int64_t>(index));
+    insert.bind(4, recipe.name);
+    insert.bind(5, std::string(to_string(recipe.strategy)));
+    insert.bind(6, std::string(to_string(recipe.product)));
+    insert.bind(7, utc_now());
+    insert.exec();
+    return db_.getLastInsertRowid();
+  });
 }
 
 void TrialStore::complete_trial(std::int64_t trial_id, const TrialRecord& record,
                                 const Classification& verdict, const TrialAnalytics& analytics) {
-  SQLite::Transaction transaction(db_);
-  SQLite::Statement update(
-      db_,
-      "UPDATE trials SET ended_utc = ?, state = ?, outcome = ?, reason = ?, confidence = ?, "
-      "failed_cup = ?, duration_s = ?, expected_mass_kg = ?, plan_json = ?, "
-      "analytics_json = ? WHERE id = ?");
-  const bool aborted = verdict.outcome == TrialOutcome::kAborted;
-  update.bind(1, utc_now());
-  update.bind(2, aborted ? "aborted" : "completed");
-  update.bind(3, std::string(to_string(verdict.outcome)));
-  update.bind(4, verdict.reason);
-  update.bind(5, verdict.confidence);
-  if (verdict.cup >= 0) {
-    update.bind(6, verdict.cup);
-  } else {
-    update.bind(6);
-  }
-  update.bind(7, record.duration_s());
-  update.bind(8, record.expected_mass_kg);
-  update.bind(9, record.plan ? plan_to_json(*record.plan).dump() : std::string("null"));
-  update.bind(10, analytics_json(analytics).dump());
-  update.bind(11, trial_id);
-  update.exec();
-  if (!aborted) {
-    SQLite::Statement count(
+  guarded("write the trial", [&] {
+    SQLite::Transaction transaction(db_);
+    SQLite::Statement update(
         db_,
-        "INSERT INTO outcome_counts (day, recipe_name, strategy, product, outcome, n) "
-        "SELECT substr(started_utc, 1, 10), recipe_name, strategy, product, outcome, 1 "
-        "FROM trials WHERE id = ? "
-        "ON CONFLICT (day, recipe_name, strategy, product, outcome) DO UPDATE SET n = n + 1");
-    count.bind(1, trial_id);
-    count.exec();
-  }
+        "UPDATE trials SET ended_utc = ?, state = ?, outcome = ?, reason = ?, confidence = ?, "
+        "failed_cup = ?, duration_s = ?, expected_mass_kg = ?, plan_json = ?, "
+        "analytics_json = ? WHERE id = ?");
+    const bool aborted = verdict.outcome == TrialOutcome::kAborted;
+    update.bind(1, utc_now());
+    update.bind(2, aborted ? "aborted" : "completed");
+    update.bind(3, std::string(to_string(verdict.outcome)));
+    update.bind(4, verdict.reason);
+    update.bind(5, verdict.confidence);
+    if (verdict.cup >= 0) {
+      update.bind(6, verdict.cup);
+    } else {
+      update.bind(6);
+    }
+    update.bind(7, record.duration_s());
+    update.bind(8, record.expected_mass_kg);
+    update.bind(9, record.plan ? plan_to_json(*record.plan).dump() : std::string("null"));
+    update.bind(10, analytics_json(analytics).dump());
+    update.bind(11, trial_id);
+    update.exec();
+    if (!aborted) {
+      SQLite::Statement count(
+          db_,
+          "INSERT INTO outcome_counts (day, recipe_name, strategy, product, outcome, n) "
+          "SELECT substr(started_utc, 1, 10), recipe_name, strategy, product, outcome, 1 "
+          "FROM trials WHERE id = ? "
+          "ON CONFLICT (day, recipe_name, strategy, product, outcome) DO UPDATE SET n = n + 1");
+      count.bind(1, trial_id);
+      count.exec();
+    }
 
-  // Traces: each cup's samples in time order.
-  std::map<int, std::vector<float>> samples;
-  std::map<int, std::pair<double, double>> span;
-  for (const VacuumSample& s : record.vacuum) {
-    samples[s.cup].push_back(s.vacuum_pa);
-    auto [it, inserted] = span.try_emplace(s.cup, s.t_s, s.t_s);
-    if (!inserted) it->second.second = s.t_s;
-  }
-  SQLite::Statement trace(
-      db_,
-      "INSERT INTO traces (trial_id, cup, sample_rate_hz, start_s, encoding, samples) "
-      "VALUES (?, ?, ?, ?, ?, ?)");
-  for (const auto& [cup, values] : samples) {
-    const auto [first, last] = span[cup];
-    const double rate =
-        values.size() > 1 && last > first ? (values.size() - 1) / (last - first) : 0.0;
-    const std::string blob = encode_f32le(values);
-    trace.bind(1, trial_id);
-    trace.bind(2, cup);
-    trace.bind(3, rate);
-    trace.bind(4, first);
-    trace.bind(5, kTraceEncoding);
-    trace.bind(6, blob.data(), static_cast<int>(blob.size()));
-    trace.exec();
-    trace.reset();
-  }
-  // The complete traces replace the chunks written while the trial ran.
-  SQLite::Statement drop_chunks(db_, "DELETE FROM trace_chunks WHERE trial_id = ?");
-  drop_chunks.bind(1, trial_id);
-  drop_chunks.exec();
-  SQLite::Statement event(
-      db_, "INSERT INTO events (trial_id, phase, start_s, end_s) VALUES (?, ?, ?, ?)");
-  for (const PhaseMarker& m : record.phases) {
-    event.bind(1, trial_id);
-    event.bind(2, std::string(to_string(m.phase)));
-    event.bind(3, m.start_s);
-    event.bind(4, m.end_s);
-    event.exec();
-    event.reset();
-  }
-  transaction.commit();
+    // Traces: each cup's samples in time order.
+    std::map<int, std::vector<float>> samples;
+    std::map<int, std::pair<double, double>> span;
+    for (const VacuumSample& s : record.vacuum) {
+      samples[s.cup].push_back(s.vacuum_pa);
+      auto [it, inserted] = span.try_emplace(s.cup, s.t_s, s.t_s);
+      if (!inserted) it->second.second = s.t_s;
+    }
+    SQLite::Statement trace(
+        db_,
+        "INSERT INTO traces (trial_id, cup, sample_rate_hz, start_s, encoding, samples) "
+        "VALUES (?, ?, ?, ?, ?, ?)");
+    for (const auto& [cup, values] : samples) {
+      const auto [first, last] = span[cup];
+      const double rate =
+          values.size() > 1 && last > first ? (values.size() - 1) / (last - first) : 0.0;
+      const std::string blob = encode_f32le(values);
+      trace.bind(1, trial_id);
+      trace.bind(2, cup);
+      trace.bind(3, rate);
+      trace.bind(4, first);
+      trace.bind(5, kTraceEncoding);
+      trace.bind(6, blob.data(), static_cast<int>(blob.size()));
+      trace.exec();
+      trace.reset();
+    }
+    // The complete traces replace the chunks written while the trial ran.
+    SQLite::Statement drop_chunks(db_, "DELETE FROM trace_chunks WHERE trial_id = ?");
+    drop_chunks.bind(1, trial_id);
+    drop_chunks.exec();
+    SQLite::Statement event(
+        db_, "INSERT INTO events (trial_id, phase, start_s, end_s) VALUES (?, ?, ?, ?)");
+    for (const PhaseMarker& m : record.phases) {
+      event.bind(1, trial_id);
+      event.bind(2, std::string(to_string(m.phase)));
+      event.bind(3, m.start_s);
+      event.bind(4, m.end_s);
+      event.exec();
+      event.reset();
+    }
+    transaction.commit();
+  });
 }
 
 void TrialStore::rebuild_outcome_counts() {
@@ -370,32 +399,34 @@ void TrialStore::rebuild_outcome_counts() {
 }
 
 void TrialStore::append_samples(std::int64_t trial_id, const std::vector<VacuumSample>& samples) {
-  std::map<int, std::vector<float>> values;
-  std::map<int, std::pair<double, double>> span;
-  for (const VacuumSample& s : samples) {
-    values[s.cup].push_back(s.vacuum_pa);
-    auto [it, inserted] = span.try_emplace(s.cup, s.t_s, s.t_s);
-    if (!inserted) it->second.second = s.t_s;
-  }
-  SQLite::Transaction transaction(db_);
-  SQLite::Statement insert(
-      db_,
-      "INSERT INTO trace_chunks (trial_id, cup, seq, first_s, last_s, samples) VALUES "
-      "(?, ?, (SELECT coalesce(max(seq), -1) + 1 FROM trace_chunks WHERE trial_id = ? "
-      "AND cup = ?), ?, ?, ?)");
-  for (const auto& [cup, v] : values) {
-    const std::string blob = encode_f32le(v);
-    insert.bind(1, trial_id);
-    insert.bind(2, cup);
-    insert.bind(3, trial_id);
-    insert.bind(4, cup);
-    insert.bind(5, span[cup].first);
-    insert.bind(6, span[cup].second);
-    insert.bind(7, blob.data(), static_cast<int>(blob.size()));
-    insert.exec();
-    insert.reset();
-  }
-  transaction.commit();
+  guarded("write samples", [&] {
+    std::map<int, std::vector<float>> values;
+    std::map<int, std::pair<double, double>> span;
+    for (const VacuumSample& s : samples) {
+      values[s.cup].push_back(s.vacuum_pa);
+      auto [it, inserted] = span.try_emplace(s.cup, s.t_s, s.t_s);
+      if (!inserted) it->second.second = s.t_s;
+    }
+    SQLite::Transaction transaction(db_);
+    SQLite::Statement insert(
+        db_,
+        "INSERT INTO trace_chunks (trial_id, cup, seq, first_s, last_s, samples) VALUES "
+        "(?, ?, (SELECT coalesce(max(seq), -1) + 1 FROM trace_chunks WHERE trial_id = ? "
+        "AND cup = ?), ?, ?, ?)");
+    for (const auto& [cup, v] : values) {
+      const std::string blob = encode_f32le(v);
+      insert.bind(1, trial_id);
+      insert.bind(2, cup);
+      insert.bind(3, trial_id);
+      insert.bind(4, cup);
+      insert.bind(5, span[cup].first);
+      insert.bind(6, span[cup].second);
+      insert.bind(7, blob.data(), static_cast<int>(blob.size()));
+      insert.exec();
+      insert.reset();
+    }
+    transaction.commit();
+  });
 }
 
 int TrialStore::abort_interrupted_trials() {

@@ -6,14 +6,15 @@
 
 namespace pickcell::db {
 
-TrialWriter::TrialWriter(const std::filesystem::path& path, std::size_t capacity)
-    : capacity_(capacity), path_(path) {
+TrialWriter::TrialWriter(const std::filesystem::path& path, std::size_t capacity,
+                         StoreLimits limits)
+    : capacity_(capacity), limits_(limits), path_(path) {
   std::promise<void> opened;
   auto ready = opened.get_future();
   thread_ = std::thread([this, &opened] {
     std::unique_ptr<TrialStore> store;
     try {
-      store = std::make_unique<TrialStore>(path_);
+      store = std::make_unique<TrialStore>(path_, limits_);
       opened.set_value();
     } catch (...) {
       opened.set_exception(std::current_exception());
@@ -35,24 +36,32 @@ TrialWriter::TrialWriter(const std::filesystem::path& path, std::size_t capacity
         if (std::holds_alternative<Samples>(job)) --queued_samples_;
         busy_ = true;
       }
-      if (auto* begin = std::get_if<BeginCycle>(&job)) {
-        recipe = begin->recipe;
-        version_id = store->save_recipe(recipe);
-        cycle_id = store->start_cycle(version_id, begin->requested);
-      } else if (auto* end = std::get_if<EndCycle>(&job)) {
-        if (cycle_id) store->end_cycle(cycle_id, end->reason);
-      } else if (auto* trial = std::get_if<BeginTrial>(&job)) {
-        trial_id = store->begin_trial(cycle_id, version_id, recipe, trial->index);
-      } else if (auto* samples = std::get_if<Samples>(&job)) {
-        if (trial_id) store->append_samples(trial_id, samples->samples);
-      } else if (auto* complete = std::get_if<CompleteTrial>(&job)) {
-        const TrialRecord& record = complete->record;
-        if (!trial_id) trial_id = store->begin_trial(cycle_id, version_id, recipe, record.index);
-        store->complete_trial(trial_id, record, classify_trial(record, recipe.signals),
-                              analyse_traces(record, recipe.signals));
+      try {
+        if (auto* begin = std::get_if<BeginCycle>(&job)) {
+          recipe = begin->recipe;
+          version_id = store->save_recipe(recipe);
+          cycle_id = store->start_cycle(version_id, begin->requested);
+        } else if (auto* end = std::get_if<EndCycle>(&job)) {
+          if (cycle_id) store->end_cycle(cycle_id, end->reason);
+        } else if (auto* trial = std::get_if<BeginTrial>(&job)) {
+          trial_id = store->begin_trial(cycle_id, version_id, recipe, trial->index);
+        } else if (auto* samples = std::get_if<Samples>(&job)) {
+          if (trial_id) store->append_samples(trial_id, samples->samples);
+        } else if (auto* complete = std::get_if<CompleteTrial>(&job)) {
+          const TrialRecord& record = complete->record;
+          if (!trial_id) trial_id = store->begin_trial(cycle_id, version_id, recipe, record.index);
+          store->complete_trial(trial_id, record, classify_trial(record, recipe.signals),
+                                analyse_traces(record, recipe.signals));
+          trial_id = 0;
+          std::lock_guard lock(mutex_);
+          ++written_;
+        }
+      } catch (const std::exception& e) {
+        // The store rolled the write back; the cell runtime decides what to do.
         trial_id = 0;
         std::lock_guard lock(mutex_);
-        ++written_;
+        ++write_errors_;
+        last_error_ = e.what();
       }
       {
         std::lock_guard lock(mutex_);
@@ -117,6 +126,16 @@ void TrialWriter::flush() {
 std::size_t TrialWriter::written() const {
   std::lock_guard lock(mutex_);
   return written_;
+}
+
+std::size_t TrialWriter::write_errors() const {
+  std::lock_guard lock(mutex_);
+  return write_errors_;
+}
+
+std::string TrialWriter::last_error() const {
+  std::lock_guard lock(mutex_);
+  return last_error_;
 }
 
 std::size_t TrialWriter::samples_dropped() const {

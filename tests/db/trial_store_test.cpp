@@ -259,6 +259,40 @@ TEST_F(TrialStoreTest, WriterReportsAnUnopenableDatabase) {
   EXPECT_THROW(db::TrialWriter writer(path("junk.db")), IoError);
 }
 
+TEST_F(TrialStoreTest, AFullDiskFailsTheWriteCleanlyAndKeepsWhatWasWritten) {
+  db::StoreLimits limits;
+  limits.max_size_bytes = 256 * 1024;  // room for a few trials of 3 × ~4500 samples
+  db::TrialStore store(path("full.db"), limits);
+  const Recipe recipe = test::recipe("belly-flat");
+  const auto version = store.save_recipe(recipe);
+  const auto cycle_id = store.start_cycle(version, 100);
+  sim::SimCell cell(sim::SimConfig{}, 0.0);
+  cell.apply_recipe(recipe);
+  cell.start();
+  const RasterEdgeModel edge_model;
+  PickCycle cycle(cell.ports(), CycleSettings{}, edge_model);
+  int written = 0;
+  bool full = false;
+  for (int i = 0; i < 100 && !full; ++i) {
+    const TrialRecord record = cycle.run_trial(recipe, static_cast<std::uint64_t>(i));
+    try {
+      const auto id = store.begin_trial(cycle_id, version, recipe, static_cast<std::uint64_t>(i));
+      store.complete_trial(id, record, classify_trial(record, recipe.signals),
+                           analyse_traces(record, recipe.signals));
+      ++written;
+    } catch (const IoError& e) {
+      full = true;
+      EXPECT_NE(std::string(e.what()).find("full"), std::string::npos) << e.what();
+    }
+  }
+  ASSERT_TRUE(full);
+  EXPECT_GT(written, 0);
+  EXPECT_EQ(store.count_trials("completed"), written);
+  SQLite::Database raw(path("full.db").string());
+  EXPECT_EQ(raw.execAndGet("PRAGMA integrity_check").getString(), "ok");
+  EXPECT_EQ(raw.execAndGet("SELECT count(*) FROM traces").getInt(), 3 * written);
+}
+
 TEST(StatsGroup, Names) {
   EXPECT_EQ(db::stats_group_from_string("day"), db::StatsGroup::kDay);
   EXPECT_THROW(db::stats_group_from_string("colour"), InvalidInput);

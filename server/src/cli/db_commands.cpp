@@ -49,6 +49,10 @@ int run_batch(const BatchOptions& options) {
     const CycleSummary summary = runner.run(recipe, options.trials, 0, &writer);
     writer.end_cycle(std::string(to_string(summary.end)));
     writer.flush();
+    if (writer.write_errors() > 0) {
+      throw IoError(std::to_string(writer.write_errors()) +
+                    " writes failed; the last: " + writer.last_error());
+    }
     std::cout << "logged " << writer.written() << " trials of " << recipe.name << " to "
               << options.db << "\n";
     return 0;

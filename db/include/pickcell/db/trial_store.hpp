@@ -75,12 +75,21 @@ struct TrialDetail {
 enum class StatsGroup { kStrategy, kRecipe, kProduct, kDay };
 StatsGroup stats_group_from_string(const std::string& text);  ///< throws InvalidInput
 
-/// The store. Not thread-safe: one writer thread owns it.
+/// Limits a plant may put on the trial file.
+struct StoreLimits {
+  /// Largest size of the database file; 0 for no limit beyond the disk. A
+  /// write past it fails as a full disk would.
+  std::int64_t max_size_bytes = 0;
+};
+
+/// The store. Not thread-safe: one writer thread owns it. Every write is one
+/// transaction: a failed write (full disk, read-only file) throws IoError and
+/// leaves the file as it was before the write.
 class TrialStore {
  public:
   /// Opens (creating if needed) and migrates. Throws IoError for a file that is
   /// not a database or cannot be opened, and InvalidInput for a newer schema.
-  explicit TrialStore(const std::filesystem::path& path);
+  explicit TrialStore(const std::filesystem::path& path, StoreLimits limits = {});
 
   int schema_version();
 
@@ -122,6 +131,10 @@ class TrialStore {
 
  private:
   void migrate();
+  /// Runs a write, turning SQLite's failures into IoError naming the file.
+  template <typename Write>
+  auto guarded(const char* what, Write&& write) -> decltype(write());
+  std::string path_;
   SQLite::Database db_;
 };
 

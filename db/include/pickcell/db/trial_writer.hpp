@@ -25,7 +25,8 @@ namespace pickcell::db {
 class TrialWriter final : public CycleObserver {
  public:
   /// Opens the store on the writer thread; throws what TrialStore throws.
-  TrialWriter(const std::filesystem::path& path, std::size_t capacity = 64);
+  TrialWriter(const std::filesystem::path& path, std::size_t capacity = 64,
+              StoreLimits limits = {});
   ~TrialWriter() override;
   TrialWriter(const TrialWriter&) = delete;
   TrialWriter& operator=(const TrialWriter&) = delete;
@@ -43,6 +44,9 @@ class TrialWriter final : public CycleObserver {
   std::size_t written() const;
   /// Sample batches dropped because the disk fell behind (partial traces only).
   std::size_t samples_dropped() const;
+  /// Writes that failed (a full disk, a read-only file), and the last reason.
+  std::size_t write_errors() const;
+  std::string last_error() const;
 
  private:
   struct BeginCycle {
@@ -76,6 +80,9 @@ class TrialWriter final : public CycleObserver {
   std::size_t written_ = 0;
   std::size_t queued_samples_ = 0;
   std::size_t samples_dropped_ = 0;
+  std::size_t write_errors_ = 0;
+  std::string last_error_;
+  StoreLimits limits_;
   std::exception_ptr open_error_;
   std::filesystem::path path_;
   std::thread thread_;
