@@ -159,6 +159,48 @@ json analytics_json(const TrialAnalytics& analytics) {
   return {{"cups", cups}};
 }
 
+/// One cup's samples in time order, and the times of the first and last.
+struct CupSamples {
+  std::vector<float> vacuum_pa;
+  double first_s = 0.0;
+  double last_s = 0.0;
+
+  void append(const std::vector<float>& values, double first, double last) {
+    if (vacuum_pa.empty()) first_s = first;
+    vacuum_pa.insert(vacuum_pa.end(), values.begin(), values.end());
+    last_s = last;
+  }
+  double rate_hz() const {
+    return vacuum_pa.size() > 1 && last_s > first_s ? (vacuum_pa.size() - 1) / (last_s - first_s)
+                                                    : 0.0;
+  }
+};
+
+std::map<int, CupSamples> split_by_cup(const std::vector<VacuumSample>& samples) {
+  std::map<int, CupSamples> cups;
+  for (const VacuumSample& s : samples) cups[s.cup].append({s.vacuum_pa}, s.t_s, s.t_s);
+  return cups;
+}
+
+void insert_traces(SQLite::Database& db, std::int64_t trial_id,
+                   const std::map<int, CupSamples>& cups) {
+  SQLite::Statement trace(
+      db,
+      "INSERT OR REPLACE INTO traces (trial_id, cup, sample_rate_hz, start_s, encoding, "
+      "samples) VALUES (?, ?, ?, ?, ?, ?)");
+  for (const auto& [cup, samples] : cups) {
+    const std::string blob = encode_f32le(samples.vacuum_pa);
+    trace.bind(1, trial_id);
+    trace.bind(2, cup);
+    trace.bind(3, samples.rate_hz());
+    trace.bind(4, samples.first_s);
+    trace.bind(5, kTraceEncoding);
+    trace.bind(6, blob.data(), static_cast<int>(blob.size()));
+    trace.exec();
+    trace.reset();
+  }
+}
+
 }  // namespace
 
 StatsGroup stats_group_from_string(const std::string& text) {
@@ -344,32 +386,7 @@ void TrialStore::complete_trial(std::int64_t trial_id, const TrialRecord& record
       count.exec();
     }
 
-    // Traces: each cup's samples in time order.
-    std::map<int, std::vector<float>> samples;
-    std::map<int, std::pair<double, double>> span;
-    for (const VacuumSample& s : record.vacuum) {
-      samples[s.cup].push_back(s.vacuum_pa);
-      auto [it, inserted] = span.try_emplace(s.cup, s.t_s, s.t_s);
-      if (!inserted) it->second.second = s.t_s;
-    }
-    SQLite::Statement trace(
-        db_,
-        "INSERT INTO traces (trial_id, cup, sample_rate_hz, start_s, encoding, samples) "
-        "VALUES (?, ?, ?, ?, ?, ?)");
-    for (const auto& [cup, values] : samples) {
-      const auto [first, last] = span[cup];
-      const double rate =
-          values.size() > 1 && last > first ? (values.size() - 1) / (last - first) : 0.0;
-      const std::string blob = encode_f32le(values);
-      trace.bind(1, trial_id);
-      trace.bind(2, cup);
-      trace.bind(3, rate);
-      trace.bind(4, first);
-      trace.bind(5, kTraceEncoding);
-      trace.bind(6, blob.data(), static_cast<int>(blob.size()));
-      trace.exec();
-      trace.reset();
-    }
+    insert_traces(db_, trial_id, split_by_cup(record.vacuum));
     // The complete traces replace the chunks written while the trial ran.
     SQLite::Statement drop_chunks(db_, "DELETE FROM trace_chunks WHERE trial_id = ?");
     drop_chunks.bind(1, trial_id);
@@ -400,27 +417,21 @@ void TrialStore::rebuild_outcome_counts() {
 
 void TrialStore::append_samples(std::int64_t trial_id, const std::vector<VacuumSample>& samples) {
   guarded("write samples", [&] {
-    std::map<int, std::vector<float>> values;
-    std::map<int, std::pair<double, double>> span;
-    for (const VacuumSample& s : samples) {
-      values[s.cup].push_back(s.vacuum_pa);
-      auto [it, inserted] = span.try_emplace(s.cup, s.t_s, s.t_s);
-      if (!inserted) it->second.second = s.t_s;
-    }
+    const std::map<int, CupSamples> cups = split_by_cup(samples);
     SQLite::Transaction transaction(db_);
     SQLite::Statement insert(
         db_,
         "INSERT INTO trace_chunks (trial_id, cup, seq, first_s, last_s, samples) VALUES "
         "(?, ?, (SELECT coalesce(max(seq), -1) + 1 FROM trace_chunks WHERE trial_id = ? "
         "AND cup = ?), ?, ?, ?)");
-    for (const auto& [cup, v] : values) {
-      const std::string blob = encode_f32le(v);
+    for (const auto& [cup, c] : cups) {
+      const std::string blob = encode_f32le(c.vacuum_pa);
       insert.bind(1, trial_id);
       insert.bind(2, cup);
       insert.bind(3, trial_id);
       insert.bind(4, cup);
-      insert.bind(5, span[cup].first);
-      insert.bind(6, span[cup].second);
+      insert.bind(5, c.first_s);
+      insert.bind(6, c.last_s);
       insert.bind(7, blob.data(), static_cast<int>(blob.size()));
       insert.exec();
       insert.reset();
@@ -441,32 +452,13 @@ int TrialStore::abort_interrupted_trials() {
         "SELECT cup, first_s, last_s, samples FROM trace_chunks WHERE trial_id = ? "
         "ORDER BY cup, seq");
     chunks.bind(1, id);
-    std::map<int, std::vector<float>> values;
-    std::map<int, std::pair<double, double>> span;
+    std::map<int, CupSamples> cups;
     while (chunks.executeStep()) {
-      const int cup = chunks.getColumn(0).getInt();
-      const auto v = decode_f32le(chunks.getColumn(3).getString());
-      values[cup].insert(values[cup].end(), v.begin(), v.end());
-      auto [it, inserted] =
-          span.try_emplace(cup, chunks.getColumn(1).getDouble(), chunks.getColumn(2).getDouble());
-      if (!inserted) it->second.second = chunks.getColumn(2).getDouble();
+      cups[chunks.getColumn(0).getInt()].append(decode_f32le(chunks.getColumn(3).getString()),
+                                                chunks.getColumn(1).getDouble(),
+                                                chunks.getColumn(2).getDouble());
     }
-    SQLite::Statement trace(
-        db_,
-        "INSERT OR REPLACE INTO traces (trial_id, cup, sample_rate_hz, start_s, encoding, "
-        "samples) VALUES (?, ?, ?, ?, ?, ?)");
-    for (const auto& [cup, v] : values) {
-      const auto [first, last] = span[cup];
-      const std::string blob = encode_f32le(v);
-      trace.bind(1, id);
-      trace.bind(2, cup);
-      trace.bind(3, v.size() > 1 && last > first ? (v.size() - 1) / (last - first) : 0.0);
-      trace.bind(4, first);
-      trace.bind(5, kTraceEncoding);
-      trace.bind(6, blob.data(), static_cast<int>(blob.size()));
-      trace.exec();
-      trace.reset();
-    }
+    insert_traces(db_, id, cups);
   }
   db_.exec(
       "DELETE FROM trace_chunks WHERE trial_id IN (SELECT id FROM trials WHERE state = 'running')");
