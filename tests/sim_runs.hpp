@@ -6,7 +6,7 @@
 
 #include "pickcell/core/cycle/pick_cycle.hpp"
 #include "pickcell/core/recipe_library.hpp"
-#include "pickcell/drivers/sim/sim_cell.hpp"
+#include "pickcell/drivers/sim/sim_rig.hpp"
 
 namespace pickcell::test {
 
@@ -26,18 +26,11 @@ struct OutcomeCounts {
 
 inline OutcomeCounts run_sim(const Recipe& recipe, int trials, std::uint64_t seed,
                              const CycleSettings& settings = CycleSettings{}) {
-  sim::SimConfig config;
-  config.seed = seed;
-  config.product = recipe.product;
-  sim::SimCell cell(config, 0.0);
-  cell.apply_recipe(recipe);
-  cell.start();
-  const RasterEdgeModel edge_model;
-  PickCycle cycle(cell.ports(), settings, edge_model);
+  sim::SimRig rig(recipe, seed, 0.0, settings);
   OutcomeCounts counts;
   for (int i = 0; i < trials; ++i) {
-    cycle.run_trial(recipe, static_cast<std::uint64_t>(i));
-    counts.by_class[std::string(sim::to_string(cell.world().ground_truth().outcome))]++;
+    rig.cycle.run_trial(recipe, static_cast<std::uint64_t>(i));
+    counts.by_class[std::string(sim::to_string(rig.cell.world().ground_truth().outcome))]++;
     ++counts.trials;
   }
   return counts;

@@ -8,7 +8,7 @@
 
 #include "pickcell/core/cycle/pick_cycle.hpp"
 #include "pickcell/core/recipe_library.hpp"
-#include "pickcell/drivers/sim/sim_cell.hpp"
+#include "pickcell/drivers/sim/sim_rig.hpp"
 
 namespace {
 
@@ -17,14 +17,9 @@ using namespace pickcell;
 void BM_SimBatch(benchmark::State& state) {
   const Recipe recipe = *builtin_recipe("belly-rolling");
   for (auto _ : state) {
-    sim::SimConfig config;
-    config.product = recipe.product;
-    sim::SimCell cell(config, 0.0);
-    cell.apply_recipe(recipe);
-    cell.start();
-    const RasterEdgeModel edge_model;
-    PickCycle cycle(cell.ports(), CycleSettings{}, edge_model);
-    for (int i = 0; i < state.range(0); ++i) cycle.run_trial(recipe, static_cast<std::uint64_t>(i));
+    sim::SimRig rig(recipe, 1);
+    for (int i = 0; i < state.range(0); ++i)
+      rig.cycle.run_trial(recipe, static_cast<std::uint64_t>(i));
   }
   state.counters["trials_per_s"] = benchmark::Counter(
       static_cast<double>(state.range(0) * state.iterations()), benchmark::Counter::kIsRate);

@@ -107,17 +107,10 @@ TEST(TrialClassifier, AgreesWithTheSimulatorOnAThousandTrials) {
                                               {"back-rolling", 125}};
   for (const auto& [name, trials] : runs) {
     const Recipe recipe = test::recipe(name);
-    sim::SimConfig config;
-    config.seed = 77;
-    config.product = recipe.product;
-    sim::SimCell cell(config, 0.0);
-    cell.apply_recipe(recipe);
-    cell.start();
-    const RasterEdgeModel edge_model;
-    PickCycle cycle(cell.ports(), CycleSettings{}, edge_model);
+    sim::SimRig rig(recipe, 77);
     for (int i = 0; i < trials; ++i) {
-      const TrialRecord record = cycle.run_trial(recipe, static_cast<std::uint64_t>(i));
-      const auto truth = cell.world().ground_truth().outcome;
+      const TrialRecord record = rig.cycle.run_trial(recipe, static_cast<std::uint64_t>(i));
+      const auto truth = rig.cell.world().ground_truth().outcome;
       const Classification verdict = classify_trial(record, recipe.signals);
       const int t = truth == sim::GroundTruth::Outcome::kS    ? 0
                     : truth == sim::GroundTruth::Outcome::kFL ? 1

@@ -12,7 +12,7 @@
 #include "pickcell/core/recipe_library.hpp"
 #include "pickcell/db/trial_store.hpp"
 #include "pickcell/db/trial_writer.hpp"
-#include "pickcell/drivers/sim/sim_cell.hpp"
+#include "pickcell/drivers/sim/sim_rig.hpp"
 #include "pickcell/server/cli_commands.hpp"
 #include "pickcell/server/recipe_file.hpp"
 
@@ -36,15 +36,8 @@ int run_batch(const BatchOptions& options) {
   try {
     const Recipe recipe = recipe_by_name_or_file(options.recipe);
     db::TrialWriter writer(options.db);
-    sim::SimConfig config;
-    config.seed = options.seed;
-    config.product = recipe.product;
-    sim::SimCell cell(config, 0.0);
-    cell.apply_recipe(recipe);
-    cell.start();
-    const RasterEdgeModel edge_model;
-    PickCycle cycle(cell.ports(), CycleSettings{}, edge_model);
-    CycleRunner runner(cycle, cell.ports().clock);
+    sim::SimRig rig(recipe, options.seed);
+    CycleRunner runner(rig.cycle, rig.cell.ports().clock);
     writer.begin_cycle(recipe, options.trials);
     const CycleSummary summary = runner.run(recipe, options.trials, 0, &writer);
     writer.end_cycle(std::string(to_string(summary.end)));

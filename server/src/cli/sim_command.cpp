@@ -11,7 +11,7 @@
 #include "pickcell/core/cycle/cycle_runner.hpp"
 #include "pickcell/core/errors.hpp"
 #include "pickcell/core/recipe_library.hpp"
-#include "pickcell/drivers/sim/sim_cell.hpp"
+#include "pickcell/drivers/sim/sim_rig.hpp"
 #include "pickcell/server/cli_commands.hpp"
 #include "pickcell/server/recipe_file.hpp"
 
@@ -50,14 +50,7 @@ int run_sim(const SimOptions& options) {
   try {
     const Recipe recipe = load_recipe(options.recipe);
     const double speed = parse_speed(options.speed);
-    sim::SimConfig config;
-    config.seed = options.seed;
-    config.product = recipe.product;
-    sim::SimCell cell(config, speed);
-    cell.apply_recipe(recipe);
-    cell.start();
-    const RasterEdgeModel edge_model;
-    PickCycle cycle(cell.ports(), CycleSettings{}, edge_model);
+    sim::SimRig rig(recipe, options.seed, speed);
 
     // The sim's verdict on each trial is read as the trial ends.
     struct Tally : CycleObserver {
@@ -79,8 +72,8 @@ int run_sim(const SimOptions& options) {
                     << truth.reason << " (" << to_string(record.end) << ")\n";
         }
       }
-    } tally(cell.world(), options.verbose);
-    CycleRunner runner(cycle, cell.ports().clock);
+    } tally(rig.cell.world(), options.verbose);
+    CycleRunner runner(rig.cycle, rig.cell.ports().clock);
     runner.run(recipe, options.trials, 0, &tally);
     auto& counts = tally.counts;
     const double cycle_time_sum = tally.cycle_time_sum;
