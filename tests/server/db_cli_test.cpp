@@ -15,6 +15,7 @@
 #include <random>
 #include <thread>
 
+#include "cli_run.hpp"
 #include "pickcell/db/trial_store.hpp"
 
 namespace pickcell {
@@ -23,19 +24,8 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-struct CliRun {
-  int exit_code;
-  std::string output;
-};
-
-CliRun run(const std::string& args) {
-  FILE* pipe = popen((std::string(PICKCELL_BIN) + " " + args + " 2>&1").c_str(), "r");
-  std::string output;
-  char buffer[4096];
-  while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+using test::CliRun;
+CliRun run(const std::string& args) { return test::run_cli(args); }
 
 class DbCli : public ::testing::Test {
  protected:

@@ -11,27 +11,16 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "cli_run.hpp"
+
 namespace pickcell {
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-struct CliRun {
-  int exit_code;
-  std::string output;  // stdout and stderr together
-};
-
-CliRun run(const std::string& args) {
-  const std::string command = std::string(PICKCELL_BIN) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  std::array<char, 4096> buffer;
-  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe))
-    output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+using test::CliRun;
+CliRun run(const std::string& args) { return test::run_cli(args); }
 
 std::string sample(const std::string& name) {
   return (fs::path(PICKCELL_SOURCE_DIR) / "data" / "samples" / name).string();
