@@ -2,6 +2,7 @@
 
 #include <SQLiteCpp/Database.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -81,6 +82,18 @@ TEST_F(TrialStoreTest, OlderSchemaVersionsAreUpgradedAndNewerRefused) {
     const auto rows = upgraded.stats(db::StatsGroup::kStrategy);
     ASSERT_EQ(rows.size(), 1u);
     EXPECT_EQ(rows[0].fl, 1);
+  }
+  {  // version 2: before trace chunks
+    db::TrialStore current(path("v2.db"));
+    SQLite::Database raw(path("v2.db").string(), SQLite::OPEN_READWRITE);
+    raw.exec("DROP TABLE trace_chunks");
+    raw.exec("PRAGMA user_version = 2");
+  }
+  {
+    db::TrialStore upgraded(path("v2.db"));
+    EXPECT_EQ(upgraded.schema_version(), db::kSchemaVersion);
+    SQLite::Database raw(path("v2.db").string());
+    EXPECT_TRUE(raw.tableExists("trace_chunks"));
   }
   {
     SQLite::Database raw(path("v9.db").string(), SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
@@ -291,6 +304,23 @@ TEST_F(TrialStoreTest, AFullDiskFailsTheWriteCleanlyAndKeepsWhatWasWritten) {
   SQLite::Database raw(path("full.db").string());
   EXPECT_EQ(raw.execAndGet("PRAGMA integrity_check").getString(), "ok");
   EXPECT_EQ(raw.execAndGet("SELECT count(*) FROM traces").getInt(), 3 * written);
+}
+
+TEST_F(TrialStoreTest, AReadOnlyFileIsAClearErrorAndUnchanged) {
+  if (geteuid() == 0)
+    GTEST_SKIP() << "root writes read-only files; run as a normal user to check this";
+  { db::TrialStore store(path("ro.db")); }
+  fs::permissions(path("ro.db"),
+                  fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+  const auto before = fs::file_size(path("ro.db"));
+  try {
+    db::TrialStore store(path("ro.db"));
+    store.save_recipe(test::recipe("belly-flat"));
+    FAIL() << "wrote to a read-only file";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("ro.db"), std::string::npos);
+  }
+  EXPECT_EQ(fs::file_size(path("ro.db")), before);
 }
 
 TEST(StatsGroup, Names) {
