@@ -319,7 +319,7 @@ void SimWorld::update_loads() {
     for (std::size_t i = 0; i < kCupCount; ++i) {
       Cup& cup = cups_[i];
       if (!cup.gripping) continue;
-      const double peel = physics.floppiness * 0.3 * weight;
+      const double peel = physics.floppiness * hw.peel_share * weight;
       const double load = (weight + peel) / holding + pocket_n[i];
       if (load > hold_n(cup) && cup.valve) {
         fail_cup(i, "load " + std::to_string(static_cast<int>(load)) + " N over holding " +
@@ -338,7 +338,7 @@ void SimWorld::update_loads() {
         // Pressed by every piece that lay on it when the box was full.
         const double above_when_full =
             static_cast<double>(config_.pieces_per_box) - static_cast<double>(stack_.size() - 1);
-        const double pressed = 1.0 + 1.0 * std::max(1.0, above_when_full);
+        const double pressed = 1.0 + hw.pressed_seal_gain * std::max(1.0, above_when_full);
         const double below_sealed = std::min(0.95, below.underside_seal * pressed);
         double speed = 0.0;
         for (const Cup& cup : cups_) speed = std::max(speed, cup.rise_speed_m_per_s);
