@@ -61,6 +61,11 @@ struct SimHardware {
   double neighbour_vent_factor = 0.4;       ///< vents sooner beside a vented strip
   double tilt_vent_rad = 0.35;              ///< tilt that vents a strip from its edge
   double swing_factor = 20.0;               ///< dynamic peel of the swinging sheet
+  /// Peel at the cup edges from the sheet hanging beside and between the cups,
+  /// as a share of the lifted weight (times the product's floppiness).
+  double peel_share = 0.3;
+  /// How much sealing each piece that lay on a lower piece adds to its pocket.
+  double pressed_seal_gain = 1.0;
   double sensor_noise_pa = 250.0;
   double payload_noise_kg = 0.03;
   double grip_vacuum_pa = 5e3;    ///< a cup at this vacuum holds the piece
