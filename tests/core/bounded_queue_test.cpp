@@ -32,14 +32,10 @@ TEST(BoundedQueue, ProducersNeverBlockOnAConsumerThatStopped) {
 }
 
 TEST(QueueingObserver, ASlowConsumerLosesSamplesNotTheCell) {
-  sim::SimCell cell(sim::SimConfig{}, 0.0);
   const Recipe recipe = test::recipe("belly-rolling");
-  cell.apply_recipe(recipe);
-  cell.start();
-  const RasterEdgeModel edge_model;
-  PickCycle cycle(cell.ports(), CycleSettings{}, edge_model);
+  sim::SimRig rig(recipe, 1);
   QueueingObserver observer(4, 64, 8);  // a consumer that never reads
-  const TrialRecord record = cycle.run_trial(recipe, 0, &observer);
+  const TrialRecord record = rig.cycle.run_trial(recipe, 0, &observer);
   EXPECT_EQ(record.end, TrialEnd::kCompleted);
   EXPECT_EQ(observer.vacuum().size(), 4u);
   EXPECT_GT(observer.vacuum().dropped(), 0u);

@@ -15,14 +15,10 @@ namespace pickcell {
 namespace {
 
 struct Fixture {
-  sim::SimCell cell{sim::SimConfig{}, 0.0};
-  RasterEdgeModel edge_model;
-  PickCycle cycle{cell.ports(), CycleSettings{}, edge_model};
   Recipe recipe = test::recipe("belly-rolling");
-  Fixture() {
-    cell.apply_recipe(recipe);
-    cell.start();
-  }
+  sim::SimRig rig{recipe, 1};
+  sim::SimCell& cell = rig.cell;
+  PickCycle& cycle = rig.cycle;
 };
 
 TEST(PickCycle, RecordsEveryPhaseInOrderWithSignals) {

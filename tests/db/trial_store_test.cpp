@@ -131,11 +131,8 @@ TEST_F(TrialStoreTest, TrialsRoundTripWithTracesEventsAndStats) {
   const Recipe recipe = test::recipe("belly-flat");
   const auto version = store.save_recipe(recipe);
   const auto cycle_id = store.start_cycle(version, 3);
-  sim::SimCell cell(sim::SimConfig{}, 0.0);
-  cell.apply_recipe(recipe);
-  cell.start();
-  const RasterEdgeModel edge_model;
-  PickCycle cycle(cell.ports(), CycleSettings{}, edge_model);
+  sim::SimRig rig(recipe, 1);
+  PickCycle& cycle = rig.cycle;
   std::size_t cup0_samples = 0;
   for (int i = 0; i < 3; ++i) {
     const auto id = store.begin_trial(cycle_id, version, recipe, static_cast<std::uint64_t>(i));
@@ -249,12 +246,8 @@ TEST_F(TrialStoreTest, WriterThreadLogsEveryTrialOfACycle) {
   const Recipe recipe = test::recipe("belly-rolling");
   {
     db::TrialWriter writer(path("w.db"));
-    sim::SimCell cell(sim::SimConfig{}, 0.0);
-    cell.apply_recipe(recipe);
-    cell.start();
-    const RasterEdgeModel edge_model;
-    PickCycle cycle(cell.ports(), CycleSettings{}, edge_model);
-    CycleRunner runner(cycle, cell.ports().clock);
+    sim::SimRig rig(recipe, 1);
+    CycleRunner runner(rig.cycle, rig.cell.ports().clock);
     writer.begin_cycle(recipe, 5);
     runner.run(recipe, 5, 0, &writer);
     writer.end_cycle("completed");
@@ -279,11 +272,8 @@ TEST_F(TrialStoreTest, AFullDiskFailsTheWriteCleanlyAndKeepsWhatWasWritten) {
   const Recipe recipe = test::recipe("belly-flat");
   const auto version = store.save_recipe(recipe);
   const auto cycle_id = store.start_cycle(version, 100);
-  sim::SimCell cell(sim::SimConfig{}, 0.0);
-  cell.apply_recipe(recipe);
-  cell.start();
-  const RasterEdgeModel edge_model;
-  PickCycle cycle(cell.ports(), CycleSettings{}, edge_model);
+  sim::SimRig rig(recipe, 1);
+  PickCycle& cycle = rig.cycle;
   int written = 0;
   bool full = false;
   for (int i = 0; i < 100 && !full; ++i) {

@@ -10,17 +10,11 @@ namespace pickcell {
 namespace {
 
 std::vector<VacuumSample> signals_of(std::uint64_t seed, int trials) {
-  sim::SimConfig config;
-  config.seed = seed;
-  sim::SimCell cell(config, 0.0);
   const Recipe recipe = test::recipe("belly-flat");
-  cell.apply_recipe(recipe);
-  cell.start();
-  const RasterEdgeModel edge_model;
-  PickCycle cycle(cell.ports(), CycleSettings{}, edge_model);
+  sim::SimRig rig(recipe, seed);
   std::vector<VacuumSample> all;
   for (int i = 0; i < trials; ++i) {
-    const TrialRecord r = cycle.run_trial(recipe, static_cast<std::uint64_t>(i));
+    const TrialRecord r = rig.cycle.run_trial(recipe, static_cast<std::uint64_t>(i));
     all.insert(all.end(), r.vacuum.begin(), r.vacuum.end());
   }
   return all;
