@@ -13,24 +13,16 @@
 #include "pickcell/db/trial_writer.hpp"
 #include "pickcell/db/wilson.hpp"
 #include "sim_runs.hpp"
+#include "temp_dir_test.hpp"
 
 namespace pickcell {
 namespace {
 
 namespace fs = std::filesystem;
 
-class TrialStoreTest : public ::testing::Test {
+class TrialStoreTest : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("pickcell-db-" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path path(const std::string& name) const { return dir_ / name; }
-  fs::path dir_;
+  fs::path path(const std::string& name) const { return file(name); }
 };
 
 TEST(Wilson, KnownIntervals) {

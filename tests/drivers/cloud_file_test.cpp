@@ -7,26 +7,22 @@
 
 #include "pickcell/core/errors.hpp"
 #include "pickcell/drivers/sim/synthetic_cloud.hpp"
+#include "temp_dir_test.hpp"
 
 namespace pickcell {
 namespace {
 
 namespace fs = std::filesystem;
 
-class CloudFile : public ::testing::Test {
+class CloudFile : public test::TempDirTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("pickcell-cloud-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-            "-" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
+    TempDirTest::SetUp();
     sim::SyntheticCloudOptions options;
     options.points = 500;
     points_ = sim::generate_synthetic_cloud(options);
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
-  fs::path dir_;
   Points points_;
 };
 

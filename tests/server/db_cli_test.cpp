@@ -17,6 +17,7 @@
 
 #include "cli_run.hpp"
 #include "pickcell/db/trial_store.hpp"
+#include "temp_dir_test.hpp"
 
 namespace pickcell {
 namespace {
@@ -27,18 +28,9 @@ using ::testing::HasSubstr;
 using test::CliRun;
 CliRun run(const std::string& args) { return test::run_cli(args); }
 
-class DbCli : public ::testing::Test {
+class DbCli : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("pickcell-dbcli-" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
+  std::string path(const std::string& name) const { return file(name).string(); }
 };
 
 TEST_F(DbCli, BatchStatsAndExport) {

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_run.hpp"
+#include "temp_dir_test.hpp"
 
 namespace pickcell {
 namespace {
@@ -26,17 +27,9 @@ std::string sample(const std::string& name) {
   return (fs::path(PICKCELL_SOURCE_DIR) / "data" / "samples" / name).string();
 }
 
-class PlanCli : public ::testing::Test {
+class PlanCli : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("pickcell-cli-" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
+  std::string path(const std::string& name) const { return file(name).string(); }
 };
 
 TEST_F(PlanCli, JsonHasTheDocumentedFields) {
