@@ -10,9 +10,7 @@ namespace pickcell {
 GraspPlan plan_flat_grasp(const Points& points_cloud, const Recipe& recipe) {
   detail::LapTimer timer;
   GraspPlan plan;
-  plan.strategy = Strategy::kFlat;
-  plan.points_used = points_cloud.size();
-  plan.pca = compute_pca_frame(points_cloud);
+  detail::begin_plan(plan, Strategy::kFlat, points_cloud);
   plan.timing.pca_ms = timer.lap_ms();
 
   // The cloud is projected into the PCA frame inside the contact pass, not copied.

@@ -9,12 +9,11 @@
 
 namespace pickcell::detail {
 
-/// The rolling lift's start: the PCA frame and the points expressed in it.
-inline Points begin_plan(GraspPlan& plan, Strategy strategy, const Points& points_cloud) {
+/// The start both planners share: what was planned on, and the PCA frame.
+inline void begin_plan(GraspPlan& plan, Strategy strategy, const Points& points_cloud) {
   plan.strategy = strategy;
   plan.points_used = points_cloud.size();
   plan.pca = compute_pca_frame(points_cloud);
-  return to_pca_frame(points_cloud, plan.pca);
 }
 
 inline void set_grasp_from_contact(GraspPlan& plan, const ContactResult& contact,

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "pickcell/core/cup_contact.hpp"
+#include "pickcell/core/pca_frame.hpp"
 #include "pickcell/core/regret.hpp"
 #include "plan_frames.hpp"
 #include "plan_timer.hpp"
@@ -30,7 +31,8 @@ GraspPlan plan_rolling_lift(const Points& points_cloud, const Recipe& recipe,
   detail::LapTimer timer;
   const RollingParams& params = recipe.rolling;
   GraspPlan plan;
-  const Points points_pca = detail::begin_plan(plan, Strategy::kRolling, points_cloud);
+  detail::begin_plan(plan, Strategy::kRolling, points_cloud);
+  const Points points_pca = to_pca_frame(points_cloud, plan.pca);
   plan.timing.pca_ms = timer.lap_ms();
 
   plan.edge_pca =

@@ -155,9 +155,8 @@ void SimWorld::update_contact(std::size_t i, const Vec3& rim_center) {
     rim_local[k] = Vec3(r.x(), r.y(), h);
     compression = std::max(compression, h - rim_base.z());
   }
-  bool center_on_meat = false;
-  compression = std::max(
-      compression, piece_height_at(piece, rim_center.head<2>(), &center_on_meat) - rim_center.z());
+  compression =
+      std::max(compression, piece_height_at(piece, rim_center.head<2>(), nullptr) - rim_center.z());
   // A gripping cup holds the meat to its lip: only pressing it harder than when
   // the grip began re-seats it (the rolling lift's lowered end); rising does not
   // open it.
