@@ -19,12 +19,6 @@
 namespace pickcell::cli {
 namespace {
 
-Recipe recipe_by_name_or_file(const std::string& name_or_file) {
-  if (auto builtin = builtin_recipe(name_or_file)) return *builtin;
-  if (std::filesystem::exists(name_or_file)) return read_recipe_file(name_or_file);
-  throw InvalidInput("recipe \"" + name_or_file + "\" is neither a file nor a built-in recipe");
-}
-
 struct BatchOptions {
   std::string recipe;
   int trials = 10;
@@ -34,7 +28,7 @@ struct BatchOptions {
 
 int run_batch(const BatchOptions& options) {
   try {
-    const Recipe recipe = recipe_by_name_or_file(options.recipe);
+    const Recipe recipe = load_recipe(options.recipe);
     db::TrialWriter writer(options.db);
     sim::SimRig rig(recipe, options.seed);
     CycleRunner runner(rig.cycle, rig.cell.ports().clock);

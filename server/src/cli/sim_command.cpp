@@ -38,14 +38,6 @@ double parse_speed(const std::string& text) {
   throw InvalidInput("speed \"" + text + "\" must be max or a factor between 0 and 1000");
 }
 
-Recipe load_recipe(const std::string& name_or_file) {
-  if (auto builtin = builtin_recipe(name_or_file)) return *builtin;
-  if (std::filesystem::exists(name_or_file)) return read_recipe_file(name_or_file);
-  std::string names;
-  for (const Recipe& r : builtin_recipes()) names += (names.empty() ? "" : ", ") + r.name;
-  throw InvalidInput("recipe \"" + name_or_file + "\" is neither a file nor one of " + names);
-}
-
 int run_sim(const SimOptions& options) {
   try {
     const Recipe recipe = load_recipe(options.recipe);
