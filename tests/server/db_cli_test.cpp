@@ -67,10 +67,25 @@ TEST_F(DbCli, BadInputsExitTwoAndWriteNothing) {
   EXPECT_THAT(junk.output, HasSubstr("cannot open"));
 }
 
+// Completed trials in `db`, read the way a second process would; 0 while the
+// file or its schema does not exist yet.
+long completed_trials(const std::string& db) {
+  try {
+    SQLite::Database raw(db, SQLite::OPEN_READONLY);
+    raw.setBusyTimeout(1000);
+    return raw.execAndGet("SELECT count(*) FROM trials WHERE state = 'completed'").getInt64();
+  } catch (const SQLite::Exception&) {
+    return 0;
+  }
+}
+
 TEST_F(DbCli, KilledBatchesLoseNoCompletedTrial) {
   const std::string db = path("crash.db");
   std::mt19937 rng(20261214);
-  std::uniform_int_distribution<int> delay_ms(30, 400);
+  // The kill lands a random time after the batch has shown progress, so it hits
+  // mid-trial and mid-commit moments however fast or slow the machine is.
+  std::uniform_int_distribution<int> extra_trials(1, 3);
+  std::uniform_int_distribution<int> delay_ms(0, 40);
   long completed_before = 0;
   for (int attempt = 0; attempt < 20; ++attempt) {
     const pid_t child = fork();
@@ -81,6 +96,10 @@ TEST_F(DbCli, KilledBatchesLoseNoCompletedTrial) {
             static_cast<char*>(nullptr));
       _exit(127);
     }
+    const long target = completed_before + extra_trials(rng);
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (completed_trials(db) < target && std::chrono::steady_clock::now() < give_up)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
     kill(child, SIGKILL);
     int status = 0;
@@ -94,7 +113,7 @@ TEST_F(DbCli, KilledBatchesLoseNoCompletedTrial) {
     ASSERT_EQ(raw.execAndGet("PRAGMA integrity_check").getString(), "ok");
     const long completed =
         raw.execAndGet("SELECT count(*) FROM trials WHERE state = 'completed'").getInt64();
-    EXPECT_GE(completed, completed_before);
+    EXPECT_GE(completed, target);
     EXPECT_EQ(raw.execAndGet("SELECT count(*) FROM trace_chunks").getInt(), 0);
     EXPECT_EQ(raw.execAndGet("SELECT count(*) FROM trials WHERE state = 'running'").getInt(), 0);
     completed_before = completed;
@@ -108,7 +127,7 @@ TEST_F(DbCli, KilledBatchesLoseNoCompletedTrial) {
   ASSERT_EQ(stats.exit_code, 0);
   SQLite::Database raw(db);
   EXPECT_EQ(raw.execAndGet("SELECT count(*) FROM trials WHERE state = 'running'").getInt(), 0);
-  EXPECT_GT(completed_before, 20);
+  EXPECT_GE(completed_before, 20);
 }
 
 }  // namespace
