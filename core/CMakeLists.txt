@@ -3,7 +3,9 @@ add_library(pickcell_core
   src/classify/trace_analytics.cpp
   src/classify/trial_classifier.cpp
   src/cup_contact.cpp
+  src/utc_time.cpp
   src/cycle/cycle_runner.cpp
+  src/cycle/packml_state.cpp
   src/cycle/pick_cycle.cpp
   src/cycle/trial_record.cpp
   src/ports/lifecycle.cpp

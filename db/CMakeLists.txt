@@ -1,6 +1,11 @@
-# pickcell_db: the SQLite trial store. Links core only.
+# pickcell_db: the SQLite trial store and the server's users. Links core only.
 find_package(SQLiteCpp REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 add_library(pickcell_db
+  src/access_store.cpp
+  src/catalogue_queries.cpp
+  src/sqlite_common.cpp
   src/trace_blob.cpp
   src/trial_store.cpp
   src/trial_writer.cpp
@@ -8,4 +13,4 @@ add_library(pickcell_db
 )
 target_include_directories(pickcell_db PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(Threads REQUIRED)
-target_link_libraries(pickcell_db PUBLIC pickcell_core SQLiteCpp Threads::Threads PRIVATE pickcell_warnings)
+target_link_libraries(pickcell_db PUBLIC pickcell_core SQLiteCpp Threads::Threads PRIVATE PkgConfig::SODIUM pickcell_warnings)

@@ -11,6 +11,8 @@
 
 #include "pickcell/core/errors.hpp"
 #include "pickcell/db/trace_blob.hpp"
+#include "sqlite_common.hpp"
+#include "trial_store_guarded.hpp"
 
 namespace pickcell::db {
 namespace {
@@ -111,37 +113,40 @@ const std::vector<const char*>& migrations() {
         PRIMARY KEY (trial_id, cup, seq)
       ) WITHOUT ROWID;
       )sql",
+      // 3 -> 4: the server's users, API tokens and audit log; recipes can be
+      // deleted (hidden) without losing the trials that ran them.
+      R"sql(
+      ALTER TABLE recipes ADD COLUMN deleted_utc TEXT;
+      CREATE INDEX IF NOT EXISTS trials_by_cycle ON trials (cycle_id);
+      CREATE TABLE users (
+        id INTEGER PRIMARY KEY,
+        name TEXT NOT NULL UNIQUE,
+        role TEXT NOT NULL CHECK (role IN ('viewer', 'operator', 'engineer', 'admin')),
+        password_hash TEXT NOT NULL,
+        locked INTEGER NOT NULL DEFAULT 0,
+        created_utc TEXT NOT NULL,
+        changed_utc TEXT NOT NULL
+      );
+      CREATE TABLE api_tokens (
+        id INTEGER PRIMARY KEY,
+        name TEXT NOT NULL UNIQUE,
+        role TEXT NOT NULL CHECK (role IN ('viewer', 'operator', 'engineer', 'admin', 'mes')),
+        token_hash BLOB NOT NULL UNIQUE,
+        created_utc TEXT NOT NULL,
+        revoked_utc TEXT
+      );
+      CREATE TABLE audit (
+        id INTEGER PRIMARY KEY,
+        at_utc TEXT NOT NULL,
+        actor TEXT NOT NULL,
+        action TEXT NOT NULL,
+        target TEXT NOT NULL,
+        remote TEXT NOT NULL,
+        result TEXT NOT NULL
+      );
+      )sql",
   };
   return steps;
-}
-
-std::string utc_now() {
-  const auto now = std::chrono::system_clock::now();
-  const std::time_t seconds = std::chrono::system_clock::to_time_t(now);
-  const auto millis =
-      std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
-  std::tm tm{};
-  gmtime_r(&seconds, &tm);
-  char buffer[32];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%S", &tm);
-  char out[40];
-  std::snprintf(out, sizeof out, "%s.%03dZ", buffer, static_cast<int>(millis));
-  return out;
-}
-
-SQLite::Database open_database(const std::filesystem::path& path) {
-  try {
-    SQLite::Database db(path.string(), SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
-    db.exec("PRAGMA journal_mode = WAL");
-    db.exec("PRAGMA synchronous = FULL");
-    db.exec("PRAGMA foreign_keys = ON");
-    db.exec("PRAGMA busy_timeout = 5000");
-    // Reading the schema fails on a file that is not a database.
-    db.execAndGet("SELECT count(*) FROM sqlite_master");
-    return db;
-  } catch (const SQLite::Exception& e) {
-    throw IoError(path.string() + ": cannot open the trial database (" + e.what() + ")");
-  }
 }
 
 json analytics_json(const TrialAnalytics& analytics) {
@@ -225,16 +230,6 @@ TrialStore::TrialStore(const std::filesystem::path& path, StoreLimits limits)
   });
 }
 
-template <typename Write>
-auto TrialStore::guarded(const char* what, Write&& write) -> decltype(write()) {
-  try {
-    return write();
-  } catch (const SQLite::Exception& e) {
-    // The failed write's transaction has been rolled back by its guard.
-    throw IoError(path_ + ": cannot " + what + " (" + e.what() + ")");
-  }
-}
-
 int TrialStore::schema_version() { return db_.execAndGet("PRAGMA user_version").getInt(); }
 
 void TrialStore::migrate() {
@@ -261,6 +256,9 @@ std::int64_t TrialStore::save_recipe(const Recipe& recipe) {
     std::int64_t recipe_id = 0;
     if (find.executeStep()) {
       recipe_id = find.getColumn(0).getInt64();
+      SQLite::Statement restore(db_, "UPDATE recipes SET deleted_utc = NULL WHERE id = ?");
+      restore.bind(1, recipe_id);
+      restore.exec();
     } else {
       SQLite::Statement insert(db_, "INSERT INTO recipes (name, created_utc) VALUES (?, ?)");
       insert.bind(1, recipe.name);
@@ -293,17 +291,6 @@ std::int64_t TrialStore::save_recipe(const Recipe& recipe) {
     transaction.commit();
     return id;
   });
-}
-
-std::optional<std::pair<std::int64_t, Recipe>> TrialStore::latest_recipe(const std::string& name) {
-  SQLite::Statement query(
-      db_,
-      "SELECT v.id, v.json FROM recipe_versions v JOIN recipes r ON r.id = v.recipe_id "
-      "WHERE r.name = ? ORDER BY v.version DESC LIMIT 1");
-  query.bind(1, name);
-  if (!query.executeStep()) return std::nullopt;
-  return std::make_pair(query.getColumn(0).getInt64(),
-                        recipe_from_json(json::parse(query.getColumn(1).getString())));
 }
 
 std::int64_t TrialStore::start_cycle(std::int64_t recipe_version_id, int requested_trials) {

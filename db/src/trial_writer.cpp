@@ -39,8 +39,15 @@ TrialWriter::TrialWriter(const std::filesystem::path& path, std::size_t capacity
       try {
         if (auto* begin = std::get_if<BeginCycle>(&job)) {
           recipe = begin->recipe;
-          version_id = store->save_recipe(recipe);
-          cycle_id = store->start_cycle(version_id, begin->requested);
+          try {
+            version_id = store->save_recipe(recipe);
+            cycle_id = store->start_cycle(version_id, begin->requested);
+            begin->id.set_value(cycle_id);
+          } catch (...) {
+            cycle_id = 0;
+            begin->id.set_exception(std::current_exception());
+            throw;
+          }
         } else if (auto* end = std::get_if<EndCycle>(&job)) {
           if (cycle_id) store->end_cycle(cycle_id, end->reason);
         } else if (auto* trial = std::get_if<BeginTrial>(&job)) {
@@ -50,8 +57,12 @@ TrialWriter::TrialWriter(const std::filesystem::path& path, std::size_t capacity
         } else if (auto* complete = std::get_if<CompleteTrial>(&job)) {
           const TrialRecord& record = complete->record;
           if (!trial_id) trial_id = store->begin_trial(cycle_id, version_id, recipe, record.index);
-          store->complete_trial(trial_id, record, classify_trial(record, recipe.signals),
-                                analyse_traces(record, recipe.signals));
+          const Classification verdict = classify_trial(record, recipe.signals);
+          store->complete_trial(trial_id, record, verdict, analyse_traces(record, recipe.signals));
+          if (on_written_) {
+            on_written_(WrittenTrial{trial_id, cycle_id, record.index, recipe.name, verdict,
+                                     record.duration_s(), std::string(to_string(record.end))});
+          }
           trial_id = 0;
           std::lock_guard lock(mutex_);
           ++written_;
@@ -102,8 +113,11 @@ void TrialWriter::enqueue(Job job) {
   work_ready_.notify_one();
 }
 
-void TrialWriter::begin_cycle(const Recipe& recipe, int requested_trials) {
-  enqueue(BeginCycle{recipe, requested_trials});
+std::future<std::int64_t> TrialWriter::begin_cycle(const Recipe& recipe, int requested_trials) {
+  BeginCycle begin{recipe, requested_trials, {}};
+  auto id = begin.id.get_future();
+  enqueue(std::move(begin));
+  return id;
 }
 
 void TrialWriter::end_cycle(const std::string& reason) { enqueue(EndCycle{reason}); }

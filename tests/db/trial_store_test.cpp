@@ -50,6 +50,14 @@ TEST_F(TrialStoreTest, NewFileIsMigratedToTheCurrentSchema) {
   EXPECT_TRUE(raw.tableExists("traces"));
 }
 
+// Takes a current file back to the tables of version 3 (before users and
+// deletable recipes).
+void downgrade_to_v3(SQLite::Database& raw) {
+  raw.exec("DROP TABLE users; DROP TABLE api_tokens; DROP TABLE audit;");
+  raw.exec("DROP INDEX trials_by_cycle; ALTER TABLE recipes DROP COLUMN deleted_utc;");
+  raw.exec("PRAGMA user_version = 3");
+}
+
 TEST_F(TrialStoreTest, OlderSchemaVersionsAreUpgradedAndNewerRefused) {
   {  // version 0: an empty SQLite file from before the first migration
     SQLite::Database raw(path("v0.db").string(), SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
@@ -62,6 +70,7 @@ TEST_F(TrialStoreTest, OlderSchemaVersionsAreUpgradedAndNewerRefused) {
     const auto version = current.save_recipe(recipe);
     const auto id = current.begin_trial(current.start_cycle(version, 1), version, recipe, 0);
     SQLite::Database raw(path("v1.db").string(), SQLite::OPEN_READWRITE);
+    downgrade_to_v3(raw);
     raw.exec("UPDATE trials SET state = 'completed', outcome = 'FL' WHERE id = " +
              std::to_string(id));
     raw.exec("DROP TABLE outcome_counts");
@@ -78,6 +87,7 @@ TEST_F(TrialStoreTest, OlderSchemaVersionsAreUpgradedAndNewerRefused) {
   {  // version 2: before trace chunks
     db::TrialStore current(path("v2.db"));
     SQLite::Database raw(path("v2.db").string(), SQLite::OPEN_READWRITE);
+    downgrade_to_v3(raw);
     raw.exec("DROP TABLE trace_chunks");
     raw.exec("PRAGMA user_version = 2");
   }
@@ -86,6 +96,20 @@ TEST_F(TrialStoreTest, OlderSchemaVersionsAreUpgradedAndNewerRefused) {
     EXPECT_EQ(upgraded.schema_version(), db::kSchemaVersion);
     SQLite::Database raw(path("v2.db").string());
     EXPECT_TRUE(raw.tableExists("trace_chunks"));
+  }
+  {  // version 3: before users, tokens, audit and deletable recipes
+    db::TrialStore current(path("v3.db"));
+    current.save_recipe(test::recipe("belly-flat"));
+    SQLite::Database raw(path("v3.db").string(), SQLite::OPEN_READWRITE);
+    downgrade_to_v3(raw);
+  }
+  {
+    db::TrialStore upgraded(path("v3.db"));
+    EXPECT_EQ(upgraded.schema_version(), db::kSchemaVersion);
+    EXPECT_EQ(upgraded.recipes().size(), 1u);
+    SQLite::Database raw(path("v3.db").string());
+    EXPECT_TRUE(raw.tableExists("users"));
+    EXPECT_TRUE(raw.tableExists("audit"));
   }
   {
     SQLite::Database raw(path("v9.db").string(), SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
@@ -109,13 +133,14 @@ TEST_F(TrialStoreTest, RecipeEditsMakeNewVersions) {
   recipe.gripper.spacing_m = 0.16;
   const auto v2 = store.save_recipe(recipe);
   EXPECT_NE(v1, v2);
-  const auto latest = store.latest_recipe("belly-rolling");
+  const auto latest = store.recipe_by_name("belly-rolling");
   ASSERT_TRUE(latest);
-  EXPECT_EQ(latest->first, v2);
-  EXPECT_DOUBLE_EQ(latest->second.gripper.spacing_m, 0.16);
+  EXPECT_EQ(latest->version_id, v2);
+  EXPECT_EQ(latest->version, 2);
+  EXPECT_DOUBLE_EQ(latest->recipe.gripper.spacing_m, 0.16);
   recipe.gripper.spacing_m = 5.0;
   EXPECT_THROW(store.save_recipe(recipe), InvalidInput);
-  EXPECT_EQ(store.latest_recipe("belly-rolling")->first, v2);  // nothing written
+  EXPECT_EQ(store.recipe_by_name("belly-rolling")->version_id, v2);  // nothing written
 }
 
 TEST_F(TrialStoreTest, TrialsRoundTripWithTracesEventsAndStats) {
@@ -238,18 +263,61 @@ TEST_F(TrialStoreTest, WriterThreadLogsEveryTrialOfACycle) {
   const Recipe recipe = test::recipe("belly-rolling");
   {
     db::TrialWriter writer(path("w.db"));
+    std::vector<db::WrittenTrial> reported;  // on the writer thread, read after flush()
+    writer.on_written([&](const db::WrittenTrial& t) { reported.push_back(t); });
     sim::SimRig rig(recipe, 1);
     CycleRunner runner(rig.cycle, rig.cell.ports().clock);
-    writer.begin_cycle(recipe, 5);
+    const std::int64_t cycle_id = writer.begin_cycle(recipe, 5).get();
+    EXPECT_GT(cycle_id, 0);
     runner.run(recipe, 5, 0, &writer);
     writer.end_cycle("completed");
     writer.flush();
     EXPECT_EQ(writer.written(), 5u);
+    ASSERT_EQ(reported.size(), 5u);
+    for (std::size_t i = 0; i < reported.size(); ++i) {
+      EXPECT_EQ(reported[i].cycle_id, cycle_id);
+      EXPECT_EQ(reported[i].index, i);
+      EXPECT_GT(reported[i].id, 0);
+    }
     // Partial-trace batches may be dropped at full simulation speed; trials never.
   }
   db::TrialStore store(path("w.db"));
   EXPECT_EQ(store.count_trials("completed"), 5);
   EXPECT_EQ(store.list_trials({}, std::nullopt, 10).trials.front().trial_index, 4);
+  const auto cycle = store.cycle(1);
+  ASSERT_TRUE(cycle);
+  EXPECT_EQ(cycle->recipe, "belly-rolling");
+  EXPECT_EQ(cycle->requested_trials, 5);
+  EXPECT_EQ(cycle->completed, 5);
+  EXPECT_EQ(cycle->s + cycle->fl + cycle->fm + cycle->fml, 5);
+  EXPECT_EQ(cycle->end_reason, "completed");
+  EXPECT_FALSE(store.cycle(2));
+}
+
+TEST_F(TrialStoreTest, DeletedRecipesLeaveTheCatalogueButKeepTheirVersions) {
+  db::TrialStore store(path("c.db"));
+  Recipe flat = test::recipe("belly-flat");
+  store.save_recipe(flat);
+  store.save_recipe(test::recipe("belly-rolling"));
+  flat.gripper.spacing_m = 0.16;
+  store.save_recipe(flat);
+  ASSERT_EQ(store.recipes().size(), 2u);
+  const auto latest = store.recipe_by_name("belly-flat");
+  ASSERT_TRUE(latest);
+  EXPECT_EQ(latest->version, 2);
+  EXPECT_EQ(store.recipe(latest->id)->version_id, latest->version_id);
+  EXPECT_EQ(store.recipe_versions(latest->id).size(), 2u);
+
+  EXPECT_TRUE(store.delete_recipe(latest->id));
+  EXPECT_FALSE(store.delete_recipe(latest->id));  // already gone
+  EXPECT_FALSE(store.recipe(latest->id));
+  EXPECT_FALSE(store.recipe_by_name("belly-flat"));
+  EXPECT_EQ(store.recipes().size(), 1u);
+  EXPECT_EQ(store.recipe_versions(latest->id).size(), 2u);  // trials still name them
+
+  store.save_recipe(flat);  // the same name again brings it back, same version
+  EXPECT_EQ(store.recipe_by_name("belly-flat")->version_id, latest->version_id);
+  EXPECT_EQ(store.recipes().size(), 2u);
 }
 
 TEST_F(TrialStoreTest, WriterReportsAnUnopenableDatabase) {

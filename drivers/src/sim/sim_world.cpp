@@ -506,6 +506,7 @@ void SimWorld::step() {
           cups_[i].vacuum_pa + config_.hardware.sensor_noise_pa * unit_noise_(rng_);
       samples_.push_back(
           {t_s_, static_cast<std::uint8_t>(i), static_cast<float>(std::max(0.0, noisy))});
+      if (live_tap_) live_tap_->push(samples_.back());
     }
   }
   payload_samples_.push_back(

@@ -31,6 +31,12 @@ class IoError : public Error {
   using Error::Error;
 };
 
+/// A thing asked for by id or name that does not exist.
+class NotFound : public Error {
+ public:
+  using Error::Error;
+};
+
 /// A call that is not allowed in the current state (misuse of an API).
 class StateError : public Error {
  public:

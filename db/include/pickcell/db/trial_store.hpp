@@ -20,7 +20,7 @@
 namespace pickcell::db {
 
 /// The schema version this build writes; open() upgrades older files to it.
-inline constexpr int kSchemaVersion = 3;
+inline constexpr int kSchemaVersion = 4;
 
 /// One group of the failure-rate table (Table I of the meat paper).
 struct StatsRow {
@@ -75,6 +75,27 @@ struct TrialDetail {
 enum class StatsGroup { kStrategy, kRecipe, kProduct, kDay };
 StatsGroup stats_group_from_string(const std::string& text);  ///< throws InvalidInput
 
+/// A stored recipe: its latest version, or one version of its history.
+struct StoredRecipe {
+  std::int64_t id = 0;          ///< the recipe, the same across its versions
+  std::int64_t version_id = 0;  ///< the version row trials refer to
+  int version = 0;
+  std::string created_utc;  ///< when this version was saved
+  Recipe recipe;
+};
+
+/// A cycle and what its trials did so far.
+struct CycleInfo {
+  std::int64_t id = 0;
+  std::int64_t recipe_id = 0;
+  std::string recipe;
+  int recipe_version = 0;
+  int requested_trials = 0;
+  std::string started_utc, ended_utc, end_reason;  ///< ended_* empty while it runs
+  long running = 0, completed = 0, aborted = 0;
+  long s = 0, fl = 0, fm = 0, fml = 0;
+};
+
 /// Limits a plant may put on the trial file.
 struct StoreLimits {
   /// Largest size of the database file; 0 for no limit beyond the disk. A
@@ -96,8 +117,18 @@ class TrialStore {
   /// Saves a recipe; a changed recipe becomes a new version. Returns the id of
   /// the version row that matches it.
   std::int64_t save_recipe(const Recipe& recipe);
-  /// The latest version of a recipe by name, if any.
-  std::optional<std::pair<std::int64_t, Recipe>> latest_recipe(const std::string& name);
+  /// Every recipe that is not deleted, at its latest version, by name.
+  std::vector<StoredRecipe> recipes();
+  /// The latest version of a recipe that is not deleted.
+  std::optional<StoredRecipe> recipe(std::int64_t id);
+  std::optional<StoredRecipe> recipe_by_name(const std::string& name);
+  /// Every version of a recipe, oldest first (deleted recipes too: trials name them).
+  std::vector<StoredRecipe> recipe_versions(std::int64_t id);
+  /// Hides a recipe from the catalogue; its versions stay for the trials that
+  /// ran them, and saving the name again brings it back. False if there is none.
+  bool delete_recipe(std::int64_t id);
+
+  std::optional<CycleInfo> cycle(std::int64_t id);
 
   std::int64_t start_cycle(std::int64_t recipe_version_id, int requested_trials);
   void end_cycle(std::int64_t cycle_id, const std::string& reason);

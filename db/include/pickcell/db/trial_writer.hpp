@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <deque>
 #include <filesystem>
+#include <functional>
+#include <future>
 #include <mutex>
 #include <thread>
 #include <variant>
@@ -15,6 +17,17 @@
 #include "pickcell/db/trial_store.hpp"
 
 namespace pickcell::db {
+
+/// A trial as the writer stored it: what the stream and the console show.
+struct WrittenTrial {
+  std::int64_t id = 0;
+  std::int64_t cycle_id = 0;
+  std::uint64_t index = 0;
+  std::string recipe;
+  Classification verdict;
+  double duration_s = 0.0;
+  std::string end;  ///< how the cycle saw it end (to_string(TrialEnd))
+};
 
 /// A CycleObserver that logs trials to the store on its own thread.
 ///
@@ -31,8 +44,14 @@ class TrialWriter final : public CycleObserver {
   TrialWriter(const TrialWriter&) = delete;
   TrialWriter& operator=(const TrialWriter&) = delete;
 
-  /// The cycle whose trials follow, and the recipe version they run.
-  void begin_cycle(const Recipe& recipe, int requested_trials);
+  /// The cycle whose trials follow, and the recipe version they run. The future
+  /// gives the cycle's id once it is written (or the write's error).
+  std::future<std::int64_t> begin_cycle(const Recipe& recipe, int requested_trials);
+  /// Called on the writer thread after each trial is committed; it must not
+  /// block (hand the result to a queue). Set before the first cycle.
+  void on_written(std::function<void(const WrittenTrial&)> callback) {
+    on_written_ = std::move(callback);
+  }
   void end_cycle(const std::string& reason);
 
   void on_phase(std::uint64_t trial, const PhaseMarker& marker) override;
@@ -52,6 +71,7 @@ class TrialWriter final : public CycleObserver {
   struct BeginCycle {
     Recipe recipe;
     int requested;
+    std::promise<std::int64_t> id;
   };
   struct EndCycle {
     std::string reason;
@@ -83,7 +103,7 @@ class TrialWriter final : public CycleObserver {
   std::size_t write_errors_ = 0;
   std::string last_error_;
   StoreLimits limits_;
-  std::exception_ptr open_error_;
+  std::function<void(const WrittenTrial&)> on_written_;
   std::filesystem::path path_;
   std::thread thread_;
 };

@@ -5,15 +5,16 @@
 #include <cstdint>
 #include <vector>
 
+#include "pickcell/core/cycle/bounded_queue.hpp"
 #include "pickcell/core/ports/lifecycle.hpp"
 
 namespace pickcell {
 
 /// One reading of one cup's vacuum sensor.
 struct VacuumSample {
-  double t_s = 0.0;         ///< cell time
+  double t_s = 0.0;  ///< cell time
   std::uint8_t cup = 0;
-  float vacuum_pa = 0.0f;   ///< below atmosphere, positive
+  float vacuum_pa = 0.0f;  ///< below atmosphere, positive
 };
 
 /// Valves, blow-off and the per-cup vacuum sensor stream.
@@ -30,6 +31,10 @@ class VacuumSystem : public Component {
   virtual PortStatus drain_samples(std::vector<VacuumSample>& out) = 0;
   /// The sensor rate (Hz).
   virtual double sample_rate_hz() const = 0;
+  /// Also copies every sample into `tap` as it is taken (null: none). This is
+  /// the live gauges' feed, apart from the cycle's drain_samples(); the driver
+  /// pushes without waiting, and a full tap drops its oldest samples.
+  virtual void set_live_tap(BoundedQueue<VacuumSample>* tap) = 0;
 };
 
 }  // namespace pickcell

@@ -19,8 +19,10 @@ namespace pickcell::sim {
 /// pose stepped at the world's sample rate.
 class SimRobot final : public RobotArm {
  public:
-  SimRobot(SimWorld& world, SimPacer& pacer) : RobotArm("sim robot"), world_(world), pacer_(pacer) {}
-  PortStatus move_through(const std::vector<Pose>& X_base_tool, const MotionLimits& limits) override;
+  SimRobot(SimWorld& world, SimPacer& pacer)
+      : RobotArm("sim robot"), world_(world), pacer_(pacer) {}
+  PortStatus move_through(const std::vector<Pose>& X_base_tool,
+                          const MotionLimits& limits) override;
   Pose tool_pose() const override { return world_.tool(); }
   double payload_kg() const override { return world_.payload_kg(); }
   void drain_payload(std::vector<PayloadSample>& out) override { world_.drain_payload(out); }
@@ -47,6 +49,7 @@ class SimVacuum final : public VacuumSystem {
   PortStatus blow_off(std::size_t cup) override;
   PortStatus drain_samples(std::vector<VacuumSample>& out) override;
   double sample_rate_hz() const override { return world_.config().sample_rate_hz; }
+  void set_live_tap(BoundedQueue<VacuumSample>* tap) override { world_.set_live_tap(tap); }
 
  private:
   SimWorld& world_;

@@ -129,6 +129,8 @@ class SimWorld {
   void set_valve(std::size_t cup, bool on);
   void blow_off(std::size_t cup);
   void drain_samples(std::vector<VacuumSample>& out);
+  /// Every sample is also pushed here as it is taken (see VacuumSystem::set_live_tap).
+  void set_live_tap(BoundedQueue<VacuumSample>* tap) { live_tap_ = tap; }
   void drain_payload(std::vector<PayloadSample>& out);
   double payload_kg() const;
 
@@ -197,6 +199,7 @@ class SimWorld {
   double grasp_squeeze_n_ = 0.0;
   std::array<Cup, kCupCount> cups_{};
   std::vector<VacuumSample> samples_;
+  BoundedQueue<VacuumSample>* live_tap_ = nullptr;
   std::vector<PayloadSample> payload_samples_;
   double payload_kg_ = 0.0;
   GroundTruth truth_;

@@ -1,0 +1,109 @@
+#pragma once
+// Who may use the server: users with Argon2id password hashes, API tokens kept
+// only as hashes, and the audit log of every change and failed login. Lives in
+// the trial database file (schema version 4 and on).
+
+#include <SQLiteCpp/Database.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace pickcell::db {
+
+/// What a user or token may do; see the server's route table for the rights.
+enum class Role { kViewer, kOperator, kEngineer, kAdmin, kMes };
+std::string_view to_string(Role role);
+Role role_from_string(const std::string& text);  ///< throws InvalidInput
+
+/// A user account (never its password).
+struct User {
+  std::int64_t id = 0;
+  std::string name;
+  Role role = Role::kViewer;
+  bool locked = false;
+  std::string created_utc;
+  std::string changed_utc;  ///< last change of password, role or lock
+};
+
+/// An API token (never its secret).
+struct ApiToken {
+  std::int64_t id = 0;
+  std::string name;
+  Role role = Role::kMes;
+  std::string created_utc;
+  std::string revoked_utc;  ///< empty while valid
+};
+
+/// One line of the audit log.
+struct AuditEntry {
+  std::int64_t id = 0;
+  std::string at_utc;
+  std::string actor;   ///< user or token name, or the name a failed login gave
+  std::string action;  ///< "POST /api/v1/cycles", "login", "user add", ...
+  std::string target;
+  std::string remote;  ///< client address, or "cli"
+  std::string result;  ///< "ok", or the HTTP status and reason
+};
+
+/// The cost of hashing a password (libsodium's crypto_pwhash limits).
+struct PasswordCost {
+  unsigned long long ops;
+  std::size_t mem_bytes;
+  /// libsodium's interactive limits (about 0.1 s and 64 MiB): for real users.
+  static PasswordCost interactive();
+  /// The minimum limits: for tests that create many users.
+  static PasswordCost minimum();
+};
+
+/// Users, tokens and the audit log. Thread-safe: every call takes the store's
+/// lock, but never while a password is hashed or checked.
+class AccessStore {
+ public:
+  /// Opens the file (migrating it like TrialStore does).
+  explicit AccessStore(const std::filesystem::path& path,
+                       PasswordCost cost = PasswordCost::interactive());
+
+  /// Throws InvalidInput for a bad name, a short password or a taken name.
+  User add_user(const std::string& name, const std::string& password, Role role);
+  /// Each throws NotFound for an unknown user.
+  void set_password(const std::string& name, const std::string& password);
+  void set_role(const std::string& name, Role role);
+  void set_locked(const std::string& name, bool locked);
+  void remove_user(const std::string& name);
+  std::vector<User> users();
+  std::optional<User> user(const std::string& name);
+  std::optional<User> user(std::int64_t id);
+  std::size_t user_count();
+  /// The user, if the password is theirs and they are not locked.
+  std::optional<User> check_password(const std::string& name, const std::string& password);
+
+  /// A new token; the secret is returned once and only its hash is kept.
+  std::pair<ApiToken, std::string> create_token(const std::string& name, Role role);
+  std::vector<ApiToken> tokens();
+  /// Revokes by name; throws NotFound for an unknown or already revoked token.
+  void revoke_token(const std::string& name);
+  /// The valid token whose secret this is.
+  std::optional<ApiToken> token_for_secret(const std::string& secret);
+
+  void audit(const AuditEntry& entry);
+  /// Newest first, before the id the previous page ended at.
+  std::vector<AuditEntry> audit_log(std::optional<std::int64_t> before_id, int limit);
+
+ private:
+  std::string hash_password(const std::string& password) const;
+  PasswordCost cost_;
+  std::mutex mutex_;
+  SQLite::Database db_;
+};
+
+/// Checks a user name (1-64 of [A-Za-z0-9_.-]) and password (8-256 bytes);
+/// throws InvalidInput naming the field.
+void validate_user_name(const std::string& name);
+void validate_password(const std::string& password);
+
+}  // namespace pickcell::db

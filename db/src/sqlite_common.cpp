@@ -1,0 +1,22 @@
+#include "sqlite_common.hpp"
+
+#include "pickcell/core/errors.hpp"
+
+namespace pickcell::db {
+
+SQLite::Database open_database(const std::filesystem::path& path) {
+  try {
+    SQLite::Database db(path.string(), SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
+    db.exec("PRAGMA journal_mode = WAL");
+    db.exec("PRAGMA synchronous = FULL");
+    db.exec("PRAGMA foreign_keys = ON");
+    db.exec("PRAGMA busy_timeout = 5000");
+    // Reading the schema fails on a file that is not a database.
+    db.execAndGet("SELECT count(*) FROM sqlite_master");
+    return db;
+  } catch (const SQLite::Exception& e) {
+    throw IoError(path.string() + ": cannot open the trial database (" + e.what() + ")");
+  }
+}
+
+}  // namespace pickcell::db
