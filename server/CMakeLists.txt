@@ -1,15 +1,54 @@
-# pickcell_server: the only library that knows all others (CLI today; HTTP later).
+# pickcell_server: the only library that knows all others: the CLI, the HTTP and
+# WebSocket server, auth, the REST routes and the cell runtime.
+find_package(Boost 1.74 REQUIRED COMPONENTS system)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+
+# The OpenAPI document is a source file, compiled in.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/openapi.json PICKCELL_OPENAPI_JSON)
+configure_file(src/api/openapi_document.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/openapi.json)
+
 add_library(pickcell_server
+  src/api/admin_routes.cpp
+  src/api/api_helpers.cpp
+  src/api/cell_routes.cpp
+  src/api/recipe_routes.cpp
+  src/api/session_routes.cpp
+  src/api/system_routes.cpp
+  src/api/trial_routes.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp
+  src/auth/authenticator.cpp
+  src/auth/login_limiter.cpp
+  src/auth/rights.cpp
+  src/cell/cell_runtime.cpp
+  src/cell/stream_pump.cpp
+  src/cli/access_commands.cpp
   src/cli/db_commands.cpp
   src/cli/plan_command.cpp
+  src/cli/serve_command.cpp
   src/cli/sim_command.cpp
   src/cli/synth_command.cpp
+  src/http/http_session.cpp
+  src/http/listener.cpp
+  src/http/problem.cpp
+  src/http/request_dispatcher.cpp
+  src/http/router.cpp
+  src/http/static_files.cpp
+  src/http/stream_hub.cpp
+  src/http/websocket_session.cpp
+  src/pickcell_server.cpp
   src/recipe_file.cpp
+  src/server_config.cpp
 )
-target_include_directories(pickcell_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(pickcell_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/api)
 target_link_libraries(pickcell_server
-  PUBLIC pickcell_core pickcell_drivers pickcell_db CLI11::CLI11
-  PRIVATE pickcell_warnings)
+  PUBLIC pickcell_core pickcell_drivers pickcell_db CLI11::CLI11 Boost::system spdlog::spdlog
+  PRIVATE PkgConfig::SODIUM pickcell_warnings)
+
+# Beast speaks std::string_view, like the rest of the code.
+target_compile_definitions(pickcell_server PUBLIC BOOST_BEAST_USE_STD_STRING_VIEW)
 
 add_executable(pickcell src/main.cpp)
 target_link_libraries(pickcell PRIVATE pickcell_server pickcell_warnings)

@@ -27,6 +27,7 @@ pickcell_test(core_tests
   core/plan_svg_test.cpp
   core/lifecycle_test.cpp
   core/pick_cycle_test.cpp
+  core/packml_state_test.cpp
   core/bounded_queue_test.cpp
   core/trial_classifier_test.cpp
 )
@@ -36,6 +37,7 @@ pickcell_test(drivers_tests
   drivers/sim_world_test.cpp
 )
 pickcell_test(db_tests
+  db/access_store_test.cpp
   db/trial_store_test.cpp
 )
 pickcell_test(server_tests

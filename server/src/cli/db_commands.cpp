@@ -13,6 +13,7 @@
 #include "pickcell/db/trial_store.hpp"
 #include "pickcell/db/trial_writer.hpp"
 #include "pickcell/drivers/sim/sim_rig.hpp"
+#include "pickcell/server/api/api.hpp"
 #include "pickcell/server/cli_commands.hpp"
 #include "pickcell/server/recipe_file.hpp"
 
@@ -62,20 +63,7 @@ int run_stats(const StatsOptions& options) {
     db::TrialStore store(options.db);
     const auto rows = store.stats(group);
     if (options.json) {
-      nlohmann::json out = nlohmann::json::array();
-      for (const auto& r : rows) {
-        auto cls = [&](long n, const db::RateInterval& i) {
-          return nlohmann::json{{"count", n}, {"rate", i.rate}, {"ci95", {i.low, i.high}}};
-        };
-        out.push_back({{"group", r.group},
-                       {"trials", r.trials},
-                       {"S", {{"count", r.s}, {"rate", r.trials ? double(r.s) / r.trials : 0.0}}},
-                       {"FL", cls(r.fl, r.fl_rate)},
-                       {"FM", cls(r.fm, r.fm_rate)},
-                       {"FML", cls(r.fml, r.fml_rate)},
-                       {"failure", cls(r.fl + r.fm + r.fml, r.failure)}});
-      }
-      std::cout << nlohmann::json{{"group_by", options.group_by}, {"groups", out}}.dump(2) << "\n";
+      std::cout << server::stats_json(rows, options.group_by).dump(2) << "\n";
       return 0;
     }
     std::printf("%-20s %6s  %-22s %-22s %-22s %-22s\n", options.group_by.c_str(), "trials",

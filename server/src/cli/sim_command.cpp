@@ -14,6 +14,7 @@
 #include "pickcell/drivers/sim/sim_rig.hpp"
 #include "pickcell/server/cli_commands.hpp"
 #include "pickcell/server/recipe_file.hpp"
+#include "pickcell/server/server_config.hpp"
 
 namespace pickcell::cli {
 namespace {
@@ -27,21 +28,10 @@ struct SimOptions {
   bool verbose = false;
 };
 
-double parse_speed(const std::string& text) {
-  if (text == "max") return 0.0;
-  try {
-    std::size_t used = 0;
-    const double speed = std::stod(text, &used);
-    if (used == text.size() && speed > 0.0 && speed <= 1000.0) return speed;
-  } catch (const std::exception&) {
-  }
-  throw InvalidInput("speed \"" + text + "\" must be max or a factor between 0 and 1000");
-}
-
 int run_sim(const SimOptions& options) {
   try {
     const Recipe recipe = load_recipe(options.recipe);
-    const double speed = parse_speed(options.speed);
+    const double speed = server::parse_speed(options.speed);
     sim::SimRig rig(recipe, options.seed, speed);
 
     // The sim's verdict on each trial is read as the trial ends.

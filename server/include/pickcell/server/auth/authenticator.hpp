@@ -1,0 +1,64 @@
+#pragma once
+// Who is asking: browser sessions (an HttpOnly, SameSite=Strict cookie plus a
+// CSRF token for mutating requests) and API tokens (Authorization: Bearer).
+// Every request re-reads the user, so a locked or deleted user loses access at
+// once.
+
+#include <chrono>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "pickcell/db/access_store.hpp"
+#include "pickcell/server/auth/login_limiter.hpp"
+#include "pickcell/server/auth/rights.hpp"
+#include "pickcell/server/http/http_types.hpp"
+
+namespace pickcell::server {
+
+inline constexpr const char* kSessionCookie = "pickcell_session";
+inline constexpr const char* kCsrfHeader = "X-CSRF-Token";
+
+/// A new browser session.
+struct NewSession {
+  std::string id;    ///< the cookie's value; also usable as a Bearer token
+  std::string csrf;  ///< to be sent back in X-CSRF-Token
+  db::User user;
+};
+
+class Authenticator {
+ public:
+  Authenticator(db::AccessStore& access, double session_ttl_s, int login_failures_per_minute)
+      : access_(access), ttl_(session_ttl_s), limiter_(login_failures_per_minute) {}
+
+  /// Checks the password; throws ApiError 401 (wrong or locked) or 429 (too
+  /// many failures). The dispatcher audits both.
+  NewSession login(const std::string& name, const std::string& password, const std::string& remote);
+  void logout(const std::string& session_id);
+  /// The principal of a request (cookie, Bearer session id or API token), if any.
+  std::optional<Principal> authenticate(const Request& request);
+  /// The same from a raw credential (the stream's ?token=).
+  std::optional<Principal> authenticate_secret(const std::string& secret);
+  /// The session cookie of a request, if it has one.
+  static std::optional<std::string> session_cookie(const Request& request);
+
+ private:
+  struct Session {
+    std::int64_t user_id;
+    std::string csrf;
+    std::chrono::steady_clock::time_point expires;
+  };
+  std::optional<Principal> from_session(const std::string& id);
+
+  db::AccessStore& access_;
+  std::chrono::duration<double> ttl_;
+  LoginLimiter limiter_;
+  std::mutex mutex_;
+  std::map<std::string, Session> sessions_;
+};
+
+/// 32 random bytes as hex (libsodium).
+std::string random_hex_token();
+
+}  // namespace pickcell::server

@@ -1,0 +1,152 @@
+#pragma once
+// The running cell: the simulated (later real) devices, the pick cycle on its
+// own thread, the PackML state, the trial writer and the alarms. The server's
+// handlers call it from any thread; nothing they do waits on the cycle, and
+// the cycle never waits on them: its signals leave through bounded queues.
+
+#include <condition_variable>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "pickcell/core/cycle/bounded_queue.hpp"
+#include "pickcell/core/cycle/cycle_runner.hpp"
+#include "pickcell/core/cycle/packml_state.hpp"
+#include "pickcell/db/trial_writer.hpp"
+#include "pickcell/drivers/sim/sim_rig.hpp"
+
+namespace pickcell::server {
+
+/// Something the stream sends: a topic and its JSON payload.
+struct StreamEvent {
+  std::string topic;  ///< "state", "trial", "alarm"
+  nlohmann::json data;
+};
+
+/// An active alarm, until a reset acknowledges it.
+struct Alarm {
+  std::int64_t id = 0;
+  std::string severity;  ///< "warning" or "error"
+  std::string code;      ///< "protective_stop", "no_piece", "db_write", "cycle_failed"
+  std::string message;
+  std::string since_utc;
+};
+
+/// Counters for /metrics, read without stopping the cell.
+struct CellCounters {
+  std::map<std::string, long> trials_by_outcome;
+  long trials = 0;
+  double trial_seconds_sum = 0.0;  ///< cell time
+  std::size_t writer_samples_dropped = 0;
+  std::size_t writer_errors = 0;
+};
+
+struct CellRuntimeOptions {
+  std::filesystem::path db;
+  double speed = 1.0;  ///< sim time per wall time; 0 = as fast as possible
+  std::uint64_t seed = 1;
+  std::size_t live_samples = 8192;  ///< vacuum samples awaiting the stream (5 s at 500 Hz × 3)
+  std::size_t events = 1024;        ///< events awaiting the stream
+};
+
+class CellRuntime {
+ public:
+  explicit CellRuntime(CellRuntimeOptions options);
+  ~CellRuntime();
+  CellRuntime(const CellRuntime&) = delete;
+  CellRuntime& operator=(const CellRuntime&) = delete;
+
+  /// The recipe the next cycle runs when none is named. Throws StateError while
+  /// a cycle runs.
+  void select_recipe(std::int64_t recipe_id, int version, const Recipe& recipe);
+  /// Starts a cycle of `trials` trials; returns its id once the database has
+  /// it. Throws StateError (409) unless Idle or Complete.
+  std::int64_t start_cycle(std::int64_t recipe_id, int version, const Recipe& recipe, int trials);
+  /// hold, resume, stop, abort or reset; throws StateError if not allowed now.
+  void command(PackmlCommand command);
+  /// Settles Holding into Held once the cycle is between trials (called by the
+  /// stream pump's timer).
+  void poll();
+  /// Ends the running cycle safely: a controlled stop (a piece in the gripper
+  /// is placed first), an abort after `grace_s`, then the database is flushed.
+  void shutdown(double grace_s);
+
+  PackmlState state() const;
+  bool recipe_running(std::int64_t recipe_id) const;
+  /// What GET /cell returns.
+  nlohmann::json snapshot() const;
+  /// The running or last cycle's live progress, if it is this one.
+  std::optional<nlohmann::json> cycle_progress(std::int64_t cycle_id) const;
+  CellCounters counters() const;
+  std::vector<Alarm> alarms() const;
+
+  /// Every vacuum sample as the sensors take it, for the live gauges.
+  BoundedQueue<VacuumSample>& live_samples() { return live_samples_; }
+  /// The trial being run now (what live samples belong to).
+  std::uint64_t current_trial() const;
+  /// Phase events, state changes, alarms and stored trial results, for the stream.
+  BoundedQueue<StreamEvent>& events() { return events_; }
+  /// Waits until everything queued for the database is written.
+  void flush() { writer_.flush(); }
+
+ private:
+  struct Job {
+    std::int64_t cycle_id;
+    Recipe recipe;
+    int trials;
+  };
+  struct ActiveCycle {
+    std::int64_t id = 0;
+    std::int64_t recipe_id = 0;
+    std::string recipe;
+    int requested = 0;
+    int done = 0;
+    std::uint64_t trial = 0;
+    std::string phase;
+    std::string end;  ///< empty while it runs
+  };
+  class Tee;
+
+  void worker();
+  void run_job(const Job& job);
+  void set_state(PackmlState state);  ///< caller holds mutex_
+  void raise_alarm(std::string severity, std::string code, std::string message);  ///< holds mutex_
+  void refresh_driver_status();                                                   ///< holds mutex_
+  void on_written(const db::WrittenTrial& trial);
+
+  CellRuntimeOptions options_;
+  BoundedQueue<VacuumSample> live_samples_;
+  BoundedQueue<StreamEvent> events_;
+  db::TrialWriter writer_;
+  std::unique_ptr<Tee> tee_;
+
+  mutable std::mutex mutex_;
+  std::condition_variable job_ready_;
+  std::condition_variable idle_;
+  PackmlState state_ = PackmlState::kIdle;
+  std::optional<Job> job_;
+  bool cancel_job_ = false;
+  bool quit_ = false;
+  std::unique_ptr<sim::SimRig> rig_;
+  ProductKind rig_product_ = ProductKind::kBelly;
+  CycleRunner* runner_ = nullptr;  ///< the running cycle's, under mutex_
+  std::uint64_t next_index_ = 0;
+  std::uint64_t rigs_built_ = 0;
+  std::optional<std::pair<std::int64_t, int>> recipe_id_version_;
+  std::optional<Recipe> recipe_;
+  ActiveCycle cycle_;
+  nlohmann::json last_trial_;
+  nlohmann::json drivers_ = nlohmann::json::array();
+  std::vector<Alarm> alarms_;
+  std::int64_t next_alarm_id_ = 1;
+  CellCounters counters_;
+  std::thread thread_;
+};
+
+}  // namespace pickcell::server

@@ -1,0 +1,43 @@
+#pragma once
+// Moves what the cell produced onto the stream, on a timer of the I/O context
+// (every 25 ms): all vacuum samples since the last tick become one frame per
+// tick, at the full sample rate; events become one frame each. It also lets
+// the runtime settle Holding into Held.
+
+#include <atomic>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "pickcell/server/cell/cell_runtime.hpp"
+#include "pickcell/server/http/stream_hub.hpp"
+
+namespace pickcell::server {
+
+/// The vacuum frame of a tick's samples: per cup, the first sample's cell time,
+/// the sample period and the levels in kPa.
+nlohmann::json vacuum_frame(std::uint64_t trial, const std::vector<VacuumSample>& samples);
+
+class StreamPump {
+ public:
+  StreamPump(boost::asio::io_context& io, CellRuntime& runtime, StreamHub& hub,
+             std::chrono::milliseconds period = std::chrono::milliseconds(25));
+  void start();
+  void stop();
+  /// Frames sent so far (over all topics, before fan-out).
+  std::size_t frames() const { return frames_; }
+
+ private:
+  void tick();
+  void publish(const nlohmann::json& frame, const std::string& topic);
+  boost::asio::steady_timer timer_;
+  CellRuntime& runtime_;
+  StreamHub& hub_;
+  std::chrono::milliseconds period_;
+  std::atomic<bool> stopped_{false};
+  std::size_t frames_ = 0;
+};
+
+}  // namespace pickcell::server

@@ -1,0 +1,47 @@
+#pragma once
+// The whole server, wired: the trial database and users, the cell runtime on
+// the simulated cell, the REST routes and static files, the stream, and the
+// I/O threads. `pickcell serve` runs one; integration tests start one on an
+// ephemeral loopback port.
+
+#include <boost/asio/io_context.hpp>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "pickcell/server/server_config.hpp"
+
+namespace pickcell::server {
+
+class PickcellServer {
+ public:
+  /// Opens the database (a new one gets the shipped recipes and a user admin),
+  /// starts the cell and binds the port. Throws IoError / InvalidInput.
+  explicit PickcellServer(ServerConfig config);
+  ~PickcellServer();
+  PickcellServer(const PickcellServer&) = delete;
+  PickcellServer& operator=(const PickcellServer&) = delete;
+
+  /// Starts the I/O threads; returns at once.
+  void start();
+  /// Graceful shutdown: stop accepting, end the cycle safely (see
+  /// CellRuntime::shutdown), flush the database, close every client.
+  void shutdown(double grace_s = 10.0);
+  /// Blocks until shutdown() has run (from a signal handler's thread, say).
+  void wait();
+
+  unsigned short port() const;
+  boost::asio::io_context& io();
+  /// The admin password generated at first start, if one was (printed once).
+  const std::optional<std::string>& generated_admin_password() const;
+
+ private:
+  struct Parts;
+  ServerConfig config_;
+  std::unique_ptr<Parts> parts_;
+  std::vector<std::thread> threads_;
+};
+
+}  // namespace pickcell::server

@@ -1,0 +1,57 @@
+#pragma once
+// Everything `pickcell serve` can be told: where to listen, the limits that
+// keep slow or hostile clients from hurting the server, the cell's drivers and
+// the simulation speed. A JSON file (--config) and command-line flags fill it.
+
+#include <cstddef>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace pickcell::server {
+
+/// Limits on clients; every one is configurable.
+struct ServerLimits {
+  double read_timeout_s = 10.0;  ///< a whole request (headers and body) must arrive in this
+  double idle_timeout_s = 30.0;  ///< a keep-alive connection with no request is closed
+  std::size_t header_limit_bytes = 8 * 1024;
+  std::size_t body_limit_bytes = 1024 * 1024;
+  std::size_t max_connections = 512;
+  std::size_t ws_message_limit_bytes = 64 * 1024;
+  double ws_handshake_timeout_s = 5.0;
+  double ws_idle_timeout_s = 30.0;    ///< pings are sent at half this; no answer closes
+  std::size_t ws_queue_frames = 256;  ///< per client; the oldest go first when full
+  double session_ttl_s = 8 * 3600.0;
+  int login_failures_per_minute = 5;  ///< per user name and per client address
+};
+
+struct ServerConfig {
+  std::string host = "127.0.0.1";
+  unsigned short port = 8080;
+  int io_threads = 2;
+  std::filesystem::path db = "pickcell.db";
+  std::filesystem::path web = "web";
+  /// Origins allowed to open the stream, besides the server's own.
+  std::vector<std::string> allowed_origins;
+  ServerLimits limits;
+  /// Simulated cell: speed (0 = as fast as possible) and seed.
+  double speed = 1.0;
+  std::uint64_t seed = 1;
+  /// The driver of each device: robot, vacuum, camera. Only "sim" exists yet.
+  std::map<std::string, std::string> drivers{
+      {"robot", "sim"}, {"vacuum", "sim"}, {"camera", "sim"}};
+  /// Password hashing at libsodium's minimum cost (tests only).
+  bool fast_password_hashing = false;
+};
+
+/// Applies a config file's JSON over `config`; throws InvalidInput naming the
+/// field (a JSON pointer) for an unknown key or a value out of range.
+void apply_config_json(const nlohmann::json& json, ServerConfig& config);
+/// Reads a config file; throws IoError if unreadable, InvalidInput if wrong.
+void apply_config_file(const std::filesystem::path& path, ServerConfig& config);
+/// "max" → 0, else a factor in (0, 1000]; throws InvalidInput.
+double parse_speed(const std::string& text);
+
+}  // namespace pickcell::server

@@ -1,0 +1,66 @@
+// POST /login, POST /logout, GET /session.
+
+#include "pickcell/server/api/api.hpp"
+#include "pickcell/server/http/problem.hpp"
+
+namespace pickcell::server {
+
+using json = nlohmann::json;
+
+void add_session_routes(Router& router, ApiServices& s) {
+  const std::string base = kApiBase;
+  router.add({http::verb::post, base + "/login", Right::kPublic,
+              [&s](RequestContext& c) {
+                const json body = json_body(c);
+                const std::string name = string_field(body, "username");
+                c.audit_target = name;
+                const std::string password = string_field(body, "password");
+                const NewSession session = s.auth.login(name, password, c.remote);
+                const long ttl = static_cast<long>(s.session_ttl_s);
+                c.response_headers.emplace_back(
+                    "Set-Cookie",
+                    std::string(kSessionCookie) + "=" + session.id +
+                        "; Path=/; HttpOnly; SameSite=Strict; Max-Age=" + std::to_string(ttl));
+                return json_response(http::status::ok,
+                                     {{"token", session.id},
+                                      {"csrf", session.csrf},
+                                      {"user", session.user.name},
+                                      {"role", std::string(db::to_string(session.user.role))},
+                                      {"expires_in_s", ttl}},
+                                     c.request);
+              },
+              /*slow=*/true});
+  router.add({http::verb::post, base + "/logout", Right::kRead, [&s](RequestContext& c) {
+                if (const auto cookie = Authenticator::session_cookie(c.request))
+                  s.auth.logout(*cookie);
+                const auto auth = c.request.find(http::field::authorization);
+                if (auth != c.request.end() && auth->value().substr(0, 7) == "Bearer ")
+                  s.auth.logout(std::string(auth->value().substr(7)));
+                c.response_headers.emplace_back(
+                    "Set-Cookie", std::string(kSessionCookie) +
+                                      "=; Path=/; HttpOnly; SameSite=Strict; Max-Age=0");
+                Response response{http::status::no_content, c.request.version()};
+                response.keep_alive(c.request.keep_alive());
+                return response;
+              }});
+  router.add({http::verb::get, base + "/session", Right::kRead, [](RequestContext& c) {
+                const Principal& p = *c.principal;
+                json rights = json::array();
+                for (auto [right, name] : {std::pair{Right::kRead, "read"},
+                                           {Right::kRunCycles, "run_cycles"},
+                                           {Right::kRecover, "recover"},
+                                           {Right::kEditRecipes, "edit_recipes"},
+                                           {Right::kAdminister, "administer"}}) {
+                  if (role_has(p.role, right)) rights.push_back(name);
+                }
+                return json_response(
+                    http::status::ok,
+                    {{"user", p.name},
+                     {"role", std::string(db::to_string(p.role))},
+                     {"via", p.via == Principal::Via::kSession ? "session" : "token"},
+                     {"rights", rights}},
+                    c.request);
+              }});
+}
+
+}  // namespace pickcell::server

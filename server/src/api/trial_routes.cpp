@@ -1,0 +1,154 @@
+// The trial record: GET /trials (filters, keyset pages), /trials/{id},
+// /trials.csv and /stats.
+
+#include <regex>
+
+#include "pickcell/core/errors.hpp"
+#include "pickcell/server/api/api.hpp"
+#include "pickcell/server/http/problem.hpp"
+
+namespace pickcell::server {
+
+using json = nlohmann::json;
+
+namespace {
+
+constexpr int kDefaultPage = 100;
+
+std::string checked(const RequestContext& c, const std::string& name,
+                    const std::vector<std::string>& allowed) {
+  const std::string value = c.query_or(name, "");
+  if (value.empty() || std::find(allowed.begin(), allowed.end(), value) != allowed.end())
+    return value;
+  std::string list;
+  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+  throw ApiError(http::status::bad_request, name + " \"" + value + "\" is not one of " + list,
+                 "/" + name);
+}
+
+std::string utc_filter(const RequestContext& c, const std::string& name) {
+  static const std::regex iso(
+      R"(\d{4}(-\d{2}(-\d{2}(T\d{2}(:\d{2}(:\d{2}(\.\d{1,3})?)?)?Z?)?)?)?)");
+  const std::string value = c.query_or(name, "");
+  if (!value.empty() && !std::regex_match(value, iso)) {
+    throw ApiError(http::status::bad_request,
+                   name + " \"" + value + "\" must be an ISO-8601 UTC time or its prefix",
+                   "/" + name);
+  }
+  return value;
+}
+
+json summary_json(const db::TrialSummary& t) {
+  return {{"id", t.id},
+          {"cycle_id", t.cycle_id},
+          {"index", t.trial_index},
+          {"recipe", t.recipe},
+          {"strategy", t.strategy},
+          {"product", t.product},
+          {"started_utc", t.started_utc},
+          {"ended_utc", t.ended_utc.empty() ? json() : json(t.ended_utc)},
+          {"state", t.state},
+          {"outcome", t.outcome.empty() ? json() : json(t.outcome)},
+          {"reason", t.reason},
+          {"duration_s", t.duration_s}};
+}
+
+json parse_or_null(const std::string& text) {
+  if (text.empty()) return nullptr;
+  return json::parse(text, nullptr, /*allow_exceptions=*/false);
+}
+
+}  // namespace
+
+void add_trial_routes(Router& router, ApiServices& s) {
+  const std::string base = kApiBase;
+  router.add(
+      {http::verb::get, base + "/trials", Right::kRead,
+       [&s](RequestContext& c) {
+         db::TrialFilter filter;
+         filter.from_utc = utc_filter(c, "from");
+         filter.to_utc = utc_filter(c, "to");
+         filter.recipe = c.query_or("recipe", "");
+         filter.strategy = checked(c, "strategy", {"flat", "rolling"});
+         filter.outcome = checked(c, "outcome", {"S", "FL", "FM", "FML", "aborted"});
+         std::optional<std::int64_t> before;
+         if (c.query.count("before")) before = id_param(c.query.at("before"), "before");
+         int limit = kDefaultPage;
+         if (c.query.count("limit")) {
+           const std::int64_t l = id_param(c.query.at("limit"), "limit");
+           if (l > 1000)
+             throw ApiError(http::status::bad_request, "limit must be 1 to 1000", "/limit");
+           limit = static_cast<int>(l);
+         }
+         const db::TrialPage page = s.store.with(
+             [&](db::TrialStore& st) { return st.list_trials(filter, before, limit); });
+         json trials = json::array();
+         for (const auto& t : page.trials) trials.push_back(summary_json(t));
+         json next;
+         if (page.next_before_id) {
+           std::string query = "?before=" + std::to_string(*page.next_before_id) +
+                               "&limit=" + std::to_string(limit);
+           for (const char* key : {"from", "to", "recipe", "strategy", "outcome"})
+             if (c.query.count(key)) query += std::string("&") + key + "=" + c.query.at(key);
+           next = std::string(kApiBase) + "/trials" + query;
+         }
+         return json_response(http::status::ok, {{"trials", trials}, {"next", next}}, c.request);
+       },
+       /*slow=*/true});
+  router.add({http::verb::get, base + "/trials/{id}", Right::kRead,
+              [&s](RequestContext& c) {
+                const std::int64_t id = id_param(c.param("id"), "a trial id");
+                const auto detail = s.store.with([&](db::TrialStore& st) { return st.trial(id); });
+                if (!detail) throw NotFound("no trial " + std::to_string(id));
+                json events = json::array();
+                for (const PhaseMarker& m : detail->events) {
+                  events.push_back({{"phase", std::string(to_string(m.phase))},
+                                    {"start_s", m.start_s},
+                                    {"end_s", m.end_s}});
+                }
+                json traces = json::array();
+                for (const db::StoredTrace& t : detail->traces) {
+                  json kpa = json::array();
+                  for (float v : t.vacuum_pa) kpa.push_back(std::round(v / 10.0) / 100.0);
+                  traces.push_back({{"cup", t.cup},
+                                    {"sample_rate_hz", t.sample_rate_hz},
+                                    {"start_s", t.start_s},
+                                    {"vacuum_kpa", kpa}});
+                }
+                json out = summary_json(detail->summary);
+                out["plan"] = parse_or_null(detail->plan_json);
+                out["analytics"] = parse_or_null(detail->analytics_json);
+                out["events"] = events;
+                out["traces"] = traces;
+                return json_response(http::status::ok, out, c.request);
+              },
+              /*slow=*/true});
+  router.add({http::verb::get, base + "/trials.csv", Right::kRead,
+              [&s](RequestContext& c) {
+                Response response{http::status::ok, c.request.version()};
+                response.set(http::field::content_type, "text/csv; charset=utf-8");
+                response.set(http::field::content_disposition,
+                             "attachment; filename=\"trials.csv\"");
+                response.set(http::field::cache_control, "no-store");
+                response.keep_alive(c.request.keep_alive());
+                response.body() = s.store.with([](db::TrialStore& st) { return st.export_csv(); });
+                response.prepare_payload();
+                return response;
+              },
+              /*slow=*/true});
+  router.add({http::verb::get, base + "/stats", Right::kRead,
+              [&s](RequestContext& c) {
+                const std::string group_by = c.query_or("group_by", "strategy");
+                db::StatsGroup group;
+                try {
+                  group = db::stats_group_from_string(group_by);
+                } catch (const InvalidInput& e) {
+                  throw ApiError(http::status::bad_request, e.what(), "/group_by");
+                }
+                const auto rows = s.store.with([&](db::TrialStore& st) { return st.stats(group); });
+                return json_response(http::status::ok, stats_json(rows, group_by), c.request);
+              },
+              /*slow=*/true});
+}
+
+}  // namespace pickcell::server

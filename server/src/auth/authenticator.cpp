@@ -1,0 +1,107 @@
+#include "pickcell/server/auth/authenticator.hpp"
+
+#include <sodium.h>
+
+#include <array>
+
+#include "pickcell/server/http/problem.hpp"
+
+namespace pickcell::server {
+
+std::string random_hex_token() {
+  std::array<unsigned char, 32> bytes{};
+  randombytes_buf(bytes.data(), bytes.size());
+  std::array<char, 65> hex{};
+  sodium_bin2hex(hex.data(), hex.size(), bytes.data(), bytes.size());
+  return hex.data();
+}
+
+NewSession Authenticator::login(const std::string& name, const std::string& password,
+                                const std::string& remote) {
+  if (const auto wait = limiter_.retry_after_s(name, remote)) {
+    throw ApiError(http::status::too_many_requests,
+                   "too many failed logins; try again in " + std::to_string(*wait) + " s")
+        .with_header("Retry-After", std::to_string(*wait));
+  }
+  const auto user = access_.check_password(name, password);
+  if (!user) {
+    limiter_.record_failure(name, remote);
+    throw ApiError(http::status::unauthorized,
+                   "wrong user name or password, or the user is locked");
+  }
+  limiter_.record_success(name);
+  NewSession session{random_hex_token(), random_hex_token(), *user};
+  std::lock_guard lock(mutex_);
+  const auto now = std::chrono::steady_clock::now();
+  // Expired sessions are swept at each login, so that the table stays small.
+  for (auto it = sessions_.begin(); it != sessions_.end();)
+    it = it->second.expires <= now ? sessions_.erase(it) : std::next(it);
+  sessions_[session.id] =
+      Session{user->id, session.csrf,
+              now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(ttl_)};
+  return session;
+}
+
+void Authenticator::logout(const std::string& session_id) {
+  std::lock_guard lock(mutex_);
+  sessions_.erase(session_id);
+}
+
+std::optional<Principal> Authenticator::from_session(const std::string& id) {
+  Session session;
+  {
+    std::lock_guard lock(mutex_);
+    const auto it = sessions_.find(id);
+    if (it == sessions_.end()) return std::nullopt;
+    if (it->second.expires <= std::chrono::steady_clock::now()) {
+      sessions_.erase(it);
+      return std::nullopt;
+    }
+    session = it->second;
+  }
+  const auto user = access_.user(session.user_id);
+  if (!user || user->locked) return std::nullopt;
+  return Principal{user->name, user->role, Principal::Via::kSession, session.csrf};
+}
+
+std::optional<Principal> Authenticator::authenticate_secret(const std::string& secret) {
+  if (secret.empty()) return std::nullopt;
+  if (auto principal = from_session(secret)) {
+    // A session id given as a Bearer token is not a cookie: no CSRF risk.
+    principal->via = Principal::Via::kToken;
+    return principal;
+  }
+  if (const auto token = access_.token_for_secret(secret))
+    return Principal{token->name, token->role, Principal::Via::kToken, ""};
+  return std::nullopt;
+}
+
+std::optional<std::string> Authenticator::session_cookie(const Request& request) {
+  const auto header = request.find(http::field::cookie);
+  if (header == request.end()) return std::nullopt;
+  const std::string_view cookies = header->value();
+  const std::string key = std::string(kSessionCookie) + "=";
+  std::size_t pos = 0;
+  while (pos < cookies.size()) {
+    while (pos < cookies.size() && (cookies[pos] == ' ' || cookies[pos] == ';')) ++pos;
+    const std::size_t end = std::min(cookies.find(';', pos), cookies.size());
+    const std::string_view item = cookies.substr(pos, end - pos);
+    if (item.substr(0, key.size()) == key) return std::string(item.substr(key.size()));
+    pos = end;
+  }
+  return std::nullopt;
+}
+
+std::optional<Principal> Authenticator::authenticate(const Request& request) {
+  const auto auth = request.find(http::field::authorization);
+  if (auth != request.end()) {
+    const std::string_view value = auth->value();
+    constexpr std::string_view kBearer = "Bearer ";
+    if (value.substr(0, kBearer.size()) != kBearer) return std::nullopt;
+    return authenticate_secret(std::string(value.substr(kBearer.size())));
+  }
+  if (const auto cookie = session_cookie(request)) return from_session(*cookie);
+  return std::nullopt;
+}
+
+}  // namespace pickcell::server

@@ -1,0 +1,422 @@
+#include "pickcell/server/cell/cell_runtime.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+
+#include "pickcell/core/errors.hpp"
+#include "pickcell/core/utc_time.hpp"
+
+namespace pickcell::server {
+
+using json = nlohmann::json;
+
+/// What the cycle reports, handed on without waiting: to the database writer,
+/// to the stream's queues, and into the runtime's progress (a short lock).
+class CellRuntime::Tee final : public CycleObserver {
+ public:
+  explicit Tee(CellRuntime& runtime) : runtime_(runtime) {}
+  void on_phase(std::uint64_t trial, const PhaseMarker& marker) override {
+    runtime_.writer_.on_phase(trial, marker);
+    runtime_.events_.push({"phase",
+                           {{"trial", trial},
+                            {"phase", std::string(to_string(marker.phase))},
+                            {"start_s", marker.start_s},
+                            {"end_s", marker.end_s}}});
+    std::lock_guard lock(runtime_.mutex_);
+    runtime_.cycle_.trial = trial;
+    runtime_.cycle_.phase = std::string(to_string(marker.phase));
+    runtime_.refresh_driver_status();
+  }
+  void on_vacuum(std::uint64_t trial, const std::vector<VacuumSample>& batch) override {
+    runtime_.writer_.on_vacuum(trial, batch);
+  }
+  void on_trial(const TrialRecord& record) override {
+    runtime_.writer_.on_trial(record);
+    std::lock_guard lock(runtime_.mutex_);
+    ++runtime_.cycle_.done;
+    runtime_.cycle_.phase.clear();
+  }
+
+ private:
+  CellRuntime& runtime_;
+};
+
+CellRuntime::CellRuntime(CellRuntimeOptions options)
+    : options_(std::move(options)),
+      live_samples_(options_.live_samples),
+      events_(options_.events),
+      writer_(options_.db),
+      tee_(std::make_unique<Tee>(*this)) {
+  writer_.on_written([this](const db::WrittenTrial& trial) { on_written(trial); });
+  thread_ = std::thread([this] { worker(); });
+}
+
+CellRuntime::~CellRuntime() {
+  shutdown(2.0);
+  {
+    std::lock_guard lock(mutex_);
+    quit_ = true;
+  }
+  job_ready_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+void CellRuntime::set_state(PackmlState state) {
+  if (state == state_) return;
+  spdlog::info("cell: {} -> {}", to_string(state_), to_string(state));
+  state_ = state;
+  events_.push({"state", {{"state", std::string(to_string(state))}, {"at_utc", utc_now()}}});
+}
+
+void CellRuntime::raise_alarm(std::string severity, std::string code, std::string message) {
+  spdlog::warn("alarm {}: {}", code, message);
+  Alarm alarm{next_alarm_id_++, std::move(severity), std::move(code), std::move(message),
+              utc_now()};
+  events_.push({"alarm",
+                {{"id", alarm.id},
+                 {"severity", alarm.severity},
+                 {"code", alarm.code},
+                 {"message", alarm.message},
+                 {"since_utc", alarm.since_utc},
+                 {"active", true}}});
+  alarms_.push_back(std::move(alarm));
+}
+
+void CellRuntime::refresh_driver_status() {
+  drivers_ = json::array();
+  if (!rig_) return;
+  const CellPorts ports = rig_->cell.ports();
+  auto add = [&](const std::string& device, const Component& component,
+                 json extra = json::object()) {
+    const ComponentStatus status = component.status();
+    json entry = {{"device", device},
+                  {"name", status.name},
+                  {"driver", "sim"},
+                  {"state", std::string(to_string(status.state))},
+                  {"message", status.message}};
+    entry.update(extra);
+    drivers_.push_back(entry);
+  };
+  const RobotState robot = ports.robot.robot_state();
+  add("robot", ports.robot,
+      {{"robot_state", robot == RobotState::kIdle             ? "idle"
+                       : robot == RobotState::kMoving         ? "moving"
+                       : robot == RobotState::kProtectiveStop ? "protective_stop"
+                                                              : "fault"}});
+  add("vacuum", ports.vacuum);
+  add("camera", ports.camera);
+}
+
+void CellRuntime::select_recipe(std::int64_t recipe_id, int version, const Recipe& recipe) {
+  std::lock_guard lock(mutex_);
+  if (packml_cycle_active(state_))
+    throw StateError("a cycle is running; select a recipe when the cell is not executing");
+  recipe_id_version_ = {recipe_id, version};
+  recipe_ = recipe;
+}
+
+std::int64_t CellRuntime::start_cycle(std::int64_t recipe_id, int version, const Recipe& recipe,
+                                      int trials) {
+  PackmlState before;
+  {
+    std::lock_guard lock(mutex_);
+    if (!packml_transition(state_, PackmlCommand::kStart)) {
+      throw StateError(std::string("the cell is ") + std::string(to_string(state_)) +
+                       "; a cycle starts from Idle or Complete");
+    }
+    before = state_;
+    recipe_id_version_ = {recipe_id, version};
+    recipe_ = recipe;
+    set_state(PackmlState::kStarting);
+  }
+  std::int64_t cycle_id = 0;
+  try {
+    cycle_id = writer_.begin_cycle(recipe, trials).get();
+  } catch (...) {
+    std::lock_guard lock(mutex_);
+    set_state(before);
+    throw;
+  }
+  {
+    std::lock_guard lock(mutex_);
+    cycle_ = ActiveCycle{cycle_id, recipe_id, recipe.name, trials, 0, 0, "", ""};
+    job_ = Job{cycle_id, recipe, trials};
+    cancel_job_ = false;
+  }
+  job_ready_.notify_all();
+  return cycle_id;
+}
+
+void CellRuntime::command(PackmlCommand command) {
+  std::lock_guard lock(mutex_);
+  const auto next = packml_transition(state_, command);
+  if (!next) {
+    throw StateError(std::string("cannot ") + std::string(to_string(command)) + " while " +
+                     std::string(to_string(state_)));
+  }
+  switch (command) {
+    case PackmlCommand::kHold:
+      if (runner_) runner_->hold();
+      set_state(*next);
+      return;
+    case PackmlCommand::kResume:
+      if (runner_) runner_->resume();
+      set_state(*next);
+      return;
+    case PackmlCommand::kStop:
+    case PackmlCommand::kAbort: {
+      const bool abort = command == PackmlCommand::kAbort;
+      const bool cycle_active = packml_cycle_active(state_);
+      set_state(*next);
+      if (runner_) {
+        abort ? runner_->abort() : runner_->stop();
+      } else if (cycle_active) {
+        cancel_job_ = true;  // the worker has not begun the cycle: it settles the state
+      } else {
+        set_state(packml_settled(*next));
+      }
+      return;
+    }
+    case PackmlCommand::kReset:
+      set_state(*next);
+      for (const Alarm& alarm : alarms_)
+        events_.push({"alarm", {{"id", alarm.id}, {"code", alarm.code}, {"active", false}}});
+      alarms_.clear();
+      // After an empty box or a protective stop, the next cycle gets a fresh
+      // (refilled, re-homed) simulated cell.
+      if (cycle_.end == "no_piece" || cycle_.end == "robot_stopped") rig_.reset();
+      set_state(packml_settled(*next));
+      return;
+    case PackmlCommand::kStart:
+      throw StateError("start a cycle through start_cycle");
+  }
+}
+
+void CellRuntime::poll() {
+  std::lock_guard lock(mutex_);
+  if (state_ == PackmlState::kHolding && runner_ && runner_->held()) set_state(PackmlState::kHeld);
+  counters_.writer_samples_dropped = writer_.samples_dropped();
+  const std::size_t errors = writer_.write_errors();
+  if (errors > counters_.writer_errors) {
+    raise_alarm("error", "db_write",
+                "the trial database could not be written: " + writer_.last_error());
+  }
+  counters_.writer_errors = errors;
+}
+
+void CellRuntime::worker() {
+  for (;;) {
+    Job job;
+    {
+      std::unique_lock lock(mutex_);
+      job_ready_.wait(lock, [&] { return quit_ || job_; });
+      if (!job_) return;
+      job = std::move(*job_);
+      job_.reset();
+    }
+    run_job(job);
+    idle_.notify_all();
+  }
+}
+
+void CellRuntime::run_job(const Job& job) {
+  CycleSummary summary;
+  summary.end = CycleEnd::kStopped;
+  std::string failure;
+  try {
+    std::unique_lock lock(mutex_);
+    if (!cancel_job_) {
+      if (!rig_ || rig_product_ != job.recipe.product) {
+        lock.unlock();
+        // A new box of the recipe's product; the seed moves on with each box.
+        auto rig = std::make_unique<sim::SimRig>(job.recipe, options_.seed + rigs_built_++,
+                                                 options_.speed);
+        lock.lock();
+        rig_ = std::move(rig);
+        rig_product_ = job.recipe.product;
+        rig_->cell.ports().vacuum.set_live_tap(&live_samples_);
+      } else {
+        rig_->cell.apply_recipe(job.recipe);
+      }
+      refresh_driver_status();
+    }
+    if (cancel_job_) {
+      summary.end = state_ == PackmlState::kAborting ? CycleEnd::kAborted : CycleEnd::kStopped;
+    } else {
+      CycleRunner runner(rig_->cycle, rig_->cell.ports().clock);
+      runner_ = &runner;
+      set_state(PackmlState::kExecute);
+      lock.unlock();
+      summary = runner.run(job.recipe, job.trials, next_index_, tee_.get());
+      lock.lock();
+      runner_ = nullptr;
+      next_index_ = summary.next_index;
+    }
+  } catch (const std::exception& e) {
+    std::lock_guard lock(mutex_);
+    runner_ = nullptr;
+    summary.end = CycleEnd::kAborted;
+    failure = e.what();
+  }
+  writer_.end_cycle(failure.empty() ? std::string(to_string(summary.end)) : "failed: " + failure);
+
+  std::lock_guard lock(mutex_);
+  cycle_.end = std::string(to_string(summary.end));
+  cycle_.phase.clear();
+  refresh_driver_status();
+  if (!failure.empty()) raise_alarm("error", "cycle_failed", "the cycle failed: " + failure);
+  switch (summary.end) {
+    case CycleEnd::kCompleted:
+      set_state(PackmlState::kCompleting);
+      set_state(PackmlState::kComplete);
+      break;
+    case CycleEnd::kStopped:
+      set_state(PackmlState::kStopping);
+      set_state(PackmlState::kStopped);
+      break;
+    case CycleEnd::kAborted:
+      set_state(PackmlState::kAborting);
+      set_state(PackmlState::kAborted);
+      break;
+    case CycleEnd::kRobotStopped:
+      raise_alarm(
+          "error", "protective_stop",
+          "the robot reported a protective stop or fault; clear it on the cell, then reset");
+      set_state(PackmlState::kAborting);
+      set_state(PackmlState::kAborted);
+      break;
+    case CycleEnd::kNoPiece:
+      raise_alarm("warning", "no_piece", "the camera finds no piece: refill the box, then reset");
+      set_state(PackmlState::kStopping);
+      set_state(PackmlState::kStopped);
+      break;
+  }
+}
+
+void CellRuntime::on_written(const db::WrittenTrial& trial) {
+  // On the writer thread: a short lock and a queue push, nothing more.
+  const std::string outcome(to_string(trial.verdict.outcome));
+  json result = {{"id", trial.id},
+                 {"cycle_id", trial.cycle_id},
+                 {"index", trial.index},
+                 {"recipe", trial.recipe},
+                 {"outcome", outcome},
+                 {"reason", trial.verdict.reason},
+                 {"confidence", trial.verdict.confidence},
+                 {"cup", trial.verdict.cup >= 0 ? json(trial.verdict.cup) : json()},
+                 {"duration_s", trial.duration_s},
+                 {"end", trial.end},
+                 {"at_utc", utc_now()}};
+  {
+    std::lock_guard lock(mutex_);
+    last_trial_ = result;
+    ++counters_.trials_by_outcome[outcome];
+    ++counters_.trials;
+    counters_.trial_seconds_sum += trial.duration_s;
+  }
+  events_.push({"trial", std::move(result)});
+}
+
+void CellRuntime::shutdown(double grace_s) {
+  std::unique_lock lock(mutex_);
+  if (packml_cycle_active(state_)) {
+    if (state_ != PackmlState::kStopping && state_ != PackmlState::kAborting) {
+      spdlog::info("shutdown: stopping the cycle (a held piece is placed first)");
+      set_state(PackmlState::kStopping);
+      if (runner_)
+        runner_->stop();
+      else
+        cancel_job_ = true;
+    }
+    const auto done = [&] { return !packml_cycle_active(state_); };
+    if (!idle_.wait_for(lock, std::chrono::duration<double>(grace_s), done)) {
+      spdlog::warn("shutdown: the cycle did not stop in {} s; aborting", grace_s);
+      if (runner_) runner_->abort();
+      idle_.wait(lock, done);
+    }
+  }
+  lock.unlock();
+  writer_.flush();
+}
+
+std::uint64_t CellRuntime::current_trial() const {
+  std::lock_guard lock(mutex_);
+  return cycle_.trial;
+}
+
+PackmlState CellRuntime::state() const {
+  std::lock_guard lock(mutex_);
+  return state_;
+}
+
+bool CellRuntime::recipe_running(std::int64_t recipe_id) const {
+  std::lock_guard lock(mutex_);
+  return packml_cycle_active(state_) && cycle_.recipe_id == recipe_id;
+}
+
+json CellRuntime::snapshot() const {
+  std::lock_guard lock(mutex_);
+  json commands = json::array();
+  for (PackmlCommand c : {PackmlCommand::kStart, PackmlCommand::kHold, PackmlCommand::kResume,
+                          PackmlCommand::kStop, PackmlCommand::kAbort, PackmlCommand::kReset}) {
+    if (packml_transition(state_, c)) commands.push_back(std::string(to_string(c)));
+  }
+  json alarms = json::array();
+  for (const Alarm& a : alarms_) {
+    alarms.push_back({{"id", a.id},
+                      {"severity", a.severity},
+                      {"code", a.code},
+                      {"message", a.message},
+                      {"since_utc", a.since_utc}});
+  }
+  json recipe;
+  if (recipe_ && recipe_id_version_) {
+    recipe = {{"id", recipe_id_version_->first},
+              {"name", recipe_->name},
+              {"version", recipe_id_version_->second},
+              {"product", std::string(to_string(recipe_->product))},
+              {"strategy", std::string(to_string(recipe_->strategy))}};
+  }
+  json cycle;
+  if (cycle_.id) {
+    cycle = {{"id", cycle_.id},
+             {"recipe", cycle_.recipe},
+             {"requested_trials", cycle_.requested},
+             {"trials_done", cycle_.done},
+             {"current_trial", cycle_.end.empty() ? json(cycle_.trial) : json()},
+             {"last_phase", cycle_.phase.empty() ? json() : json(cycle_.phase)},
+             {"running", cycle_.end.empty()},
+             {"end", cycle_.end.empty() ? json() : json(cycle_.end)}};
+  }
+  return {{"state", std::string(to_string(state_))},
+          {"mode", "Production"},
+          {"simulated", true},
+          {"speed", options_.speed == 0.0 ? json("max") : json(options_.speed)},
+          {"recipe", recipe},
+          {"cycle", cycle},
+          {"last_trial", last_trial_},
+          {"drivers", drivers_},
+          {"alarms", alarms},
+          {"commands", commands}};
+}
+
+std::optional<json> CellRuntime::cycle_progress(std::int64_t cycle_id) const {
+  std::lock_guard lock(mutex_);
+  if (cycle_.id != cycle_id) return std::nullopt;
+  return json{{"running", cycle_.end.empty()},
+              {"trials_done", cycle_.done},
+              {"last_phase", cycle_.phase.empty() ? json() : json(cycle_.phase)}};
+}
+
+CellCounters CellRuntime::counters() const {
+  std::lock_guard lock(mutex_);
+  return counters_;
+}
+
+std::vector<Alarm> CellRuntime::alarms() const {
+  std::lock_guard lock(mutex_);
+  return alarms_;
+}
+
+}  // namespace pickcell::server

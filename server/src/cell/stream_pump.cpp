@@ -1,0 +1,58 @@
+#include "pickcell/server/cell/stream_pump.hpp"
+
+#include <cmath>
+#include <map>
+
+namespace pickcell::server {
+
+using json = nlohmann::json;
+
+json vacuum_frame(std::uint64_t trial, const std::vector<VacuumSample>& samples) {
+  std::map<int, std::vector<const VacuumSample*>> by_cup;
+  for (const VacuumSample& s : samples) by_cup[s.cup].push_back(&s);
+  json cups = json::array();
+  for (const auto& [cup, list] : by_cup) {
+    json kpa = json::array();
+    // Two decimals of a kPa (10 Pa) is finer than the sensors' noise.
+    for (const VacuumSample* s : list) kpa.push_back(std::round(s->vacuum_pa / 10.0) / 100.0);
+    const double dt =
+        list.size() > 1 ? (list.back()->t_s - list.front()->t_s) / (list.size() - 1) : 0.0;
+    cups.push_back({{"cup", cup}, {"t0_s", list.front()->t_s}, {"dt_s", dt}, {"kpa", kpa}});
+  }
+  return {{"topic", "vacuum"}, {"trial", trial}, {"cups", cups}};
+}
+
+StreamPump::StreamPump(boost::asio::io_context& io, CellRuntime& runtime, StreamHub& hub,
+                       std::chrono::milliseconds period)
+    : timer_(io), runtime_(runtime), hub_(hub), period_(period) {}
+
+void StreamPump::start() {
+  timer_.expires_after(period_);
+  timer_.async_wait([this](boost::system::error_code ec) {
+    if (!ec && !stopped_) tick();
+  });
+}
+
+void StreamPump::stop() {
+  stopped_ = true;
+  timer_.cancel();
+}
+
+void StreamPump::publish(const json& frame, const std::string& topic) {
+  ++frames_;
+  hub_.publish({topic, std::make_shared<const std::string>(frame.dump())});
+}
+
+void StreamPump::tick() {
+  runtime_.poll();
+  std::vector<VacuumSample> samples = runtime_.live_samples().drain();
+  if (!samples.empty()) publish(vacuum_frame(runtime_.current_trial(), samples), "vacuum");
+  for (StreamEvent& event : runtime_.events().drain()) {
+    json frame = std::move(event.data);
+    frame["topic"] = event.topic;
+    publish(frame, event.topic);
+  }
+  start();
+}
+
+}  // namespace pickcell::server

@@ -1,0 +1,79 @@
+// `pickcell serve`: the operator server on the simulated cell.
+
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <boost/asio/signal_set.hpp>
+#include <iostream>
+#include <thread>
+
+#include "pickcell/core/errors.hpp"
+#include "pickcell/server/cli_commands.hpp"
+#include "pickcell/server/pickcell_server.hpp"
+
+namespace pickcell::cli {
+namespace {
+
+struct ServeOptions {
+  std::string config;
+  std::string host, db, web, speed;
+  int port = -1;
+  std::uint64_t seed = 0;
+  bool seed_set = false;
+};
+
+int run_serve(const ServeOptions& options, CLI::App& command) {
+  // Logs go to stderr; stdout carries what a person must read (the password).
+  spdlog::set_default_logger(spdlog::stderr_color_mt("pickcell"));
+  try {
+    server::ServerConfig config;
+    if (!options.config.empty()) server::apply_config_file(options.config, config);
+    // Flags given on the command line win over the file.
+    if (command.count("--host")) config.host = options.host;
+    if (command.count("--port")) config.port = static_cast<unsigned short>(options.port);
+    if (command.count("--db")) config.db = options.db;
+    if (command.count("--web")) config.web = options.web;
+    if (command.count("--speed")) config.speed = server::parse_speed(options.speed);
+    if (command.count("--seed")) config.seed = options.seed;
+
+    server::PickcellServer server(config);
+    if (const auto& password = server.generated_admin_password()) {
+      std::cout << "pickcell: created the user admin with the password " << *password
+                << "\n(shown once; set PICKCELL_ADMIN_PASSWORD to choose it)" << std::endl;
+    }
+    // Signals are taken on a thread of their own, so that shutdown can wait on
+    // the I/O threads it stops.
+    boost::asio::io_context signal_io;
+    boost::asio::signal_set signals(signal_io, SIGINT, SIGTERM);
+    signals.async_wait([&](boost::system::error_code ec, int signal) {
+      if (!ec) spdlog::info("signal {}: shutting down", signal);
+    });
+    server.start();
+    std::cout << "pickcell: serving http://" << config.host << ":" << server.port() << std::endl;
+    signal_io.run();
+    server.shutdown();
+    return 0;
+  } catch (const pickcell::Error& e) {
+    std::cerr << "pickcell serve: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+}
+
+}  // namespace
+
+CommandRunner add_serve_command(CLI::App& app) {
+  auto options = std::make_shared<ServeOptions>();
+  CLI::App* serve = app.add_subcommand(
+      "serve", "Run the operator server (REST, WebSocket, web console) on the simulated cell");
+  serve->add_option("--config", options->config, "JSON config file (limits, drivers, ...)");
+  serve->add_option("--host", options->host, "Address to listen on (default 127.0.0.1)");
+  serve->add_option("--port", options->port, "Port (default 8080; 0 picks a free one)")
+      ->check(CLI::Range(0, 65535));
+  serve->add_option("--db", options->db, "Trial database (default pickcell.db)");
+  serve->add_option("--web", options->web, "Folder of the web console (default web)");
+  serve->add_option("--speed", options->speed, "Sim speed: 1 = real time, N, or max");
+  serve->add_option("--seed", options->seed, "Seed of the simulated cell");
+  return [options, serve] { return run_serve(*options, *serve); };
+}
+
+}  // namespace pickcell::cli

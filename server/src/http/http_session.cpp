@@ -1,0 +1,118 @@
+#include "pickcell/server/http/http_session.hpp"
+
+#include <boost/asio/dispatch.hpp>
+#include <boost/asio/post.hpp>
+#include <boost/beast/websocket.hpp>
+
+#include "pickcell/server/http/request_dispatcher.hpp"
+#include "pickcell/server/http/websocket_session.hpp"
+
+namespace pickcell::server {
+
+namespace beast = boost::beast;
+namespace net = boost::asio;
+
+namespace {
+std::chrono::milliseconds millis(double seconds) {
+  return std::chrono::milliseconds(static_cast<long>(seconds * 1000));
+}
+}  // namespace
+
+HttpSession::HttpSession(net::ip::tcp::socket&& socket, RequestDispatcher& dispatcher,
+                         StreamHub& hub, const ServerLimits& limits, std::shared_ptr<void> slot)
+    : stream_(std::move(socket)),
+      dispatcher_(dispatcher),
+      hub_(hub),
+      limits_(limits),
+      slot_(std::move(slot)) {
+  beast::error_code ec;
+  const auto endpoint = stream_.socket().remote_endpoint(ec);
+  if (!ec) remote_ = endpoint.address().to_string();
+}
+
+void HttpSession::run() {
+  net::dispatch(stream_.get_executor(),
+                beast::bind_front_handler(&HttpSession::do_read, shared_from_this()));
+}
+
+void HttpSession::do_read() {
+  parser_.emplace();
+  parser_->header_limit(static_cast<std::uint32_t>(limits_.header_limit_bytes));
+  parser_->body_limit(limits_.body_limit_bytes);
+  // One deadline for the whole request: a client that dribbles it is cut off.
+  stream_.expires_after(millis(limits_.read_timeout_s));
+  http::async_read(stream_, buffer_, *parser_,
+                   beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
+}
+
+void HttpSession::on_read(beast::error_code ec, std::size_t) {
+  if (ec == http::error::end_of_stream || ec == beast::error::timeout ||
+      ec == net::error::operation_aborted) {
+    return close();
+  }
+  const unsigned version = parser_->get().version() ? parser_->get().version() : 11;
+  if (ec == http::error::body_limit) {
+    return send(dispatcher_.error_response(
+        http::status::payload_too_large,
+        "the body is over " + std::to_string(limits_.body_limit_bytes) + " bytes", version));
+  }
+  if (ec == http::error::header_limit) {
+    return send(dispatcher_.error_response(
+        http::status::request_header_fields_too_large,
+        "the headers are over " + std::to_string(limits_.header_limit_bytes) + " bytes", version));
+  }
+  if (ec) {
+    if (ec.category() == make_error_code(http::error::bad_target).category())
+      return send(dispatcher_.error_response(http::status::bad_request,
+                                             "malformed HTTP request: " + ec.message(), version));
+    return close();
+  }
+
+  if (beast::websocket::is_upgrade(parser_->get()) &&
+      RequestDispatcher::is_stream_target(parser_->get())) {
+    auto verdict = dispatcher_.authorize_stream(parser_->get());
+    if (auto* principal = std::get_if<Principal>(&verdict)) {
+      stream_.expires_never();  // the WebSocket's own timeouts take over
+      std::make_shared<WebsocketSession>(stream_.release_socket(), hub_, limits_,
+                                         std::move(*principal), slot_)
+          ->run(parser_->release());
+      return;
+    }
+    Response refusal = std::move(std::get<Response>(verdict));
+    refusal.keep_alive(false);
+    return send(std::move(refusal));
+  }
+
+  auto request = std::make_shared<const Request>(parser_->release());
+  dispatcher_.dispatch_async(request, remote_, [self = shared_from_this()](Response response) {
+    // Slow routes answer from the work pool: back to this connection's strand.
+    net::post(self->stream_.get_executor(), [self, response = std::move(response)]() mutable {
+      self->send(std::move(response));
+    });
+  });
+}
+
+void HttpSession::send(Response response) {
+  pending_ = std::make_shared<Response>(std::move(response));
+  pending_->set(http::field::server, "pickcell");
+  const bool keep_alive = pending_->keep_alive();
+  stream_.expires_after(millis(limits_.read_timeout_s));
+  http::async_write(
+      stream_, *pending_,
+      beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), keep_alive));
+}
+
+void HttpSession::on_write(bool keep_alive, beast::error_code ec, std::size_t) {
+  if (ec) return close();
+  pending_.reset();
+  if (!keep_alive) return close();
+  do_read();
+}
+
+void HttpSession::close() {
+  beast::error_code ec;
+  stream_.socket().shutdown(net::ip::tcp::socket::shutdown_send, ec);
+  stream_.socket().close(ec);
+}
+
+}  // namespace pickcell::server

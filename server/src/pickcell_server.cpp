@@ -1,0 +1,159 @@
+#include "pickcell/server/pickcell_server.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <boost/asio/executor_work_guard.hpp>
+#include <condition_variable>
+#include <cstdlib>
+#include <mutex>
+
+#include "pickcell/core/errors.hpp"
+#include "pickcell/core/recipe_library.hpp"
+#include "pickcell/db/access_store.hpp"
+#include "pickcell/server/api/api.hpp"
+#include "pickcell/server/auth/authenticator.hpp"
+#include "pickcell/server/cell/cell_runtime.hpp"
+#include "pickcell/server/cell/stream_pump.hpp"
+#include "pickcell/server/http/listener.hpp"
+#include "pickcell/server/http/request_dispatcher.hpp"
+#include "pickcell/server/http/stream_hub.hpp"
+
+namespace pickcell::server {
+
+namespace net = boost::asio;
+
+namespace {
+
+/// A new database starts with the shipped recipes.
+void seed_recipes(LockedStore& store) {
+  store.with([](db::TrialStore& s) {
+    if (!s.recipes().empty() || s.count_trials() > 0) return;
+    for (const Recipe& recipe : builtin_recipes()) s.save_recipe(recipe);
+    spdlog::info("new database: added the {} shipped recipes", builtin_recipes().size());
+  });
+}
+
+/// The first start creates `admin`: the password from PICKCELL_ADMIN_PASSWORD,
+/// or a generated one that is printed once.
+std::optional<std::string> ensure_admin(db::AccessStore& access) {
+  if (access.user_count() > 0) return std::nullopt;
+  const char* from_env = std::getenv("PICKCELL_ADMIN_PASSWORD");
+  const std::string password = from_env && *from_env ? from_env : random_hex_token().substr(0, 20);
+  access.add_user("admin", password, db::Role::kAdmin);
+  access.audit({0, "", "pickcell", "user add", "admin", "server", "ok"});
+  if (from_env && *from_env) {
+    spdlog::info("created user admin with the password from PICKCELL_ADMIN_PASSWORD");
+    return std::nullopt;
+  }
+  return password;
+}
+
+std::unique_ptr<StaticFiles> open_web(const std::filesystem::path& web) {
+  try {
+    return std::make_unique<StaticFiles>(web);
+  } catch (const std::exception& e) {
+    spdlog::warn("{}; only the API is served", e.what());
+    return nullptr;
+  }
+}
+
+}  // namespace
+
+struct PickcellServer::Parts {
+  explicit Parts(const ServerConfig& c)
+      : io(c.io_threads),
+        work(net::make_work_guard(io)),
+        store(c.db),
+        access(c.db, c.fast_password_hashing ? db::PasswordCost::minimum()
+                                             : db::PasswordCost::interactive()),
+        cell(CellRuntimeOptions{c.db, c.speed, c.seed}),
+        auth(access, c.limits.session_ttl_s, c.limits.login_failures_per_minute),
+        services{cell, store, access, auth, metrics, hub, c.limits.session_ttl_s},
+        dispatcher(api_router(services), auth, access, open_web(c.web), metrics, c.allowed_origins),
+        listener(std::make_shared<Listener>(
+            io, net::ip::tcp::endpoint(net::ip::make_address(c.host), c.port), dispatcher, hub,
+            c.limits)),
+        pump(io, cell, hub) {}
+
+  net::io_context io;
+  net::executor_work_guard<net::io_context::executor_type> work;
+  LockedStore store;
+  db::AccessStore access;
+  CellRuntime cell;
+  RequestMetrics metrics;
+  StreamHub hub;
+  Authenticator auth;
+  ApiServices services;
+  RequestDispatcher dispatcher;
+  std::shared_ptr<Listener> listener;
+  StreamPump pump;
+  std::optional<std::string> admin_password;
+  std::mutex mutex;
+  std::condition_variable stopped_cv;
+  bool stopping = false;
+  bool stopped = false;
+};
+
+PickcellServer::PickcellServer(ServerConfig config) : config_(std::move(config)) {
+  for (const auto& [device, driver] : config_.drivers) {
+    if (driver != "sim")
+      throw InvalidInput("driver \"" + driver + "\" for " + device + " is not available");
+  }
+  boost::system::error_code ec;
+  net::ip::make_address(config_.host, ec);
+  if (ec) throw InvalidInput("host \"" + config_.host + "\" is not an IP address", "/host");
+  parts_ = std::make_unique<Parts>(config_);
+  seed_recipes(parts_->store);
+  parts_->admin_password = ensure_admin(parts_->access);
+}
+
+PickcellServer::~PickcellServer() { shutdown(2.0); }
+
+void PickcellServer::start() {
+  parts_->listener->run();
+  parts_->pump.start();
+  for (int i = 0; i < config_.io_threads; ++i) threads_.emplace_back([this] { parts_->io.run(); });
+  spdlog::info("pickcell serving http://{}:{} (simulated cell, speed {})", config_.host, port(),
+               config_.speed == 0.0 ? std::string("max") : std::to_string(config_.speed));
+}
+
+void PickcellServer::shutdown(double grace_s) {
+  {
+    std::lock_guard lock(parts_->mutex);
+    if (parts_->stopping) return;
+    parts_->stopping = true;
+  }
+  spdlog::info("shutting down");
+  parts_->listener->stop();
+  parts_->cell.shutdown(grace_s);
+  parts_->pump.stop();
+  parts_->hub.close_all();
+  parts_->work.reset();
+  // Give clients a moment to take their close frames, then stop the I/O.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  while (parts_->hub.clients() > 0 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  parts_->io.stop();
+  for (std::thread& t : threads_)
+    if (t.joinable() && t.get_id() != std::this_thread::get_id()) t.join();
+  threads_.clear();
+  {
+    std::lock_guard lock(parts_->mutex);
+    parts_->stopped = true;
+  }
+  parts_->stopped_cv.notify_all();
+  spdlog::info("stopped; the database is flushed");
+}
+
+void PickcellServer::wait() {
+  std::unique_lock lock(parts_->mutex);
+  parts_->stopped_cv.wait(lock, [&] { return parts_->stopped; });
+}
+
+unsigned short PickcellServer::port() const { return parts_->listener->port(); }
+net::io_context& PickcellServer::io() { return parts_->io; }
+const std::optional<std::string>& PickcellServer::generated_admin_password() const {
+  return parts_->admin_password;
+}
+
+}  // namespace pickcell::server

@@ -1,0 +1,130 @@
+#include "pickcell/server/server_config.hpp"
+
+#include <fstream>
+#include <functional>
+#include <set>
+
+#include "pickcell/core/errors.hpp"
+
+namespace pickcell::server {
+namespace {
+
+using json = nlohmann::json;
+
+double number_in(const json& value, const std::string& pointer, double low, double high) {
+  if (!value.is_number() || value.get<double>() < low || value.get<double>() > high) {
+    throw InvalidInput(pointer + ": " + value.dump() + " is not a number in [" +
+                           std::to_string(low) + ", " + std::to_string(high) + "]",
+                       pointer);
+  }
+  return value.get<double>();
+}
+
+std::string text(const json& value, const std::string& pointer) {
+  if (!value.is_string()) throw InvalidInput(pointer + ": must be a string", pointer);
+  return value.get<std::string>();
+}
+
+/// Calls `field` for each key, rejecting keys not in `known`.
+void each_field(
+    const json& object, const std::string& pointer, const std::set<std::string>& known,
+    const std::function<void(const std::string&, const json&, const std::string&)>& field) {
+  if (!object.is_object()) throw InvalidInput(pointer + ": must be an object", pointer);
+  for (const auto& [key, value] : object.items()) {
+    const std::string at = pointer + "/" + key;
+    if (!known.count(key)) throw InvalidInput(at + ": unknown setting", at);
+    field(key, value, at);
+  }
+}
+
+void apply_limits(const json& object, ServerLimits& l) {
+  each_field(object, "/limits",
+             {"read_timeout_s", "idle_timeout_s", "header_limit_bytes", "body_limit_bytes",
+              "max_connections", "ws_message_limit_bytes", "ws_handshake_timeout_s",
+              "ws_idle_timeout_s", "ws_queue_frames", "session_ttl_s", "login_failures_per_minute"},
+             [&](const std::string& key, const json& v, const std::string& at) {
+               auto bytes = [&](double low, double high) {
+                 return static_cast<std::size_t>(number_in(v, at, low, high));
+               };
+               if (key == "read_timeout_s") l.read_timeout_s = number_in(v, at, 0.1, 3600);
+               if (key == "idle_timeout_s") l.idle_timeout_s = number_in(v, at, 0.1, 3600);
+               if (key == "header_limit_bytes") l.header_limit_bytes = bytes(1024, 1 << 20);
+               if (key == "body_limit_bytes") l.body_limit_bytes = bytes(1024, 64 << 20);
+               if (key == "max_connections") l.max_connections = bytes(1, 100000);
+               if (key == "ws_message_limit_bytes") l.ws_message_limit_bytes = bytes(1024, 1 << 24);
+               if (key == "ws_handshake_timeout_s")
+                 l.ws_handshake_timeout_s = number_in(v, at, 0.1, 600);
+               if (key == "ws_idle_timeout_s") l.ws_idle_timeout_s = number_in(v, at, 1, 3600);
+               if (key == "ws_queue_frames") l.ws_queue_frames = bytes(1, 1 << 20);
+               if (key == "session_ttl_s") l.session_ttl_s = number_in(v, at, 60, 30 * 86400.0);
+               if (key == "login_failures_per_minute")
+                 l.login_failures_per_minute = static_cast<int>(number_in(v, at, 1, 1000));
+             });
+}
+
+}  // namespace
+
+double parse_speed(const std::string& text) {
+  if (text == "max") return 0.0;
+  try {
+    std::size_t used = 0;
+    const double speed = std::stod(text, &used);
+    if (used == text.size() && speed > 0.0 && speed <= 1000.0) return speed;
+  } catch (const std::exception&) {
+  }
+  throw InvalidInput("speed \"" + text + "\" must be max or a factor between 0 and 1000", "/speed");
+}
+
+void apply_config_json(const json& root, ServerConfig& c) {
+  each_field(
+      root, "",
+      {"host", "port", "io_threads", "db", "web", "allowed_origins", "limits", "speed", "seed",
+       "drivers"},
+      [&](const std::string& key, const json& v, const std::string& at) {
+        if (key == "host") c.host = text(v, at);
+        if (key == "port") c.port = static_cast<unsigned short>(number_in(v, at, 0, 65535));
+        if (key == "io_threads") c.io_threads = static_cast<int>(number_in(v, at, 1, 64));
+        if (key == "db") c.db = text(v, at);
+        if (key == "web") c.web = text(v, at);
+        if (key == "speed") {
+          c.speed =
+              v.is_string() ? parse_speed(v.get<std::string>()) : number_in(v, at, 0.001, 1000);
+        }
+        if (key == "seed") c.seed = static_cast<std::uint64_t>(number_in(v, at, 0, 1e15));
+        if (key == "limits") apply_limits(v, c.limits);
+        if (key == "allowed_origins") {
+          if (!v.is_array()) throw InvalidInput(at + ": must be a list of origins", at);
+          c.allowed_origins.clear();
+          for (const json& o : v) c.allowed_origins.push_back(text(o, at));
+        }
+        if (key == "drivers") {
+          each_field(v, at, {"robot", "vacuum", "camera"},
+                     [&](const std::string& device, const json& d, const std::string& p) {
+                       const std::string name = text(d, p);
+                       if (name != "sim") {
+                         throw InvalidInput(
+                             p + ": driver \"" + name + "\" is not available (only \"sim\" is)", p);
+                       }
+                       c.drivers[device] = name;
+                     });
+        }
+      });
+}
+
+void apply_config_file(const std::filesystem::path& path, ServerConfig& config) {
+  std::ifstream in(path);
+  if (!in) throw IoError(path.string() + ": cannot read the config file");
+  json root;
+  try {
+    root = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw InvalidInput(path.string() + ": not JSON (" + e.what() + ")");
+  }
+  try {
+    apply_config_json(root, config);
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(path.string() + ": " + e.what(), e.field());
+  }
+}
+
+}  // namespace pickcell::server
