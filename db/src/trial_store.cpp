@@ -239,7 +239,7 @@ void TrialStore::migrate() {
                        ", newer than this pickcell (" + std::to_string(kSchemaVersion) + ")");
   }
   for (int v = current; v < kSchemaVersion; ++v) {
-    SQLite::Transaction transaction(db_);
+    SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
     db_.exec(migrations()[static_cast<std::size_t>(v)]);
     db_.exec("PRAGMA user_version = " + std::to_string(v + 1));
     transaction.commit();
@@ -250,7 +250,7 @@ std::int64_t TrialStore::save_recipe(const Recipe& recipe) {
   return guarded("save the recipe", [&] {
     validate(recipe);
     const std::string text = recipe_to_json(recipe).dump();
-    SQLite::Transaction transaction(db_);
+    SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
     SQLite::Statement find(db_, "SELECT id FROM recipes WHERE name = ?");
     find.bind(1, recipe.name);
     std::int64_t recipe_id = 0;
@@ -339,7 +339,7 @@ std::int64_t TrialStore::begin_trial(std::int64_t cycle_id, std::int64_t recipe_
 void TrialStore::complete_trial(std::int64_t trial_id, const TrialRecord& record,
                                 const Classification& verdict, const TrialAnalytics& analytics) {
   guarded("write the trial", [&] {
-    SQLite::Transaction transaction(db_);
+    SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
     SQLite::Statement update(
         db_,
         "UPDATE trials SET ended_utc = ?, state = ?, outcome = ?, reason = ?, confidence = ?, "
@@ -393,7 +393,7 @@ void TrialStore::complete_trial(std::int64_t trial_id, const TrialRecord& record
 }
 
 void TrialStore::rebuild_outcome_counts() {
-  SQLite::Transaction transaction(db_);
+  SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
   db_.exec("DELETE FROM outcome_counts");
   db_.exec(
       "INSERT INTO outcome_counts SELECT substr(started_utc, 1, 10), recipe_name, strategy, "
@@ -405,7 +405,7 @@ void TrialStore::rebuild_outcome_counts() {
 void TrialStore::append_samples(std::int64_t trial_id, const std::vector<VacuumSample>& samples) {
   guarded("write samples", [&] {
     const std::map<int, CupSamples> cups = split_by_cup(samples);
-    SQLite::Transaction transaction(db_);
+    SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
     SQLite::Statement insert(
         db_,
         "INSERT INTO trace_chunks (trial_id, cup, seq, first_s, last_s, samples) VALUES "
@@ -428,7 +428,7 @@ void TrialStore::append_samples(std::int64_t trial_id, const std::vector<VacuumS
 }
 
 int TrialStore::abort_interrupted_trials() {
-  SQLite::Transaction transaction(db_);
+  SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
   // Keep what a cut-short trial had: its chunks become its traces.
   SQLite::Statement running(db_, "SELECT id FROM trials WHERE state = 'running'");
   std::vector<std::int64_t> ids;

@@ -150,6 +150,12 @@ void PickcellServer::wait() {
   parts_->stopped_cv.wait(lock, [&] { return parts_->stopped; });
 }
 
+Response PickcellServer::dispatch(const Request& request, const std::string& remote) {
+  return parts_->dispatcher.dispatch(request, remote);
+}
+
+const Router& PickcellServer::router() const { return parts_->dispatcher.router(); }
+
 unsigned short PickcellServer::port() const { return parts_->listener->port(); }
 net::io_context& PickcellServer::io() { return parts_->io; }
 const std::optional<std::string>& PickcellServer::generated_admin_password() const {

@@ -11,6 +11,8 @@
 #include <thread>
 #include <vector>
 
+#include "pickcell/server/http/http_types.hpp"
+#include "pickcell/server/http/router.hpp"
 #include "pickcell/server/server_config.hpp"
 
 namespace pickcell::server {
@@ -31,6 +33,13 @@ class PickcellServer {
   void shutdown(double grace_s = 10.0);
   /// Blocks until shutdown() has run (from a signal handler's thread, say).
   void wait();
+
+  /// A request through the whole pipeline without a socket (for tests and
+  /// tools): route, auth, handler, audit, log.
+  Response dispatch(const Request& request, const std::string& remote = "local");
+
+  /// The REST route table.
+  const Router& router() const;
 
   unsigned short port() const;
   boost::asio::io_context& io();

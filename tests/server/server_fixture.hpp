@@ -1,0 +1,81 @@
+#pragma once
+// Test fixture: a whole pickcell server on a fresh database and an ephemeral
+// loopback port, with a token for every role.
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <map>
+#include <memory>
+
+#include "http_client.hpp"
+#include "pickcell/server/pickcell_server.hpp"
+#include "temp_dir_test.hpp"
+
+namespace pickcell::test {
+
+inline constexpr const char* kAdminPassword = "admin-test-password";
+
+class ServerTest : public TempDirTest {
+ protected:
+  /// Speed of the simulated cell; the default runs it as fast as it can.
+  virtual double speed() const { return 0.0; }
+  virtual void adjust(server::ServerConfig& /*config*/) const {}
+
+  void SetUp() override {
+    TempDirTest::SetUp();
+    setenv("PICKCELL_ADMIN_PASSWORD", kAdminPassword, 1);
+    server::ServerConfig config;
+    config.port = 0;
+    config.db = file("server.db");
+    config.web = std::filesystem::path(PICKCELL_SOURCE_DIR) / "web";
+    config.speed = speed();
+    config.fast_password_hashing = true;
+    adjust(config);
+    server_ = std::make_unique<server::PickcellServer>(config);
+    server_->start();
+    admin_token_ = login("admin", kAdminPassword)["token"];
+  }
+  void TearDown() override {
+    server_.reset();
+    TempDirTest::TearDown();
+  }
+
+  unsigned short port() const { return server_->port(); }
+
+  /// A request through the server's pipeline without a socket.
+  HttpResponse call(http::verb method, const std::string& target, const std::string& body = "",
+                    const Headers& headers = {}) {
+    return server_->dispatch(make_request(method, target, body, headers), "127.0.0.1");
+  }
+  HttpResponse as_admin(http::verb method, const std::string& target,
+                        const std::string& body = "") {
+    return call(method, target, body, bearer(admin_token_));
+  }
+  static nlohmann::json json_of(const HttpResponse& response) {
+    return nlohmann::json::parse(response.body());
+  }
+  nlohmann::json login(const std::string& user, const std::string& password) {
+    const auto response = call(http::verb::post, "/api/v1/login",
+                               nlohmann::json{{"username", user}, {"password", password}}.dump());
+    EXPECT_EQ(response.result_int(), 200) << response.body();
+    return json_of(response);
+  }
+  /// An API token of the role (created by the admin over the API).
+  std::string token_for(const std::string& role) {
+    auto& token = tokens_[role];
+    if (token.empty()) {
+      const auto response = as_admin(http::verb::post, "/api/v1/tokens",
+                                     nlohmann::json{{"name", "t-" + role}, {"role", role}}.dump());
+      EXPECT_EQ(response.result_int(), 201) << response.body();
+      token = json_of(response)["token"];
+    }
+    return token;
+  }
+
+  std::unique_ptr<server::PickcellServer> server_;
+  std::string admin_token_;
+  std::map<std::string, std::string> tokens_;
+};
+
+}  // namespace pickcell::test
