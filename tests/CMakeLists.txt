@@ -45,6 +45,9 @@ pickcell_test(server_tests
   server/db_cli_test.cpp
   server/api_test.cpp
   server/role_matrix_test.cpp
+  server/router_test.cpp
+  server/server_loopback_test.cpp
+  server/static_files_test.cpp
 )
 add_dependencies(server_tests pickcell)
 
