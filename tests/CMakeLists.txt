@@ -47,7 +47,9 @@ pickcell_test(server_tests
   server/role_matrix_test.cpp
   server/router_test.cpp
   server/server_loopback_test.cpp
+  server/serve_shutdown_test.cpp
   server/static_files_test.cpp
+  server/stream_backpressure_test.cpp
 )
 add_dependencies(server_tests pickcell)
 

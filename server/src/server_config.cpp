@@ -39,7 +39,7 @@ void each_field(
 
 void apply_limits(const json& object, ServerLimits& l) {
   each_field(object, "/limits",
-             {"read_timeout_s", "idle_timeout_s", "header_limit_bytes", "body_limit_bytes",
+             {"read_timeout_s", "ws_send_buffer_bytes", "header_limit_bytes", "body_limit_bytes",
               "max_connections", "ws_message_limit_bytes", "ws_handshake_timeout_s",
               "ws_idle_timeout_s", "ws_queue_frames", "session_ttl_s", "login_failures_per_minute"},
              [&](const std::string& key, const json& v, const std::string& at) {
@@ -47,7 +47,7 @@ void apply_limits(const json& object, ServerLimits& l) {
                  return static_cast<std::size_t>(number_in(v, at, low, high));
                };
                if (key == "read_timeout_s") l.read_timeout_s = number_in(v, at, 0.1, 3600);
-               if (key == "idle_timeout_s") l.idle_timeout_s = number_in(v, at, 0.1, 3600);
+               if (key == "ws_send_buffer_bytes") l.ws_send_buffer_bytes = bytes(0, 64 << 20);
                if (key == "header_limit_bytes") l.header_limit_bytes = bytes(1024, 1 << 20);
                if (key == "body_limit_bytes") l.body_limit_bytes = bytes(1024, 64 << 20);
                if (key == "max_connections") l.max_connections = bytes(1, 100000);

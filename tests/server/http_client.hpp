@@ -2,6 +2,8 @@
 // Test helpers: a blocking Beast HTTP client and WebSocket client on loopback,
 // and requests built for socket-free dispatch.
 
+#include <sys/socket.h>
+
 #include <boost/asio/connect.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/beast/core.hpp>
@@ -76,10 +78,19 @@ class HttpClient {
 /// A WebSocket client of the stream.
 class StreamClient {
  public:
-  StreamClient(unsigned short port, const std::string& token, const std::string& origin = "")
+  /// A receive buffer of a few KiB makes a client that stops reading push back
+  /// on the server within a few frames.
+  StreamClient(unsigned short port, const std::string& token, const std::string& origin = "",
+               int receive_buffer_bytes = 0)
       : ws_(io_) {
-    tcp::resolver resolver(io_);
-    net::connect(ws_.next_layer(), resolver.resolve("127.0.0.1", std::to_string(port)));
+    auto& socket = ws_.next_layer();
+    socket.open(tcp::v4());
+    if (receive_buffer_bytes > 0)
+      socket.set_option(net::socket_base::receive_buffer_size(receive_buffer_bytes));
+    socket.connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port));
+    // A read that waits more than 20 s fails the test instead of hanging it.
+    const timeval timeout{20, 0};
+    setsockopt(socket.native_handle(), SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
     ws_.set_option(
         beast::websocket::stream_base::decorator([origin](beast::websocket::request_type& request) {
           if (!origin.empty()) request.set(http::field::origin, origin);

@@ -35,6 +35,11 @@ WebsocketSession::WebsocketSession(net::ip::tcp::socket&& socket, StreamHub& hub
   timeout.keep_alive_pings = true;  // a ping at half the idle timeout; no pong closes
   ws_.set_option(timeout);
   ws_.read_message_max(limits.ws_message_limit_bytes);
+  if (limits.ws_send_buffer_bytes > 0) {
+    beast::error_code ignored;
+    beast::get_lowest_layer(ws_).socket().set_option(
+        net::socket_base::send_buffer_size(static_cast<int>(limits.ws_send_buffer_bytes)), ignored);
+  }
   ws_.set_option(websocket::stream_base::decorator(
       [](websocket::response_type& response) { response.set(http::field::server, "pickcell"); }));
 }

@@ -15,7 +15,6 @@ namespace pickcell::server {
 /// Limits on clients; every one is configurable.
 struct ServerLimits {
   double read_timeout_s = 10.0;  ///< a whole request (headers and body) must arrive in this
-  double idle_timeout_s = 30.0;  ///< a keep-alive connection with no request is closed
   std::size_t header_limit_bytes = 8 * 1024;
   std::size_t body_limit_bytes = 1024 * 1024;
   std::size_t max_connections = 512;
@@ -23,6 +22,11 @@ struct ServerLimits {
   double ws_handshake_timeout_s = 5.0;
   double ws_idle_timeout_s = 30.0;    ///< pings are sent at half this; no answer closes
   std::size_t ws_queue_frames = 256;  ///< per client; the oldest go first when full
+  /// The kernel's send buffer for a stream client (0: the system's, which
+  /// grows to megabytes). A small one keeps a stalled client's backlog to
+  /// about the frame queue above, so it hears of lost frames instead of
+  /// receiving seconds-old ones.
+  std::size_t ws_send_buffer_bytes = 64 * 1024;
   double session_ttl_s = 8 * 3600.0;
   int login_failures_per_minute = 5;  ///< per user name and per client address
 };
