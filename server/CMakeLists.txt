@@ -30,6 +30,7 @@ add_library(pickcell_server
   src/cli/sim_command.cpp
   src/cli/synth_command.cpp
   src/http/http_session.cpp
+  src/http/io_pool.cpp
   src/http/listener.cpp
   src/http/problem.cpp
   src/http/request_dispatcher.cpp

@@ -133,6 +133,7 @@ User AccessStore::add_user(const std::string& name, const std::string& password,
   insert.bind(4, now);
   insert.bind(5, now);
   if (insert.exec() == 0) throw InvalidInput("user \"" + name + "\" already exists", "/username");
+  ++generation_;
   return User{db_.getLastInsertRowid(), name, role, false, now, now};
 }
 
@@ -152,17 +153,20 @@ void AccessStore::set_password(const std::string& name, const std::string& passw
   const std::string hash = hash_password(password);
   std::lock_guard lock(mutex_);
   update_user(db_, name, "password_hash", hash);
+  ++generation_;
 }
 
 void AccessStore::set_role(const std::string& name, Role role) {
   if (role == Role::kMes) throw InvalidInput("mes is a role for API tokens, not users", "/role");
   std::lock_guard lock(mutex_);
   update_user(db_, name, "role", std::string(to_string(role)));
+  ++generation_;
 }
 
 void AccessStore::set_locked(const std::string& name, bool locked) {
   std::lock_guard lock(mutex_);
   update_user(db_, name, "locked", locked ? "1" : "0");
+  ++generation_;
 }
 
 void AccessStore::remove_user(const std::string& name) {
@@ -170,6 +174,7 @@ void AccessStore::remove_user(const std::string& name) {
   SQLite::Statement remove(db_, "DELETE FROM users WHERE name = ?");
   remove.bind(1, name);
   if (remove.exec() == 0) throw NotFound("no user \"" + name + "\"");
+  ++generation_;
 }
 
 std::vector<User> AccessStore::users() {
@@ -242,6 +247,7 @@ std::pair<ApiToken, std::string> AccessStore::create_token(const std::string& na
   insert.bind(3, token_hash(secret));
   insert.bind(4, now);
   if (insert.exec() == 0) throw InvalidInput("token \"" + name + "\" already exists", "/name");
+  ++generation_;
   return {ApiToken{db_.getLastInsertRowid(), name, role, now, ""}, secret};
 }
 
@@ -260,6 +266,7 @@ void AccessStore::revoke_token(const std::string& name) {
   update.bind(1, utc_now());
   update.bind(2, name);
   if (update.exec() == 0) throw NotFound("no valid token \"" + name + "\"");
+  ++generation_;
 }
 
 std::optional<ApiToken> AccessStore::token_for_secret(const std::string& secret) {

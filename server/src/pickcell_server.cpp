@@ -61,8 +61,7 @@ std::unique_ptr<StaticFiles> open_web(const std::filesystem::path& web) {
 
 struct PickcellServer::Parts {
   explicit Parts(const ServerConfig& c)
-      : io(c.io_threads),
-        work(net::make_work_guard(io)),
+      : pool(c.io_threads),
         store(c.db),
         access(c.db, c.fast_password_hashing ? db::PasswordCost::minimum()
                                              : db::PasswordCost::interactive()),
@@ -71,12 +70,11 @@ struct PickcellServer::Parts {
         services{cell, store, access, auth, metrics, hub, c.limits.session_ttl_s},
         dispatcher(api_router(services), auth, access, open_web(c.web), metrics, c.allowed_origins),
         listener(std::make_shared<Listener>(
-            io, net::ip::tcp::endpoint(net::ip::make_address(c.host), c.port), dispatcher, hub,
+            pool, net::ip::tcp::endpoint(net::ip::make_address(c.host), c.port), dispatcher, hub,
             c.limits)),
-        pump(io, cell, hub) {}
+        pump(pool.main(), cell, hub) {}
 
-  net::io_context io;
-  net::executor_work_guard<net::io_context::executor_type> work;
+  IoPool pool;
   LockedStore store;
   db::AccessStore access;
   CellRuntime cell;
@@ -112,7 +110,7 @@ PickcellServer::~PickcellServer() { shutdown(2.0); }
 void PickcellServer::start() {
   parts_->listener->run();
   parts_->pump.start();
-  for (int i = 0; i < config_.io_threads; ++i) threads_.emplace_back([this] { parts_->io.run(); });
+  parts_->pool.start();
   spdlog::info("pickcell serving http://{}:{} (simulated cell, speed {})", config_.host, port(),
                config_.speed == 0.0 ? std::string("max") : std::to_string(config_.speed));
 }
@@ -128,15 +126,11 @@ void PickcellServer::shutdown(double grace_s) {
   parts_->cell.shutdown(grace_s);
   parts_->pump.stop();
   parts_->hub.close_all();
-  parts_->work.reset();
   // Give clients a moment to take their close frames, then stop the I/O.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
   while (parts_->hub.clients() > 0 && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  parts_->io.stop();
-  for (std::thread& t : threads_)
-    if (t.joinable() && t.get_id() != std::this_thread::get_id()) t.join();
-  threads_.clear();
+  parts_->pool.stop();
   {
     std::lock_guard lock(parts_->mutex);
     parts_->stopped = true;
@@ -157,7 +151,6 @@ Response PickcellServer::dispatch(const Request& request, const std::string& rem
 const Router& PickcellServer::router() const { return parts_->dispatcher.router(); }
 
 unsigned short PickcellServer::port() const { return parts_->listener->port(); }
-net::io_context& PickcellServer::io() { return parts_->io; }
 const std::optional<std::string>& PickcellServer::generated_admin_password() const {
   return parts_->admin_password;
 }

@@ -236,6 +236,14 @@ TEST_F(Api, SessionsUseACookieWithCsrfAndEndWhenTheUserIsLocked) {
   EXPECT_EQ(call(verb::get, "/api/v1/cell", "", with_cookie).result_int(), 401);
 }
 
+TEST_F(Api, ARevokedTokenLosesAccessAtTheNextRequest) {
+  const std::string mes = token_for("mes");
+  EXPECT_EQ(call(verb::get, "/api/v1/cell", "", bearer(mes)).result_int(), 200);
+  EXPECT_EQ(call(verb::get, "/api/v1/cell", "", bearer(mes)).result_int(), 200);  // remembered
+  ASSERT_EQ(as_admin(verb::delete_, "/api/v1/tokens/t-mes").result_int(), 204);
+  EXPECT_EQ(call(verb::get, "/api/v1/cell", "", bearer(mes)).result_int(), 401);
+}
+
 TEST_F(Api, LoginAttemptsAreRateLimitedAndAudited) {
   for (int i = 0; i < 5; ++i) {
     EXPECT_EQ(call(verb::post, "/api/v1/login", R"({"username": "admin", "password": "guess"})")

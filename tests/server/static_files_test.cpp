@@ -71,6 +71,11 @@ TEST_F(StaticFilesTest, NothingOutsideTheRootIsServed) {
   fs::create_directory_symlink(dir_, file("root/up"));
   EXPECT_FALSE(get(files, "/up/secret.txt"));
   EXPECT_THROW(StaticFiles(file("nope")), IoError);
+  // A cached file swapped for a symlink that leads out is not served either.
+  ASSERT_TRUE(get(files, "/style.css"));
+  fs::remove(file("root/style.css"));
+  fs::create_symlink(file("secret.txt"), file("root/style.css"));
+  EXPECT_FALSE(get(files, "/style.css"));
 }
 
 }  // namespace

@@ -43,8 +43,37 @@ NewSession Authenticator::login(const std::string& name, const std::string& pass
 }
 
 void Authenticator::logout(const std::string& session_id) {
-  std::lock_guard lock(mutex_);
-  sessions_.erase(session_id);
+  {
+    std::lock_guard lock(mutex_);
+    sessions_.erase(session_id);
+  }
+  std::lock_guard lock(cache_mutex_);
+  cache_.clear();
+}
+
+namespace {
+constexpr auto kRememberFor = std::chrono::seconds(1);
+constexpr std::size_t kRememberAtMost = 4096;
+}  // namespace
+
+std::optional<Principal> Authenticator::cached(const std::string& key) {
+  std::lock_guard lock(cache_mutex_);
+  const auto it = cache_.find(key);
+  if (it == cache_.end()) return std::nullopt;
+  if (it->second.generation != access_.generation() ||
+      it->second.until <= std::chrono::steady_clock::now()) {
+    cache_.erase(it);
+    return std::nullopt;
+  }
+  return it->second.principal;
+}
+
+void Authenticator::remember(const std::string& key, const std::optional<Principal>& principal) {
+  // Only valid credentials are kept: guesses must not fill the cache.
+  if (!principal) return;
+  std::lock_guard lock(cache_mutex_);
+  if (cache_.size() >= kRememberAtMost) cache_.clear();
+  cache_[key] = {principal, access_.generation(), std::chrono::steady_clock::now() + kRememberFor};
 }
 
 std::optional<Principal> Authenticator::from_session(const std::string& id) {
@@ -93,15 +122,23 @@ std::optional<std::string> Authenticator::session_cookie(const Request& request)
 }
 
 std::optional<Principal> Authenticator::authenticate(const Request& request) {
+  std::string key;
   const auto auth = request.find(http::field::authorization);
   if (auth != request.end()) {
     const std::string_view value = auth->value();
     constexpr std::string_view kBearer = "Bearer ";
     if (value.substr(0, kBearer.size()) != kBearer) return std::nullopt;
-    return authenticate_secret(std::string(value.substr(kBearer.size())));
+    key = "b:" + std::string(value.substr(kBearer.size()));
+  } else if (const auto cookie = session_cookie(request)) {
+    key = "c:" + *cookie;
+  } else {
+    return std::nullopt;
   }
-  if (const auto cookie = session_cookie(request)) return from_session(*cookie);
-  return std::nullopt;
+  if (auto principal = cached(key)) return principal;
+  const std::string credential = key.substr(2);
+  auto principal = key[0] == 'b' ? authenticate_secret(credential) : from_session(credential);
+  remember(key, principal);
+  return principal;
 }
 
 }  // namespace pickcell::server

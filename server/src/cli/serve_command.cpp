@@ -1,6 +1,6 @@
 // `pickcell serve`: the operator server on the simulated cell.
 
-#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/cfg/env.h>
 #include <spdlog/spdlog.h>
 
 #include <boost/asio/signal_set.hpp>
@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "pickcell/core/errors.hpp"
+#include "pickcell/server/buffered_stderr_sink.hpp"
 #include "pickcell/server/cli_commands.hpp"
 #include "pickcell/server/pickcell_server.hpp"
 
@@ -23,8 +24,16 @@ struct ServeOptions {
 };
 
 int run_serve(const ServeOptions& options, CLI::App& command) {
-  // Logs go to stderr; stdout carries what a person must read (the password).
-  spdlog::set_default_logger(spdlog::stderr_color_mt("pickcell"));
+  // Logs go to stderr, buffered (see BufferedStderrSink); stdout carries what
+  // a person must read (the password). SPDLOG_LEVEL=warn (or debug, ...) sets
+  // the level.
+  auto logger =
+      std::make_shared<spdlog::logger>("pickcell", std::make_shared<server::BufferedStderrSink>());
+  logger->flush_on(spdlog::level::warn);
+  logger->set_pattern("%Y-%m-%dT%H:%M:%S.%eZ %l %v", spdlog::pattern_time_type::utc);
+  spdlog::set_default_logger(logger);
+  spdlog::flush_every(std::chrono::seconds(1));
+  spdlog::cfg::load_env_levels();
   try {
     server::ServerConfig config;
     if (!options.config.empty()) server::apply_config_file(options.config, config);

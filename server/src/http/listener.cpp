@@ -13,10 +13,10 @@ namespace pickcell::server {
 namespace net = boost::asio;
 using tcp = net::ip::tcp;
 
-Listener::Listener(net::io_context& io, const tcp::endpoint& endpoint,
-                   RequestDispatcher& dispatcher, StreamHub& hub, const ServerLimits& limits)
-    : io_(io),
-      acceptor_(net::make_strand(io)),
+Listener::Listener(IoPool& pool, const tcp::endpoint& endpoint, RequestDispatcher& dispatcher,
+                   StreamHub& hub, const ServerLimits& limits)
+    : pool_(pool),
+      acceptor_(net::make_strand(pool.main())),
       dispatcher_(dispatcher),
       hub_(hub),
       limits_(limits) {
@@ -42,7 +42,7 @@ void Listener::stop() {
 }
 
 void Listener::do_accept() {
-  acceptor_.async_accept(net::make_strand(io_),
+  acceptor_.async_accept(net::make_strand(pool_.next()),
                          [self = shared_from_this()](boost::system::error_code ec, tcp::socket s) {
                            self->on_accept(ec, std::move(s));
                          });

@@ -5,6 +5,7 @@
 
 #include <SQLiteCpp/Database.h>
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <mutex>
@@ -90,6 +91,10 @@ class AccessStore {
   /// The valid token whose secret this is.
   std::optional<ApiToken> token_for_secret(const std::string& secret);
 
+  /// Changes with every change to users or tokens made through this store,
+  /// so that callers may cache what they read until it moves.
+  std::uint64_t generation() const { return generation_.load(); }
+
   void audit(const AuditEntry& entry);
   /// Newest first, before the id the previous page ended at.
   std::vector<AuditEntry> audit_log(std::optional<std::int64_t> before_id, int limit);
@@ -97,6 +102,7 @@ class AccessStore {
  private:
   std::string hash_password(const std::string& password) const;
   PasswordCost cost_;
+  std::atomic<std::uint64_t> generation_{0};
   std::mutex mutex_;
   SQLite::Database db_;
 };

@@ -4,12 +4,9 @@
 // I/O threads. `pickcell serve` runs one; integration tests start one on an
 // ephemeral loopback port.
 
-#include <boost/asio/io_context.hpp>
 #include <memory>
 #include <optional>
 #include <string>
-#include <thread>
-#include <vector>
 
 #include "pickcell/server/http/http_types.hpp"
 #include "pickcell/server/http/router.hpp"
@@ -42,7 +39,6 @@ class PickcellServer {
   const Router& router() const;
 
   unsigned short port() const;
-  boost::asio::io_context& io();
   /// The admin password generated at first start, if one was (printed once).
   const std::optional<std::string>& generated_admin_password() const;
 
@@ -50,7 +46,6 @@ class PickcellServer {
   struct Parts;
   ServerConfig config_;
   std::unique_ptr<Parts> parts_;
-  std::vector<std::thread> threads_;
 };
 
 }  // namespace pickcell::server

@@ -1,8 +1,10 @@
 #pragma once
 // Who is asking: browser sessions (an HttpOnly, SameSite=Strict cookie plus a
 // CSRF token for mutating requests) and API tokens (Authorization: Bearer).
-// Every request re-reads the user, so a locked or deleted user loses access at
-// once.
+// A credential's principal is cached for at most a second, and only until any
+// user or token changes through the server: a user locked, deleted or whose
+// token is revoked over the API loses access at the next request; one changed
+// by the CLI (another process) within a second.
 
 #include <chrono>
 #include <map>
@@ -50,12 +52,21 @@ class Authenticator {
     std::chrono::steady_clock::time_point expires;
   };
   std::optional<Principal> from_session(const std::string& id);
+  std::optional<Principal> cached(const std::string& key);
+  void remember(const std::string& key, const std::optional<Principal>& principal);
+  struct Remembered {
+    std::optional<Principal> principal;
+    std::uint64_t generation;
+    std::chrono::steady_clock::time_point until;
+  };
 
   db::AccessStore& access_;
   std::chrono::duration<double> ttl_;
   LoginLimiter limiter_;
   std::mutex mutex_;
   std::map<std::string, Session> sessions_;
+  std::mutex cache_mutex_;
+  std::map<std::string, Remembered> cache_;
 };
 
 /// 32 random bytes as hex (libsodium).

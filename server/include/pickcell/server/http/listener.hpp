@@ -6,6 +6,7 @@
 #include <boost/asio/ip/tcp.hpp>
 #include <memory>
 
+#include "pickcell/server/http/io_pool.hpp"
 #include "pickcell/server/server_config.hpp"
 
 namespace pickcell::server {
@@ -16,7 +17,7 @@ class StreamHub;
 class Listener : public std::enable_shared_from_this<Listener> {
  public:
   /// Binds and listens; throws IoError if the address cannot be bound.
-  Listener(boost::asio::io_context& io, const boost::asio::ip::tcp::endpoint& endpoint,
+  Listener(IoPool& pool, const boost::asio::ip::tcp::endpoint& endpoint,
            RequestDispatcher& dispatcher, StreamHub& hub, const ServerLimits& limits);
   void run();
   void stop();
@@ -27,7 +28,7 @@ class Listener : public std::enable_shared_from_this<Listener> {
   void do_accept();
   void on_accept(boost::system::error_code ec, boost::asio::ip::tcp::socket socket);
 
-  boost::asio::io_context& io_;
+  IoPool& pool_;
   boost::asio::ip::tcp::acceptor acceptor_;
   RequestDispatcher& dispatcher_;
   StreamHub& hub_;

@@ -4,6 +4,8 @@
 // for a folder, and nothing outside the root (no "..", encoded or not, and no
 // symlink that leads out). Small files are kept in memory while unchanged.
 
+#include <sys/types.h>
+
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -25,14 +27,24 @@ class StaticFiles {
   const std::filesystem::path& root() const { return root_; }
 
  private:
+  /// A resolved, read file; valid while the request path still stats to the
+  /// same file (device, inode, size, modification time).
   struct Cached {
-    std::filesystem::file_time_type mtime;
+    dev_t device = 0;
+    ino_t inode = 0;
+    std::int64_t mtime_ns = 0;
     std::uintmax_t size = 0;
+    std::string stat_path;  ///< the request path under the root (index.html added), unresolved
+    std::string real_path;
     std::string etag;
     std::string last_modified;
     std::shared_ptr<const std::string> body;
   };
-  std::optional<std::filesystem::path> resolve(const std::string& path) const;
+  /// The unresolved candidate under the root and its real path, if it is a
+  /// file inside the root.
+  std::optional<std::pair<std::filesystem::path, std::filesystem::path>> resolve(
+      const std::string& path) const;
+  std::optional<Cached> load(const std::string& path) const;
   std::filesystem::path root_;
   std::mutex mutex_;
   std::map<std::string, Cached> cache_;
