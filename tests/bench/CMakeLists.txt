@@ -13,3 +13,11 @@ add_test(NAME bench_smoke_sim COMMAND sim_bench --benchmark_filter=BM_SimBatch/2
 add_executable(db_bench db_bench.cpp)
 target_link_libraries(db_bench PRIVATE pickcell_db pickcell_warnings benchmark::benchmark)
 add_test(NAME bench_smoke_db COMMAND db_bench "--benchmark_filter=BM_LogTrial|BM_Stats/10000$" --benchmark_min_time=0.05)
+
+# WebSocket fan-out against a `pickcell serve` child process; prints CPU and latency.
+add_executable(stream_bench stream_bench.cpp)
+target_link_libraries(stream_bench PRIVATE Boost::system nlohmann_json::nlohmann_json Threads::Threads
+                                           pickcell_warnings)
+target_compile_definitions(stream_bench PRIVATE PICKCELL_BIN="$<TARGET_FILE:pickcell>")
+add_dependencies(stream_bench pickcell)
+add_test(NAME bench_smoke_stream COMMAND stream_bench --clients 3 --seconds 1)

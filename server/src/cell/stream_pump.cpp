@@ -1,5 +1,6 @@
 #include "pickcell/server/cell/stream_pump.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <map>
 
@@ -19,7 +20,10 @@ json vacuum_frame(std::uint64_t trial, const std::vector<VacuumSample>& samples)
         list.size() > 1 ? (list.back()->t_s - list.front()->t_s) / (list.size() - 1) : 0.0;
     cups.push_back({{"cup", cup}, {"t0_s", list.front()->t_s}, {"dt_s", dt}, {"kpa", kpa}});
   }
-  return {{"topic", "vacuum"}, {"trial", trial}, {"cups", cups}};
+  // Wall time (Unix seconds) the frame left the cell, for latency displays.
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  return {{"topic", "vacuum"}, {"trial", trial}, {"wall_s", wall_s}, {"cups", cups}};
 }
 
 StreamPump::StreamPump(boost::asio::io_context& io, CellRuntime& runtime, StreamHub& hub,
