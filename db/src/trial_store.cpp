@@ -145,6 +145,11 @@ const std::vector<const char*>& migrations() {
         result TEXT NOT NULL
       );
       )sql",
+      // 4 -> 5: a strided preview of the captured cloud (x, y, z as f32le), to
+      // draw the plan's top view.
+      R"sql(
+      ALTER TABLE trials ADD COLUMN cloud_preview BLOB;
+      )sql",
   };
   return steps;
 }
@@ -344,7 +349,7 @@ void TrialStore::complete_trial(std::int64_t trial_id, const TrialRecord& record
         db_,
         "UPDATE trials SET ended_utc = ?, state = ?, outcome = ?, reason = ?, confidence = ?, "
         "failed_cup = ?, duration_s = ?, expected_mass_kg = ?, plan_json = ?, "
-        "analytics_json = ? WHERE id = ?");
+        "analytics_json = ?, cloud_preview = ? WHERE id = ?");
     const bool aborted = verdict.outcome == TrialOutcome::kAborted;
     update.bind(1, utc_now());
     update.bind(2, aborted ? "aborted" : "completed");
@@ -360,7 +365,13 @@ void TrialStore::complete_trial(std::int64_t trial_id, const TrialRecord& record
     update.bind(8, record.expected_mass_kg);
     update.bind(9, record.plan ? plan_to_json(*record.plan).dump() : std::string("null"));
     update.bind(10, analytics_json(analytics).dump());
-    update.bind(11, trial_id);
+    std::vector<float> preview;
+    preview.reserve(record.cloud_preview.size() * 3);
+    for (const Eigen::Vector3f& p : record.cloud_preview)
+      preview.insert(preview.end(), {p.x(), p.y(), p.z()});
+    const std::string preview_blob = encode_f32le(preview);
+    update.bind(11, preview_blob.data(), static_cast<int>(preview_blob.size()));
+    update.bind(12, trial_id);
     update.exec();
     if (!aborted) {
       SQLite::Statement count(
@@ -582,14 +593,21 @@ TrialPage TrialStore::list_trials(const TrialFilter& filter, std::optional<std::
 std::optional<TrialDetail> TrialStore::trial(std::int64_t id) {
   SQLite::Statement query(db_,
                           std::string("SELECT ") + kSummaryColumns +
-                              ", coalesce(plan_json, 'null'), coalesce(analytics_json, 'null') "
-                              "FROM trials WHERE id = ?");
+                              ", coalesce(plan_json, 'null'), coalesce(analytics_json, 'null'), "
+                              "cloud_preview FROM trials WHERE id = ?");
   query.bind(1, id);
   if (!query.executeStep()) return std::nullopt;
   TrialDetail detail;
   detail.summary = read_summary(query);
   detail.plan_json = query.getColumn(12).getString();
   detail.analytics_json = query.getColumn(13).getString();
+  if (!query.getColumn(14).isNull()) {
+    const SQLite::Column blob = query.getColumn(14);
+    const std::vector<float> xyz =
+        decode_f32le(std::string(static_cast<const char*>(blob.getBlob()), blob.getBytes()));
+    for (std::size_t i = 0; i + 2 < xyz.size(); i += 3)
+      detail.cloud_preview.emplace_back(xyz[i], xyz[i + 1], xyz[i + 2]);
+  }
   SQLite::Statement events(
       db_, "SELECT phase, start_s, end_s FROM events WHERE trial_id = ? ORDER BY start_s");
   events.bind(1, id);

@@ -55,6 +55,7 @@ TEST_F(TrialStoreTest, NewFileIsMigratedToTheCurrentSchema) {
 void downgrade_to_v3(SQLite::Database& raw) {
   raw.exec("DROP TABLE users; DROP TABLE api_tokens; DROP TABLE audit;");
   raw.exec("DROP INDEX trials_by_cycle; ALTER TABLE recipes DROP COLUMN deleted_utc;");
+  raw.exec("ALTER TABLE trials DROP COLUMN cloud_preview;");
   raw.exec("PRAGMA user_version = 3");
 }
 

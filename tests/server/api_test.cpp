@@ -7,6 +7,7 @@
 #include <set>
 #include <thread>
 
+#include "pickcell/core/cycle/trial_record.hpp"
 #include "pickcell/core/recipe_library.hpp"
 #include "server_fixture.hpp"
 
@@ -152,6 +153,8 @@ TEST_F(Api, ACycleRunsLogsItsTrialsAndRefusesASecondOne) {
   EXPECT_EQ(detail["traces"].size(), 3u);
   EXPECT_GT(detail["traces"][0]["vacuum_kpa"].size(), 100u);
   EXPECT_TRUE(detail["plan"].is_object());
+  EXPECT_GT(detail["cloud_preview_m"].size(), 100u);
+  EXPECT_LE(detail["cloud_preview_m"].size(), kCloudPreviewPoints);
   EXPECT_FALSE(detail["events"].empty());
 
   const auto csv = as_admin(verb::get, "/api/v1/trials.csv");

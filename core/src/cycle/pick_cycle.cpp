@@ -135,6 +135,10 @@ TrialRecord PickCycle::run_trial(const Recipe& recipe, std::uint64_t index,
   if (stop_) return finish(TrialEnd::kStopped, "stopped after the capture");
   {
     PhaseScope phase(Phase::kPlan, record, ports_, observer);
+    const std::size_t stride =
+        std::max<std::size_t>(1, frame.cloud_base.size() / kCloudPreviewPoints + 1);
+    for (std::size_t i = 0; i < frame.cloud_base.size(); i += stride)
+      record.cloud_preview.push_back(frame.cloud_base[i]);
     try {
       record.plan = plan_grasp(frame.cloud_base, recipe, edge_model_);
       record.expected_mass_kg =

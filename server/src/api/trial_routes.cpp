@@ -119,6 +119,11 @@ void add_trial_routes(Router& router, ApiServices& s) {
                 out["plan"] = parse_or_null(detail->plan_json);
                 out["analytics"] = parse_or_null(detail->analytics_json);
                 out["events"] = events;
+                json preview = json::array();
+                for (const auto& p : detail->cloud_preview)
+                  preview.push_back({std::round(p.x() * 1e4) / 1e4, std::round(p.y() * 1e4) / 1e4,
+                                     std::round(p.z() * 1e4) / 1e4});
+                out["cloud_preview_m"] = preview;
                 out["traces"] = traces;
                 return json_response(http::status::ok, out, c.request);
               },

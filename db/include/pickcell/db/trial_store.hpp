@@ -20,7 +20,7 @@
 namespace pickcell::db {
 
 /// The schema version this build writes; open() upgrades older files to it.
-inline constexpr int kSchemaVersion = 4;
+inline constexpr int kSchemaVersion = 5;
 
 /// One group of the failure-rate table (Table I of the meat paper).
 struct StatsRow {
@@ -67,6 +67,7 @@ struct TrialDetail {
   TrialSummary summary;
   std::string plan_json;
   std::string analytics_json;
+  Points cloud_preview;  ///< a strided sample of the captured cloud (base frame)
   std::vector<PhaseMarker> events;
   std::vector<StoredTrace> traces;
 };

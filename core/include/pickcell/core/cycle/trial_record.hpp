@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "pickcell/core/grasp_plan.hpp"
+#include "pickcell/core/point_cloud.hpp"
 #include "pickcell/core/ports/robot_arm.hpp"
 #include "pickcell/core/ports/vacuum_system.hpp"
 
@@ -36,6 +37,9 @@ enum class TrialEnd {
 };
 std::string_view to_string(TrialEnd end);
 
+/// How many points of the capture a trial record keeps.
+inline constexpr std::size_t kCloudPreviewPoints = 600;
+
 /// The record of one trial.
 struct TrialRecord {
   std::uint64_t index = 0;
@@ -44,6 +48,9 @@ struct TrialRecord {
   double start_s = 0.0;
   double end_s = 0.0;
   std::optional<GraspPlan> plan;
+  /// Up to kCloudPreviewPoints of the captured cloud (base frame), evenly
+  /// strided: what the trial record keeps to draw the plan's top view.
+  Points cloud_preview;
   /// Mass of the planned piece, from the cloud's area and the product's
   /// thickness and density (kg); what the payload is compared with.
   double expected_mass_kg = 0.0;
