@@ -475,7 +475,8 @@ long TrialStore::count_trials(const std::string& state) {
   return query.getColumn(0).getInt64();
 }
 
-std::vector<StatsRow> TrialStore::stats(StatsGroup group) {
+std::vector<StatsRow> TrialStore::stats(StatsGroup group, const std::string& from_day,
+                                        const std::string& to_day) {
   const char* key = group == StatsGroup::kStrategy  ? "strategy"
                     : group == StatsGroup::kRecipe  ? "recipe_name"
                     : group == StatsGroup::kProduct ? "product"
@@ -483,7 +484,12 @@ std::vector<StatsRow> TrialStore::stats(StatsGroup group) {
   SQLite::Statement query(db_, std::string("SELECT ") + key +
                                    ", sum(n), sum(n * (outcome = 'S')), sum(n * (outcome = 'FL')), "
                                    "sum(n * (outcome = 'FM')), sum(n * (outcome = 'FML')) "
-                                   "FROM outcome_counts GROUP BY 1 ORDER BY 1");
+                                   "FROM outcome_counts WHERE (? = '' OR day >= ?) AND "
+                                   "(? = '' OR day <= ?) GROUP BY 1 ORDER BY 1");
+  query.bind(1, from_day);
+  query.bind(2, from_day);
+  query.bind(3, to_day);
+  query.bind(4, to_day);
   std::vector<StatsRow> rows;
   while (query.executeStep()) {
     StatsRow row;

@@ -34,7 +34,7 @@ trap cleanup EXIT
 port=18181
 nginx_port=18182
 SPDLOG_LEVEL=${SPDLOG_LEVEL:-info} PICKCELL_ADMIN_PASSWORD=bench-password "$bin" serve --port $port --db "$work/bench.db" \
-  --web web --speed 1 >"$work/server.out" 2>"$work/server.log" &
+  --web web/public --speed 1 >"$work/server.out" 2>"$work/server.log" &
 server_pid=$!
 for _ in $(seq 100); do curl -sf "http://127.0.0.1:$port/api/v1/health" >/dev/null && break; sleep 0.05; done
 token=$(curl -sf -X POST -H 'Content-Type: application/json' \
@@ -49,7 +49,7 @@ events { worker_connections 1024; }
 http {
   access_log off;
   include /etc/nginx/mime.types;
-  server { listen 127.0.0.1:$nginx_port; root $PWD/web; etag on; }
+  server { listen 127.0.0.1:$nginx_port; root $PWD/web/public; etag on; }
 }
 NGINX
 /usr/sbin/nginx -c "$work/nginx.conf"
@@ -60,7 +60,7 @@ echo "wrk -t2 -c$connections -d${seconds}s on loopback, $(nproc) cores; pickcell
 cell=$(rate -H "Authorization: Bearer $token" "http://127.0.0.1:$port/api/v1/cell")
 static=$(rate "http://127.0.0.1:$port/index.html")
 nginx=$(rate "http://127.0.0.1:$nginx_port/index.html")
-size=$(stat -c %s web/index.html)
+size=$(stat -c %s web/public/index.html)
 printf '%-38s %12s req/s\n' "pickcell GET /api/v1/cell (Bearer)" "$cell"
 printf '%-38s %12s req/s\n' "pickcell GET /index.html ($size B)" "$static"
 printf '%-38s %12s req/s\n' "nginx    GET /index.html ($size B)" "$nginx"

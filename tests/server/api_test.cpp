@@ -163,6 +163,12 @@ TEST_F(Api, ACycleRunsLogsItsTrialsAndRefusesASecondOne) {
   const json stats = json_of(as_admin(verb::get, "/api/v1/stats?group_by=recipe"));
   ASSERT_EQ(stats["groups"].size(), 1u);
   EXPECT_EQ(stats["groups"][0]["trials"], 3);
+  const std::string today = detail["started_utc"].get<std::string>().substr(0, 10);
+  EXPECT_EQ(json_of(as_admin(
+                verb::get, "/api/v1/stats?from=" + today + "&to=" + today))["groups"][0]["trials"],
+            3);
+  EXPECT_TRUE(json_of(as_admin(verb::get, "/api/v1/stats?to=2000-01-01"))["groups"].empty());
+  EXPECT_EQ(as_admin(verb::get, "/api/v1/stats?from=today").result_int(), 400);
 }
 
 TEST_F(Api, CommandsFollowPackmlAndARunningRecipeCannotBeEdited) {

@@ -31,7 +31,7 @@ std::pair<pid_t, unsigned short> start_server(const std::string& db) {
     close(out[0]);
     setenv("PICKCELL_ADMIN_PASSWORD", "shutdown-test-pw", 1);
     execl(PICKCELL_BIN, PICKCELL_BIN, "serve", "--port", "0", "--db", db.c_str(), "--speed", "20",
-          "--web", PICKCELL_SOURCE_DIR "/web", static_cast<char*>(nullptr));
+          "--web", PICKCELL_SOURCE_DIR "/web/public", static_cast<char*>(nullptr));
     _exit(127);
   }
   close(out[1]);

@@ -28,7 +28,7 @@ class ServerTest : public TempDirTest {
     server::ServerConfig config;
     config.port = 0;
     config.db = file("server.db");
-    config.web = std::filesystem::path(PICKCELL_SOURCE_DIR) / "web";
+    config.web = std::filesystem::path(PICKCELL_SOURCE_DIR) / "web" / "public";
     config.speed = speed();
     config.fast_password_hashing = true;
     adjust(config);

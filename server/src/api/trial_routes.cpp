@@ -150,7 +150,18 @@ void add_trial_routes(Router& router, ApiServices& s) {
                 } catch (const InvalidInput& e) {
                   throw ApiError(http::status::bad_request, e.what(), "/group_by");
                 }
-                const auto rows = s.store.with([&](db::TrialStore& st) { return st.stats(group); });
+                static const std::regex day(R"(\d{4}-\d{2}-\d{2})");
+                const std::string from = c.query_or("from", ""), to = c.query_or("to", "");
+                for (const auto& [name, value] : {std::pair{"from", from}, {"to", to}}) {
+                  if (!value.empty() && !std::regex_match(value, day)) {
+                    throw ApiError(
+                        http::status::bad_request,
+                        std::string(name) + " \"" + value + "\" must be a day, YYYY-MM-DD",
+                        std::string("/") + name);
+                  }
+                }
+                const auto rows =
+                    s.store.with([&](db::TrialStore& st) { return st.stats(group, from, to); });
                 return json_response(http::status::ok, stats_json(rows, group_by), c.request);
               },
               /*slow=*/true});

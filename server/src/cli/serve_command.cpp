@@ -79,7 +79,7 @@ CommandRunner add_serve_command(CLI::App& app) {
   serve->add_option("--port", options->port, "Port (default 8080; 0 picks a free one)")
       ->check(CLI::Range(0, 65535));
   serve->add_option("--db", options->db, "Trial database (default pickcell.db)");
-  serve->add_option("--web", options->web, "Folder of the web console (default web)");
+  serve->add_option("--web", options->web, "Folder of the web console (default web/public)");
   serve->add_option("--speed", options->speed, "Sim speed: 1 = real time, N, or max");
   serve->add_option("--seed", options->seed, "Seed of the simulated cell");
   return [options, serve] { return run_serve(*options, *serve); };

@@ -147,8 +147,11 @@ class TrialStore {
   /// had as their traces; returns how many.
   int abort_interrupted_trials();
 
-  /// The failure-rate table, from the outcome counts kept with every trial.
-  std::vector<StatsRow> stats(StatsGroup group);
+  /// The failure-rate table, from the outcome counts kept with every trial,
+  /// over the UTC days from `from_day` to `to_day` inclusive ("2026-12-14";
+  /// empty: no bound).
+  std::vector<StatsRow> stats(StatsGroup group, const std::string& from_day = "",
+                              const std::string& to_day = "");
   /// Trials matching the filter, newest first, at most `limit`, before the id
   /// the previous page ended at (keyset pagination: stable while trials arrive).
   TrialPage list_trials(const TrialFilter& filter, std::optional<std::int64_t> before_id,

@@ -36,7 +36,7 @@ struct ServerConfig {
   unsigned short port = 8080;
   int io_threads = 2;
   std::filesystem::path db = "pickcell.db";
-  std::filesystem::path web = "web";
+  std::filesystem::path web = "web/public";
   /// Origins allowed to open the stream, besides the server's own.
   std::vector<std::string> allowed_origins;
   ServerLimits limits;
