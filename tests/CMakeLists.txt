@@ -53,4 +53,11 @@ pickcell_test(server_tests
 )
 add_dependencies(server_tests pickcell)
 
+# The operator console in Debian's chromium (playwright-core from web/node_modules,
+# installed by scripts/web-build). Screenshots land in build/<preset>/screenshots.
+add_test(NAME browser_console COMMAND node --test ${PROJECT_SOURCE_DIR}/tests/browser/)
+set_tests_properties(browser_console PROPERTIES
+  ENVIRONMENT "PICKCELL_BIN=$<TARGET_FILE:pickcell>;PICKCELL_SCREENSHOTS=${CMAKE_BINARY_DIR}/screenshots"
+  TIMEOUT 300)
+
 add_subdirectory(bench)

@@ -30,7 +30,7 @@ const std::map<std::string, std::set<std::string>>& expected_rights() {
       {"POST /api/v1/login", kPublic},
       {"GET /api/v1/metrics", kAll},
       {"POST /api/v1/logout", kAll},
-      {"GET /api/v1/session", kAll},
+      {"GET /api/v1/session", kPublic},
       {"GET /api/v1/cell", kAll},
       {"POST /api/v1/cell/recipe", kRunners},
       {"POST /api/v1/cell/hold", kRunners},

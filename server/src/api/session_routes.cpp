@@ -43,7 +43,11 @@ void add_session_routes(Router& router, ApiServices& s) {
                 response.keep_alive(c.request.keep_alive());
                 return response;
               }});
-  router.add({http::verb::get, base + "/session", Right::kRead, [](RequestContext& c) {
+  // Public, so that a page can ask whether it is logged in without a 401.
+  router.add({http::verb::get, base + "/session", Right::kPublic, [](RequestContext& c) {
+                if (!c.principal) {
+                  return json_response(http::status::ok, {{"authenticated", false}}, c.request);
+                }
                 const Principal& p = *c.principal;
                 json rights = json::array();
                 for (auto [right, name] : {std::pair{Right::kRead, "read"},
@@ -55,7 +59,8 @@ void add_session_routes(Router& router, ApiServices& s) {
                 }
                 return json_response(
                     http::status::ok,
-                    {{"user", p.name},
+                    {{"authenticated", true},
+                     {"user", p.name},
                      {"role", std::string(db::to_string(p.role))},
                      {"via", p.via == Principal::Via::kSession ? "session" : "token"},
                      {"rights", rights}},

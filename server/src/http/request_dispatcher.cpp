@@ -127,8 +127,9 @@ Response RequestDispatcher::run(const Request& request, const std::string& remot
   };
   Response response;
   try {
+    // Public routes see who asks too, when someone does (GET /session).
+    context.principal = auth_.authenticate(request);
     if (route.right != Right::kPublic) {
-      context.principal = auth_.authenticate(request);
       if (!context.principal) {
         throw ApiError(http::status::unauthorized,
                        "log in (POST /api/v1/login) or send Authorization: Bearer <token>")

@@ -1,0 +1,167 @@
+// The operator console in a real browser: Debian's chromium, headless, driven
+// by playwright-core, against `pickcell serve` on the simulated cell.
+//
+//   node --test tests/browser/        (PICKCELL_BIN, PICKCELL_SCREENSHOTS optional)
+
+import assert from "node:assert/strict";
+import { spawn } from "node:child_process";
+import { mkdirSync, mkdtempSync, rmSync } from "node:fs";
+import { createRequire } from "node:module";
+import { tmpdir } from "node:os";
+import { dirname, join } from "node:path";
+import { createInterface } from "node:readline";
+import { after, before, test } from "node:test";
+import { fileURLToPath } from "node:url";
+
+const root = join(dirname(fileURLToPath(import.meta.url)), "..", "..");
+const { chromium } = createRequire(join(root, "web", "package.json"))("playwright-core");
+const bin = process.env.PICKCELL_BIN || join(root, "build", "release", "server", "pickcell");
+const shots = process.env.PICKCELL_SCREENSHOTS || join(root, "build", "release", "screenshots");
+const password = "browser-test-pw";
+
+let server, base, browser, work;
+const consoleErrors = [];
+let expectedStatus = 0; // a status the step provokes on purpose, not an error of the page
+
+async function startServer() {
+  work = mkdtempSync(join(tmpdir(), "pickcell-browser-"));
+  server = spawn(bin, ["serve", "--port", "0", "--speed", "20", "--db", join(work, "b.db"), "--web", join(root, "web", "public")], {
+    env: { ...process.env, PICKCELL_ADMIN_PASSWORD: password, SPDLOG_LEVEL: "warn" },
+    stdio: ["ignore", "pipe", "inherit"],
+  });
+  const lines = createInterface({ input: server.stdout });
+  for await (const line of lines) {
+    const match = line.match(/serving (http:\/\/\S+)/);
+    if (match) return match[1];
+  }
+  throw new Error("the server did not start");
+}
+
+async function newPage(width = 1280, height = 800) {
+  const context = await browser.newContext({ viewport: { width, height } });
+  const page = await context.newPage();
+  page.on("console", (m) => {
+    if (m.type() !== "error") return;
+    if (expectedStatus && m.text().includes(`status of ${expectedStatus}`)) return;
+    consoleErrors.push(`${m.text()} (${page.url()})`);
+  });
+  page.on("pageerror", (e) => consoleErrors.push(`${e.message} (${page.url()})`));
+  // Everything must come from pickcell itself.
+  await page.route("**/*", (route) => (route.request().url().startsWith(base) ? route.continue() : route.abort()));
+  return page;
+}
+
+async function logIn(page, user, pass) {
+  await page.goto(`${base}/#/run`);
+  await page.getByLabel("Username").fill(user);
+  await page.getByLabel("Password").fill(pass);
+  await page.getByRole("button", { name: "Log in" }).click();
+  await page.getByRole("link", { name: "Run" }).waitFor();
+}
+
+async function adminApi(method, path, body) {
+  const login = await fetch(`${base}/api/v1/login`, {
+    method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify({ username: "admin", password }),
+  }).then((r) => r.json());
+  const response = await fetch(`${base}/api/v1${path}`, {
+    method, headers: { "Content-Type": "application/json", Authorization: `Bearer ${login.token}` },
+    body: body && JSON.stringify(body),
+  });
+  return response.status === 204 ? null : response.json();
+}
+
+before(async () => {
+  mkdirSync(shots, { recursive: true });
+  base = await startServer();
+  // playwright gives every launch a fresh, empty user data dir of its own.
+  browser = await chromium.launch({
+    executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
+    headless: true,
+    args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+      "--disable-background-networking", "--disable-component-update", "--disable-sync"],
+  });
+});
+
+after(async () => {
+  await browser?.close();
+  server?.kill("SIGTERM");
+  if (work) rmSync(work, { recursive: true, force: true });
+});
+
+test("an operator runs three trials and follows them to the trial record", async (t) => {
+  const page = await newPage();
+  await t.test("log in", async () => {
+    await logIn(page, "admin", password);
+    assert.match(await page.locator("#who").textContent(), /admin/);
+  });
+  await t.test("pick a recipe", async () => {
+    await page.getByLabel("Recipe").selectOption({ label: "belly-rolling (v1)" });
+    assert.match(await page.locator("#recipe-params").textContent(), /rolling; piston spacing 150 mm/);
+  });
+  await t.test("start 3 trials and see samples arrive in the vacuum trace", async () => {
+    await page.getByLabel("Trials", { exact: true }).fill("3");
+    await page.getByRole("button", { name: "Start" }).click();
+    const trace = page.getByRole("img", { name: "Vacuum trace" });
+    await page.waitForFunction(() => Number(document.querySelector("#vacuum-trace")?.dataset.samples || 0) > 500);
+    assert.ok(Number(await trace.getAttribute("data-samples")) > 500);
+    await page.locator("#cell-state", { hasText: "Complete" }).waitFor({ timeout: 30000 });
+    assert.equal(await page.locator("ul[aria-label='Last trials'] li").count(), 3);
+    await page.screenshot({ path: join(shots, "run.png") });
+  });
+  await t.test("see 3 new rows in the trials table", async () => {
+    await page.getByRole("link", { name: "Trials" }).click();
+    const rows = page.getByRole("table", { name: "Trials" }).locator("tbody tr");
+    await rows.first().waitFor();
+    assert.equal(await rows.count(), 3);
+    await page.screenshot({ path: join(shots, "trials.png") });
+  });
+  await t.test("open one trial and see its plan and trace", async () => {
+    await page.getByRole("table", { name: "Trials" }).locator("tbody tr").first().click();
+    await page.getByRole("img", { name: /Plan top view/ }).waitFor();
+    assert.ok((await page.locator("#trial-plan circle").count()) > 100, "the plan shows the captured points");
+    assert.ok(Number(await page.locator("#trial-trace").getAttribute("data-samples")) > 500);
+    await page.getByRole("img", { name: "Recorded vacuum trace" }).waitFor();
+    await page.screenshot({ path: join(shots, "trial.png"), fullPage: true });
+  });
+  await t.test("an out-of-range recipe value is refused next to the field", async () => {
+    await page.getByRole("link", { name: "Recipes" }).click();
+    await page.getByRole("link", { name: "belly-flat" }).click();
+    await page.getByRole("heading", { name: /belly-flat, version 1/ }).waitFor();
+    const spacing = page.getByLabel("spacing (mm)");
+    await spacing.fill("5000");
+    expectedStatus = 400;
+    await page.getByRole("button", { name: "Save as a new version" }).click();
+    const error = page.locator("#f-gripper-spacing_m-error");
+    await error.filter({ hasText: /spacing_m/ }).waitFor();
+    assert.equal(await spacing.getAttribute("aria-invalid"), "true");
+    assert.match(await error.textContent(), /out of range/);
+    expectedStatus = 0;
+    await page.screenshot({ path: join(shots, "recipes.png"), fullPage: true });
+  });
+  await t.test("the statistics page shows Table I", async () => {
+    await page.getByRole("link", { name: "Statistics" }).click();
+    const table = page.getByRole("table", { name: "Failure rates by strategy" });
+    await table.waitFor();
+    assert.match(await table.textContent(), /rolling/);
+    await page.getByRole("img", { name: "Failure rates by class, stacked" }).first().waitFor();
+    await page.screenshot({ path: join(shots, "statistics.png"), fullPage: true });
+  });
+  await page.context().close();
+});
+
+test("a viewer sees the commands disabled", async () => {
+  await adminApi("POST", "/users", { username: "vera", password: "viewer-pw-1", role: "viewer" });
+  const page = await newPage(768, 1024);
+  await logIn(page, "vera", "viewer-pw-1");
+  const start = page.getByRole("button", { name: "Start" });
+  await start.waitFor();
+  assert.equal(await start.isDisabled(), true);
+  assert.match(await start.getAttribute("title"), /right/);
+  assert.equal(await page.getByRole("button", { name: "Reset" }).isDisabled(), true);
+  await page.screenshot({ path: join(shots, "run-viewer-768.png"), fullPage: true });
+  await page.context().close();
+});
+
+test("no console errors on any page", () => {
+  assert.deepEqual(consoleErrors, []);
+});

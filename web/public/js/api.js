@@ -1,0 +1,45 @@
+// The REST API under /api/v1: the session cookie goes with every call, the
+// CSRF token with every change. Errors carry the server's problem document.
+
+const base = "/api/v1";
+let csrf = sessionStorage.getItem("pickcell.csrf") || "";
+
+export class ApiError extends Error {
+  constructor(status, problem) {
+    super(problem?.detail || `HTTP ${status}`);
+    this.status = status;
+    this.pointer = problem?.pointer || "";
+  }
+}
+
+export async function api(method, path, body) {
+  const headers = { Accept: "application/json" };
+  if (body !== undefined) headers["Content-Type"] = "application/json";
+  if (method !== "GET" && csrf) headers["X-CSRF-Token"] = csrf;
+  const response = await fetch(base + path, {
+    method,
+    headers,
+    credentials: "same-origin",
+    body: body === undefined ? undefined : JSON.stringify(body),
+  });
+  const type = response.headers.get("Content-Type") || "";
+  const data = response.status === 204 ? null : type.includes("json") ? await response.json() : await response.text();
+  if (!response.ok) throw new ApiError(response.status, typeof data === "object" ? data : null);
+  return data;
+}
+
+export async function login(username, password) {
+  const session = await api("POST", "/login", { username, password });
+  csrf = session.csrf;
+  sessionStorage.setItem("pickcell.csrf", csrf);
+  return session;
+}
+
+export async function logout() {
+  try {
+    await api("POST", "/logout");
+  } finally {
+    csrf = "";
+    sessionStorage.removeItem("pickcell.csrf");
+  }
+}
