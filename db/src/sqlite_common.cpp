@@ -7,10 +7,12 @@ namespace pickcell::db {
 SQLite::Database open_database(const std::filesystem::path& path) {
   try {
     SQLite::Database db(path.string(), SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
+    // The busy timeout comes first: switching to WAL waits for readers that
+    // another process (a stats query, a test) has open at that moment.
+    db.exec("PRAGMA busy_timeout = 5000");
     db.exec("PRAGMA journal_mode = WAL");
     db.exec("PRAGMA synchronous = FULL");
     db.exec("PRAGMA foreign_keys = ON");
-    db.exec("PRAGMA busy_timeout = 5000");
     // Reading the schema fails on a file that is not a database.
     db.execAndGet("SELECT count(*) FROM sqlite_master");
     return db;

@@ -44,7 +44,10 @@ class HttpClient {
     stream_.connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port));
   }
   HttpResponse send(const HttpRequest& request) {
-    http::write(stream_, request);
+    // The server may answer (413) and stop reading before the body is sent:
+    // a failed write still leaves its answer to read.
+    beast::error_code ec;
+    http::write(stream_, request, ec);
     return read();
   }
   HttpResponse send(http::verb method, const std::string& target, const std::string& body = "",

@@ -35,10 +35,11 @@ TEST_F(Loopback, KeepAliveServesApiAndStaticFilesOnOneConnection) {
   EXPECT_EQ(index.result_int(), 200);
   EXPECT_THAT(index.body(), HasSubstr("<title>pickcell</title>"));
   EXPECT_EQ(index[test::http::field::content_type], "text/html; charset=utf-8");
-  const auto script = client.send(verb::get, "/app.js");
+  const auto script = client.send(verb::get, "/js/main.js");
   EXPECT_EQ(script[test::http::field::content_type], "text/javascript; charset=utf-8");
-  const auto cached = client.send(
-      verb::get, "/app.js", "", {{"If-None-Match", std::string(script[test::http::field::etag])}});
+  const auto cached =
+      client.send(verb::get, "/js/main.js", "",
+                  {{"If-None-Match", std::string(script[test::http::field::etag])}});
   EXPECT_EQ(cached.result_int(), 304);
   EXPECT_EQ(client.send(verb::post, "/index.html").result_int(), 405);
 }

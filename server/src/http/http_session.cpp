@@ -110,9 +110,27 @@ void HttpSession::on_write(bool keep_alive, beast::error_code ec, std::size_t) {
 }
 
 void HttpSession::close() {
+  // A lingering close (as nginx does): stop sending, then read and drop what
+  // the client still sends for a moment. Closing with unread bytes would
+  // reset the connection and could destroy the response (a 413 sent while
+  // the client is still writing its body) before the client reads it.
   beast::error_code ec;
   stream_.socket().shutdown(net::ip::tcp::socket::shutdown_send, ec);
-  stream_.socket().close(ec);
+  if (ec) {
+    stream_.socket().close(ec);
+    return;
+  }
+  stream_.expires_after(std::chrono::seconds(1));
+  drain();
+}
+
+void HttpSession::drain() {
+  stream_.async_read_some(net::buffer(scratch_),
+                          [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                            if (!ec) return self->drain();
+                            beast::error_code ignored;
+                            self->stream_.socket().close(ignored);
+                          });
 }
 
 }  // namespace pickcell::server

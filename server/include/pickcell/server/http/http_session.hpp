@@ -4,6 +4,7 @@
 // headers and body must arrive in time, against slow-loris), header and body
 // limits, and the upgrade of /api/v1/stream to a WebSocket.
 
+#include <array>
 #include <boost/beast/core.hpp>
 #include <memory>
 #include <optional>
@@ -28,6 +29,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   void send(Response response);
   void on_write(bool keep_alive, boost::beast::error_code ec, std::size_t bytes);
   void close();
+  void drain();
 
   boost::beast::tcp_stream stream_;
   boost::beast::flat_buffer buffer_;
@@ -38,6 +40,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   std::shared_ptr<void> slot_;
   std::string remote_;
   std::shared_ptr<Response> pending_;
+  std::array<char, 4096> scratch_{};
 };
 
 }  // namespace pickcell::server
