@@ -4,7 +4,6 @@
 
 #include <thread>
 
-#include "pickcell/core/cycle/queueing_observer.hpp"
 #include "sim_runs.hpp"
 
 namespace pickcell {
@@ -31,20 +30,17 @@ TEST(BoundedQueue, ProducersNeverBlockOnAConsumerThatStopped) {
   EXPECT_EQ(q.drain().back(), 99999);
 }
 
-TEST(QueueingObserver, ASlowConsumerLosesSamplesNotTheCell) {
+TEST(LiveTap, ASlowConsumerLosesSamplesNotTheCell) {
   const Recipe recipe = test::recipe("belly-rolling");
   sim::SimRig rig(recipe, 1);
-  QueueingObserver observer(4, 64, 8);  // a consumer that never reads
-  const TrialRecord record = rig.cycle.run_trial(recipe, 0, &observer);
+  BoundedQueue<VacuumSample> tap(100);  // a consumer that never reads
+  rig.cell.ports().vacuum.set_live_tap(&tap);
+  const TrialRecord record = rig.cycle.run_trial(recipe, 0);
   EXPECT_EQ(record.end, TrialEnd::kCompleted);
-  EXPECT_EQ(observer.vacuum().size(), 4u);
-  EXPECT_GT(observer.vacuum().dropped(), 0u);
-  EXPECT_EQ(observer.phases().size(), 9u);
-  EXPECT_EQ(observer.trials().size(), 1u);
-  // The trial's own record still holds every sample.
-  std::size_t queued = 0;
-  for (const auto& batch : observer.vacuum().drain()) queued += batch.samples.size();
-  EXPECT_LT(queued, record.vacuum.size());
+  EXPECT_EQ(tap.size(), 100u);
+  EXPECT_EQ(tap.dropped() + tap.size(), record.vacuum.size());
+  // The newest samples are what the tap keeps; the record still has them all.
+  EXPECT_DOUBLE_EQ(tap.drain().back().t_s, record.vacuum.back().t_s);
 }
 
 }  // namespace
