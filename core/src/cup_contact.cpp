@@ -183,13 +183,13 @@ ContactResult place_cups_on_surface(const Points& points, const Eigen::Isometry3
     cup.bellows_compression_m = std::min(cup.stack_compression_m, gripper.cup.bellows_stroke_m);
     cup.piston_compression_m = cup.stack_compression_m - cup.bellows_compression_m;
     if (cup.support < kMinCupSupport) {
-      result.warnings.push_back("cup " + std::to_string(i) + " hangs off the meat: only " +
+      result.warnings.push_back("cup " + std::to_string(i + 1) + " hangs off the meat: only " +
                                 std::to_string(static_cast<int>(std::lround(cup.support * 100))) +
                                 "% of it lies over meat");
     }
     if (cup.piston_compression_m > gripper.piston.stroke_m) {
       result.warnings.push_back(
-          "cup " + std::to_string(i) + " would need " + mm(cup.piston_compression_m) +
+          "cup " + std::to_string(i + 1) + " would need " + mm(cup.piston_compression_m) +
           " mm of piston travel; the stroke is " + mm(gripper.piston.stroke_m) + " mm");
     }
   }

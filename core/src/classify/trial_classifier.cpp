@@ -92,7 +92,9 @@ Classification classify_trial(const TrialRecord& record, const SignalThresholds&
                              : (s.t_s <= move->end_s ? Phase::kMove : Phase::kPlace);
       result.t_s = s.t_s;
       result.value = s.vacuum_pa;
-      result.reason = "cup " + std::to_string(s.cup) + " lost vacuum during the " +
+      // People read the reason: cups are numbered 1 to 3 there, as on the
+      // console; `cup` stays the 0-based index.
+      result.reason = "cup " + std::to_string(s.cup + 1) + " lost vacuum during the " +
                       std::string(to_string(*result.phase)) + ": " + kpa(s.vacuum_pa) + " below " +
                       kpa(lost_below);
       decided = true;
@@ -108,7 +110,7 @@ Classification classify_trial(const TrialRecord& record, const SignalThresholds&
         result.value = peak[c];
         result.confidence =
             confidence_near(peak[c], thresholds.hold_pa, thresholds.hold_hysteresis_pa);
-        result.reason = "cup " + std::to_string(c) + " never reached the hold level: peak " +
+        result.reason = "cup " + std::to_string(c + 1) + " never reached the hold level: peak " +
                         kpa(peak[c]) + " below " + kpa(thresholds.hold_pa);
         decided = true;
         break;
