@@ -136,13 +136,28 @@ test("an operator runs three trials and follows them to the trial record", async
     assert.equal(await spacing.getAttribute("aria-invalid"), "true");
     assert.match(await error.textContent(), /out of range/);
     expectedStatus = 0;
+  });
+  await t.test("a new recipe starts from the one shown", async () => {
+    await page.getByLabel("spacing (mm)").fill("160");
+    await page.getByLabel("New recipe name").fill("belly-flat-wide");
+    await page.getByRole("button", { name: "Create recipe" }).click();
+    await page.getByRole("heading", { name: /belly-flat-wide, version 1/ }).waitFor();
+    assert.equal(await page.getByLabel("spacing (mm)").inputValue(), "160");
     await page.screenshot({ path: join(shots, "recipes.png"), fullPage: true });
   });
   await t.test("the statistics page shows Table I", async () => {
+    // A second strategy in the record, for the table and the chart.
+    await adminApi("POST", "/cycles", { recipe: "belly-flat", trials: 12 });
+    for (let i = 0; i < 600; i++) {
+      const cell = await adminApi("GET", "/cell");
+      if (cell.state === "Complete") break;
+      await new Promise((r) => setTimeout(r, 50));
+    }
     await page.getByRole("link", { name: "Statistics" }).click();
     const table = page.getByRole("table", { name: "Failure rates by strategy" });
     await table.waitFor();
     assert.match(await table.textContent(), /rolling/);
+    assert.match(await table.textContent(), /flat/);
     await page.getByRole("img", { name: "Failure rates by class, stacked" }).first().waitFor();
     await page.screenshot({ path: join(shots, "statistics.png"), fullPage: true });
   });

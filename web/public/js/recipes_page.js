@@ -117,27 +117,51 @@ export async function renderRecipes(view, session, [selectedId]) {
       // a half-typed value: the diagram waits
     }
   });
-  formNode.addEventListener("submit", async (event) => {
-    event.preventDefault();
-    for (const input of form.inputs) {
+  const clearErrors = () => {
+    for (const input of [...form.inputs, newName]) {
       input.removeAttribute("aria-invalid");
       document.getElementById(`${input.id}-error`).textContent = "";
     }
     status.textContent = "";
+  };
+  // The server's message goes next to the field its JSON pointer names.
+  const showError = (error, extra = []) => {
+    const inputs = [...extra, ...form.inputs];
+    const input = inputs.find((i) => i.dataset.pointer === error.pointer) ||
+      inputs.find((i) => error.pointer && i.dataset.pointer.startsWith(`${error.pointer}/`));
+    if (!input) return (status.textContent = error.message);
+    input.setAttribute("aria-invalid", "true");
+    document.getElementById(`${input.id}-error`).textContent = error.message;
+    input.focus();
+  };
+  formNode.addEventListener("submit", async (event) => {
+    event.preventDefault();
+    clearErrors();
     try {
       const saved = await api("PUT", `/recipes/${current.id}`, readForm(form.inputs, current.recipe));
       status.textContent = `Saved as version ${saved.version}.`;
       setTimeout(() => location.reload(), 600);
     } catch (error) {
-      const input = form.inputs.find((i) => i.dataset.pointer === error.pointer) ||
-        form.inputs.find((i) => error.pointer && i.dataset.pointer.startsWith(`${error.pointer}/`));
-      if (input) {
-        input.setAttribute("aria-invalid", "true");
-        document.getElementById(`${input.id}-error`).textContent = error.message;
-        input.focus();
-      } else {
-        status.textContent = error.message;
-      }
+      showError(error);
+    }
+  });
+
+  // A new recipe starts as a copy of this one, with the values in the form.
+  const newName = el("input", { id: "new-recipe-name", "aria-describedby": "new-recipe-name-error" });
+  newName.dataset.pointer = "/name";
+  allow(newName, editable, "Creating recipes needs the engineer role");
+  const create = allow(el("button", { type: "submit" }, "Create recipe"), editable, "Creating recipes needs the engineer role");
+  const createForm = el("form", { class: "row", "aria-label": "New recipe" },
+    el("div", {}, el("label", { for: "new-recipe-name" }, "New recipe name"), newName,
+      el("span", { class: "field-error", id: "new-recipe-name-error", role: "alert" })), create);
+  createForm.addEventListener("submit", async (event) => {
+    event.preventDefault();
+    clearErrors();
+    try {
+      const created = await api("POST", "/recipes", { ...readForm(form.inputs, current.recipe), name: newName.value });
+      location.hash = `#/recipes/${created.id}`;
+    } catch (error) {
+      showError(error.pointer === "/name" || !error.pointer ? Object.assign(error, { pointer: "/name" }) : error, [newName]);
     }
   });
   detail.append(
@@ -145,6 +169,7 @@ export async function renderRecipes(view, session, [selectedId]) {
     el("p", { class: "hint" }, editable ? "Every save makes a new version; trials keep the version they ran."
       : "Read only: editing recipes needs the engineer role."),
     diagram, formNode,
+    el("h2", {}, "New recipe"), createForm,
     el("h2", {}, "Versions"),
     el("table", { "aria-label": "Versions" },
       el("thead", {}, el("tr", {}, ["Version", "Saved (UTC)", "Spacing (mm)", "Pressure (kPa)"].map((h) => el("th", {}, h)))),
