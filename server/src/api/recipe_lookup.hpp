@@ -1,6 +1,7 @@
 #pragma once
 // A recipe named in a request by its id ("3") or its name ("belly-rolling").
 
+#include <algorithm>
 #include <cctype>
 #include <string>
 
