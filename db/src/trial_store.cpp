@@ -222,7 +222,7 @@ StatsGroup stats_group_from_string(const std::string& text) {
                      "group_by");
 }
 
-TrialStore::TrialStore(const std::filesystem::path& path, StoreLimits limits)
+TrialStore::TrialStore(const std::filesystem::path& path, StoreLimits limits, Recovery recovery)
     : path_(path.string()), db_(open_database(path)) {
   if (limits.max_size_bytes > 0) {
     const std::int64_t page = db_.execAndGet("PRAGMA page_size").getInt64();
@@ -231,7 +231,7 @@ TrialStore::TrialStore(const std::filesystem::path& path, StoreLimits limits)
   }
   guarded("prepare the database", [&] {
     migrate();
-    abort_interrupted_trials();
+    if (recovery == Recovery::kAbortInterrupted) abort_interrupted_trials();
   });
 }
 

@@ -14,7 +14,8 @@ TrialWriter::TrialWriter(const std::filesystem::path& path, std::size_t capacity
   thread_ = std::thread([this, &opened] {
     std::unique_ptr<TrialStore> store;
     try {
-      store = std::make_unique<TrialStore>(path_, limits_);
+      // This writer owns the trials: what a crash left running is aborted.
+      store = std::make_unique<TrialStore>(path_, limits_, Recovery::kAbortInterrupted);
       opened.set_value();
     } catch (...) {
       opened.set_exception(std::current_exception());

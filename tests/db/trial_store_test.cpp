@@ -238,7 +238,14 @@ TEST_F(TrialStoreTest, InterruptedTrialsAreAbortedAtTheNextOpen) {
     store.begin_trial(store.start_cycle(version, 1), version, recipe, 0);
   }  // the process "dies" with the trial running
   {
-    db::TrialStore store(path("i.db"));  // the next run's trial, cut short after some samples
+    // A query or a CLI command opening the file meanwhile leaves the trial
+    // alone: it may belong to a cell that is running.
+    db::TrialStore reader(path("i.db"));
+    EXPECT_EQ(reader.count_trials("running"), 1);
+  }
+  {
+    // The next run's writer; its own trial is cut short after some samples.
+    db::TrialStore store(path("i.db"), {}, db::Recovery::kAbortInterrupted);
     const Recipe recipe = test::recipe("belly-flat");
     const auto version = store.save_recipe(recipe);
     const auto id = store.begin_trial(store.start_cycle(version, 1), version, recipe, 0);
@@ -250,7 +257,7 @@ TEST_F(TrialStoreTest, InterruptedTrialsAreAbortedAtTheNextOpen) {
     store.append_samples(id, batch);
     store.append_samples(id, batch);
   }
-  db::TrialStore reopened(path("i.db"));
+  db::TrialStore reopened(path("i.db"), {}, db::Recovery::kAbortInterrupted);
   EXPECT_EQ(reopened.count_trials("running"), 0);
   EXPECT_EQ(reopened.count_trials("aborted"), 2);
   const auto partial = reopened.trial(2);

@@ -108,7 +108,7 @@ TEST_F(DbCli, KilledBatchesLoseNoCompletedTrial) {
 
     // The next start marks interrupted trials aborted, keeping their samples as
     // partial traces; nothing completed is lost.
-    { db::TrialStore next_start(db); }
+    { db::TrialStore next_start(db, {}, db::Recovery::kAbortInterrupted); }
     SQLite::Database raw(db, SQLite::OPEN_READWRITE);
     ASSERT_EQ(raw.execAndGet("PRAGMA integrity_check").getString(), "ok");
     const long completed =

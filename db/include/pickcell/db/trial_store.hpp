@@ -104,6 +104,12 @@ struct StoreLimits {
   std::int64_t max_size_bytes = 0;
 };
 
+/// What opening a store does about trials a crash left running.
+enum class Recovery {
+  kNone,              ///< leave them: a live cell may be running one (queries, the CLI, users)
+  kAbortInterrupted,  ///< mark them aborted with their partial traces: the trial writer, at start
+};
+
 /// The store. Not thread-safe: one writer thread owns it. Every write is one
 /// transaction: a failed write (full disk, read-only file) throws IoError and
 /// leaves the file as it was before the write.
@@ -111,7 +117,10 @@ class TrialStore {
  public:
   /// Opens (creating if needed) and migrates. Throws IoError for a file that is
   /// not a database or cannot be opened, and InvalidInput for a newer schema.
-  explicit TrialStore(const std::filesystem::path& path, StoreLimits limits = {});
+  /// Only the process that writes trials (its TrialWriter) opens with
+  /// kAbortInterrupted: a second opener must not end a live cell's trial.
+  explicit TrialStore(const std::filesystem::path& path, StoreLimits limits = {},
+                      Recovery recovery = Recovery::kNone);
 
   int schema_version();
 
