@@ -209,6 +209,18 @@ TEST_F(Api, CommandsFollowPackmlAndARunningRecipeCannotBeEdited) {
       200);
 }
 
+TEST_F(Api, AStopRightAfterTheStartEndsTheCycle) {
+  for (int attempt = 0; attempt < 5; ++attempt) {
+    ASSERT_EQ(as_admin(verb::post, "/api/v1/cycles", R"({"recipe": "belly-flat", "trials": 100000})")
+                  .result_int(),
+              202);
+    ASSERT_EQ(as_admin(verb::post, "/api/v1/cell/stop").result_int(), 200);
+    wait_for_state("Stopped");
+    ASSERT_EQ(as_admin(verb::post, "/api/v1/cell/reset").result_int(), 200);
+    wait_for_state("Idle");
+  }
+}
+
 TEST_F(Api, SessionsUseACookieWithCsrfAndEndWhenTheUserIsLocked) {
   ASSERT_EQ(as_admin(verb::post, "/api/v1/users",
                      R"({"username": "olga", "password": "operator-pw", "role": "operator"})")

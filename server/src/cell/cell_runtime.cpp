@@ -128,6 +128,8 @@ std::int64_t CellRuntime::start_cycle(std::int64_t recipe_id, int version, const
     before = state_;
     recipe_id_version_ = {recipe_id, version};
     recipe_ = recipe;
+    // From here a stop or abort cancels this cycle, even before it is queued.
+    cancel_job_ = false;
     set_state(PackmlState::kStarting);
   }
   std::int64_t cycle_id = 0;
@@ -142,7 +144,6 @@ std::int64_t CellRuntime::start_cycle(std::int64_t recipe_id, int version, const
     std::lock_guard lock(mutex_);
     cycle_ = ActiveCycle{cycle_id, recipe_id, recipe.name, trials, 0, 0, "", ""};
     job_ = Job{cycle_id, recipe, trials};
-    cancel_job_ = false;
   }
   job_ready_.notify_all();
   return cycle_id;
