@@ -415,9 +415,4 @@ CellCounters CellRuntime::counters() const {
   return counters_;
 }
 
-std::vector<Alarm> CellRuntime::alarms() const {
-  std::lock_guard lock(mutex_);
-  return alarms_;
-}
-
 }  // namespace pickcell::server

@@ -43,7 +43,6 @@ void StreamPump::stop() {
 }
 
 void StreamPump::publish(const json& frame, const std::string& topic) {
-  ++frames_;
   hub_.publish({topic, std::make_shared<const std::string>(frame.dump())});
 }
 

@@ -84,7 +84,6 @@ class CellRuntime {
   /// The running or last cycle's live progress, if it is this one.
   std::optional<nlohmann::json> cycle_progress(std::int64_t cycle_id) const;
   CellCounters counters() const;
-  std::vector<Alarm> alarms() const;
 
   /// Every vacuum sample as the sensors take it, for the live gauges.
   BoundedQueue<VacuumSample>& live_samples() { return live_samples_; }
@@ -92,8 +91,6 @@ class CellRuntime {
   std::uint64_t current_trial() const;
   /// Phase events, state changes, alarms and stored trial results, for the stream.
   BoundedQueue<StreamEvent>& events() { return events_; }
-  /// Waits until everything queued for the database is written.
-  void flush() { writer_.flush(); }
 
  private:
   struct Job {

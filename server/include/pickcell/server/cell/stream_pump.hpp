@@ -26,8 +26,6 @@ class StreamPump {
              std::chrono::milliseconds period = std::chrono::milliseconds(25));
   void start();
   void stop();
-  /// Frames sent so far (over all topics, before fan-out).
-  std::size_t frames() const { return frames_; }
 
  private:
   void tick();
@@ -37,7 +35,6 @@ class StreamPump {
   StreamHub& hub_;
   std::chrono::milliseconds period_;
   std::atomic<bool> stopped_{false};
-  std::size_t frames_ = 0;
 };
 
 }  // namespace pickcell::server

@@ -22,7 +22,6 @@ class Listener : public std::enable_shared_from_this<Listener> {
   void run();
   void stop();
   unsigned short port() const { return port_; }
-  std::size_t connections() const { return open_->load(); }
 
  private:
   void do_accept();

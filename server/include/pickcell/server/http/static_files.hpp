@@ -24,7 +24,6 @@ class StaticFiles {
   /// The response for a GET/HEAD of `path` (already percent-decoded), or
   /// nothing if no file is there (the caller answers 404).
   std::optional<Response> serve(const Request& request, const std::string& path);
-  const std::filesystem::path& root() const { return root_; }
 
  private:
   /// A resolved, read file; valid while the request path still stats to the
