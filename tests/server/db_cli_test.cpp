@@ -127,7 +127,7 @@ TEST_F(DbCli, KilledBatchesLoseNoCompletedTrial) {
   ASSERT_EQ(stats.exit_code, 0);
   SQLite::Database raw(db);
   EXPECT_EQ(raw.execAndGet("SELECT count(*) FROM trials WHERE state = 'running'").getInt(), 0);
-  EXPECT_GE(completed_before, 20);
+  EXPECT_GT(completed_before, 20);
 }
 
 }  // namespace
