@@ -27,12 +27,6 @@ json token_json(const db::ApiToken& t) {
           {"revoked_utc", t.revoked_utc.empty() ? json() : json(t.revoked_utc)}};
 }
 
-Response no_content(const RequestContext& c) {
-  Response response{http::status::no_content, c.request.version()};
-  response.keep_alive(c.request.keep_alive());
-  return response;
-}
-
 }  // namespace
 
 void add_admin_routes(Router& router, ApiServices& s) {
@@ -83,7 +77,7 @@ void add_admin_routes(Router& router, ApiServices& s) {
            throw StateError("you cannot delete the user you are logged in as");
          }
          s.access.remove_user(name);
-         return no_content(c);
+         return no_content_response(c.request);
        }});
   router.add({http::verb::get, base + "/tokens", Right::kAdminister, [&s](RequestContext& c) {
                 json out = json::array();
@@ -105,7 +99,7 @@ void add_admin_routes(Router& router, ApiServices& s) {
       {http::verb::delete_, base + "/tokens/{name}", Right::kAdminister, [&s](RequestContext& c) {
          c.audit_target = c.param("name");
          s.access.revoke_token(c.param("name"));
-         return no_content(c);
+         return no_content_response(c.request);
        }});
   router.add(
       {http::verb::get, base + "/audit", Right::kAdminister, [&s](RequestContext& c) {

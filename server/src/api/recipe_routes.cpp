@@ -85,18 +85,12 @@ void add_recipe_routes(Router& router, ApiServices& s) {
                 c.audit_target = current.recipe.name;
                 refuse_while_running(s, current);
                 s.store.with([&](db::TrialStore& st) { return st.delete_recipe(current.id); });
-                Response response{http::status::no_content, c.request.version()};
-                response.keep_alive(c.request.keep_alive());
-                return response;
+                return no_content_response(c.request);
               }});
   router.add({http::verb::get, base + "/{id}/versions", Right::kRead, [&s](RequestContext& c) {
-                const std::string ref = c.param("id");
-                const auto versions = s.store.with([&](db::TrialStore& st) {
-                  std::optional<db::StoredRecipe> latest =
-                      is_all_digits(ref) ? st.recipe(std::stoll(ref)) : st.recipe_by_name(ref);
-                  if (!latest) throw NotFound("no recipe \"" + ref + "\"");
-                  return st.recipe_versions(latest->id);
-                });
+                const db::StoredRecipe latest = find_recipe(s.store, c.param("id"));
+                const auto versions =
+                    s.store.with([&](db::TrialStore& st) { return st.recipe_versions(latest.id); });
                 json out = json::array();
                 for (const auto& v : versions) out.push_back(recipe_json(v));
                 return json_response(http::status::ok, {{"versions", out}}, c.request);

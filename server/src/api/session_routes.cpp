@@ -33,15 +33,12 @@ void add_session_routes(Router& router, ApiServices& s) {
   router.add({http::verb::post, base + "/logout", Right::kRead, [&s](RequestContext& c) {
                 if (const auto cookie = Authenticator::session_cookie(c.request))
                   s.auth.logout(*cookie);
-                const auto auth = c.request.find(http::field::authorization);
-                if (auth != c.request.end() && auth->value().substr(0, 7) == "Bearer ")
-                  s.auth.logout(std::string(auth->value().substr(7)));
+                if (const auto secret = Authenticator::bearer_secret(c.request))
+                  s.auth.logout(*secret);
                 c.response_headers.emplace_back(
                     "Set-Cookie", std::string(kSessionCookie) +
                                       "=; Path=/; HttpOnly; SameSite=Strict; Max-Age=0");
-                Response response{http::status::no_content, c.request.version()};
-                response.keep_alive(c.request.keep_alive());
-                return response;
+                return no_content_response(c.request);
               }});
   // Public, so that a page can ask whether it is logged in without a 401.
   router.add({http::verb::get, base + "/session", Right::kPublic, [](RequestContext& c) {

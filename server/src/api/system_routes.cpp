@@ -11,16 +11,6 @@ using json = nlohmann::json;
 
 namespace {
 
-Response text_response(const Request& request, std::string body, const char* type) {
-  Response response{http::status::ok, request.version()};
-  response.set(http::field::content_type, type);
-  response.set(http::field::cache_control, "no-store");
-  response.keep_alive(request.keep_alive());
-  response.body() = std::move(body);
-  response.prepare_payload();
-  return response;
-}
-
 std::string prometheus_text(ApiServices& s) {
   std::ostringstream out;
   out << "# HELP pickcell_http_requests_total HTTP requests by method and status.\n"

@@ -5,6 +5,7 @@
 
 #include "pickcell/core/errors.hpp"
 #include "pickcell/server/api/api.hpp"
+#include "pickcell/server/display_units.hpp"
 #include "pickcell/server/http/problem.hpp"
 
 namespace pickcell::server {
@@ -109,7 +110,7 @@ void add_trial_routes(Router& router, ApiServices& s) {
                 json traces = json::array();
                 for (const db::StoredTrace& t : detail->traces) {
                   json kpa = json::array();
-                  for (float v : t.vacuum_pa) kpa.push_back(std::round(v / 10.0) / 100.0);
+                  for (float v : t.vacuum_pa) kpa.push_back(kpa_for_display(v));
                   traces.push_back({{"cup", t.cup},
                                     {"sample_rate_hz", t.sample_rate_hz},
                                     {"start_s", t.start_s},
@@ -130,14 +131,11 @@ void add_trial_routes(Router& router, ApiServices& s) {
               /*slow=*/true});
   router.add({http::verb::get, base + "/trials.csv", Right::kRead,
               [&s](RequestContext& c) {
-                Response response{http::status::ok, c.request.version()};
-                response.set(http::field::content_type, "text/csv; charset=utf-8");
+                Response response = text_response(
+                    c.request, s.store.with([](db::TrialStore& st) { return st.export_csv(); }),
+                    "text/csv; charset=utf-8");
                 response.set(http::field::content_disposition,
                              "attachment; filename=\"trials.csv\"");
-                response.set(http::field::cache_control, "no-store");
-                response.keep_alive(c.request.keep_alive());
-                response.body() = s.store.with([](db::TrialStore& st) { return st.export_csv(); });
-                response.prepare_payload();
                 return response;
               },
               /*slow=*/true});

@@ -121,14 +121,21 @@ std::optional<std::string> Authenticator::session_cookie(const Request& request)
   return std::nullopt;
 }
 
+std::optional<std::string> Authenticator::bearer_secret(const Request& request) {
+  const auto header = request.find(http::field::authorization);
+  if (header == request.end()) return std::nullopt;
+  const std::string_view value = header->value();
+  constexpr std::string_view kBearer = "Bearer ";
+  if (value.substr(0, kBearer.size()) != kBearer) return std::nullopt;
+  return std::string(value.substr(kBearer.size()));
+}
+
 std::optional<Principal> Authenticator::authenticate(const Request& request) {
   std::string key;
-  const auto auth = request.find(http::field::authorization);
-  if (auth != request.end()) {
-    const std::string_view value = auth->value();
-    constexpr std::string_view kBearer = "Bearer ";
-    if (value.substr(0, kBearer.size()) != kBearer) return std::nullopt;
-    key = "b:" + std::string(value.substr(kBearer.size()));
+  if (request.find(http::field::authorization) != request.end()) {
+    const auto secret = bearer_secret(request);
+    if (!secret) return std::nullopt;  // some other scheme: not ours
+    key = "b:" + *secret;
   } else if (const auto cookie = session_cookie(request)) {
     key = "c:" + *cookie;
   } else {

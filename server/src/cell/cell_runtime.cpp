@@ -62,6 +62,18 @@ CellRuntime::~CellRuntime() {
   if (thread_.joinable()) thread_.join();
 }
 
+namespace {
+
+json alarm_json(const Alarm& a) {
+  return {{"id", a.id},
+          {"severity", a.severity},
+          {"code", a.code},
+          {"message", a.message},
+          {"since_utc", a.since_utc}};
+}
+
+}  // namespace
+
 void CellRuntime::set_state(PackmlState state) {
   if (state == state_) return;
   spdlog::info("cell: {} -> {}", to_string(state_), to_string(state));
@@ -73,13 +85,9 @@ void CellRuntime::raise_alarm(std::string severity, std::string code, std::strin
   spdlog::warn("alarm {}: {}", code, message);
   Alarm alarm{next_alarm_id_++, std::move(severity), std::move(code), std::move(message),
               utc_now()};
-  events_.push({"alarm",
-                {{"id", alarm.id},
-                 {"severity", alarm.severity},
-                 {"code", alarm.code},
-                 {"message", alarm.message},
-                 {"since_utc", alarm.since_utc},
-                 {"active", true}}});
+  json event = alarm_json(alarm);
+  event["active"] = true;
+  events_.push({"alarm", std::move(event)});
   alarms_.push_back(std::move(alarm));
 }
 
@@ -364,13 +372,7 @@ json CellRuntime::snapshot() const {
     if (packml_transition(state_, c)) commands.push_back(std::string(to_string(c)));
   }
   json alarms = json::array();
-  for (const Alarm& a : alarms_) {
-    alarms.push_back({{"id", a.id},
-                      {"severity", a.severity},
-                      {"code", a.code},
-                      {"message", a.message},
-                      {"since_utc", a.since_utc}});
-  }
+  for (const Alarm& a : alarms_) alarms.push_back(alarm_json(a));
   json recipe;
   if (recipe_ && recipe_id_version_) {
     recipe = {{"id", recipe_id_version_->first},

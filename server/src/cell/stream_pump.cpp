@@ -4,6 +4,8 @@
 #include <cmath>
 #include <map>
 
+#include "pickcell/server/display_units.hpp"
+
 namespace pickcell::server {
 
 using json = nlohmann::json;
@@ -14,8 +16,7 @@ json vacuum_frame(std::uint64_t trial, const std::vector<VacuumSample>& samples)
   json cups = json::array();
   for (const auto& [cup, list] : by_cup) {
     json kpa = json::array();
-    // Two decimals of a kPa (10 Pa) is finer than the sensors' noise.
-    for (const VacuumSample* s : list) kpa.push_back(std::round(s->vacuum_pa / 10.0) / 100.0);
+    for (const VacuumSample* s : list) kpa.push_back(kpa_for_display(s->vacuum_pa));
     const double dt =
         list.size() > 1 ? (list.back()->t_s - list.front()->t_s) / (list.size() - 1) : 0.0;
     cups.push_back({{"cup", cup}, {"t0_s", list.front()->t_s}, {"dt_s", dt}, {"kpa", kpa}});

@@ -28,4 +28,20 @@ Response json_response(http::status status, const nlohmann::json& body, const Re
   return response;
 }
 
+Response text_response(const Request& request, std::string body, const char* content_type) {
+  Response response{http::status::ok, request.version()};
+  response.set(http::field::content_type, content_type);
+  response.set(http::field::cache_control, "no-store");
+  response.keep_alive(request.keep_alive());
+  response.body() = std::move(body);
+  response.prepare_payload();
+  return response;
+}
+
+Response no_content_response(const Request& request) {
+  Response response{http::status::no_content, request.version()};
+  response.keep_alive(request.keep_alive());
+  return response;
+}
+
 }  // namespace pickcell::server

@@ -44,6 +44,8 @@ class Authenticator {
   std::optional<Principal> authenticate_secret(const std::string& secret);
   /// The session cookie of a request, if it has one.
   static std::optional<std::string> session_cookie(const Request& request);
+  /// The secret after "Authorization: Bearer ", if the request has one.
+  static std::optional<std::string> bearer_secret(const Request& request);
 
  private:
   struct Session {

@@ -38,5 +38,9 @@ Response problem_response(http::status status, const std::string& detail,
 
 /// A JSON response.
 Response json_response(http::status status, const nlohmann::json& body, const Request& request);
+/// A 200 response with a body of the given Content-Type.
+Response text_response(const Request& request, std::string body, const char* content_type);
+/// A 204 answer.
+Response no_content_response(const Request& request);
 
 }  // namespace pickcell::server
