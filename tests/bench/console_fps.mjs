@@ -2,28 +2,11 @@
 // 500 Hz arriving in 25 ms frames, a 10 s window (15 000 points on screen).
 // Prints the redraw rate and frame times; the target is >= 30 frames per
 // second. Run by hand after a build:  node tests/bench/console_fps.mjs
-import { spawn } from "node:child_process";
-import { mkdtempSync, rmSync } from "node:fs";
-import { createRequire } from "node:module";
-import { tmpdir } from "node:os";
-import { dirname, join } from "node:path";
-import { createInterface } from "node:readline";
-import { fileURLToPath } from "node:url";
+import { launchChromium, startServer } from "../browser/harness.mjs";
 
-const root = join(dirname(fileURLToPath(import.meta.url)), "..", "..");
-const { chromium } = createRequire(join(root, "web", "package.json"))("playwright-core");
-const work = mkdtempSync(join(tmpdir(), "pickcell-fps-"));
-const server = spawn(join(root, "build", "release", "server", "pickcell"),
-  ["serve", "--port", "0", "--db", join(work, "f.db"), "--web", join(root, "web", "public")],
-  { env: { ...process.env, PICKCELL_ADMIN_PASSWORD: "fps-bench-pw", SPDLOG_LEVEL: "warn" }, stdio: ["ignore", "pipe", "inherit"] });
-let base;
-for await (const line of createInterface({ input: server.stdout })) {
-  const m = line.match(/serving (http:\/\/\S+)/);
-  if (m) { base = m[1]; break; }
-}
-const browser = await chromium.launch({ executablePath: "/usr/bin/chromium", headless: true,
-  args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
-    "--disable-component-update", "--disable-sync"] });
+const server = await startServer({ speed: "1", adminPassword: "fps-bench-pw" });
+const base = server.base;
+const browser = await launchChromium();
 const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
 await page.goto(`${base}/`);
 const result = await page.evaluate(async () => {
@@ -65,5 +48,4 @@ console.log(`vacuum trace, ${result.points} points on screen, 3 cups at 500 Hz i
 console.log(`  redraws ${result.redraws_per_s.toFixed(1)} per second (target >= 30; new data comes 40 times a second)`);
 console.log(`  animation frame interval p50 ${result.p50_ms.toFixed(1)} ms, p99 ${result.p99_ms.toFixed(1)} ms`);
 await browser.close();
-server.kill("SIGTERM");
-rmSync(work, { recursive: true, force: true });
+server.stop();

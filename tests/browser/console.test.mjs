@@ -4,38 +4,18 @@
 //   node --test tests/browser/        (PICKCELL_BIN, PICKCELL_SCREENSHOTS optional)
 
 import assert from "node:assert/strict";
-import { spawn } from "node:child_process";
-import { mkdirSync, mkdtempSync, rmSync } from "node:fs";
-import { createRequire } from "node:module";
-import { tmpdir } from "node:os";
-import { dirname, join } from "node:path";
-import { createInterface } from "node:readline";
+import { mkdirSync } from "node:fs";
+import { join } from "node:path";
 import { after, before, test } from "node:test";
-import { fileURLToPath } from "node:url";
 
-const root = join(dirname(fileURLToPath(import.meta.url)), "..", "..");
-const { chromium } = createRequire(join(root, "web", "package.json"))("playwright-core");
-const bin = process.env.PICKCELL_BIN || join(root, "build", "release", "server", "pickcell");
+import { launchChromium, root, startServer } from "./harness.mjs";
+
 const shots = process.env.PICKCELL_SCREENSHOTS || join(root, "build", "release", "screenshots");
 const password = "browser-test-pw";
 
-let server, base, browser, work;
+let server, base, browser;
 const consoleErrors = [];
 let expectedStatus = 0; // a status the step provokes on purpose, not an error of the page
-
-async function startServer() {
-  work = mkdtempSync(join(tmpdir(), "pickcell-browser-"));
-  server = spawn(bin, ["serve", "--port", "0", "--speed", "20", "--db", join(work, "b.db"), "--web", join(root, "web", "public")], {
-    env: { ...process.env, PICKCELL_ADMIN_PASSWORD: password, SPDLOG_LEVEL: "warn" },
-    stdio: ["ignore", "pipe", "inherit"],
-  });
-  const lines = createInterface({ input: server.stdout });
-  for await (const line of lines) {
-    const match = line.match(/serving (http:\/\/\S+)/);
-    if (match) return match[1];
-  }
-  throw new Error("the server did not start");
-}
 
 async function newPage(width = 1280, height = 800) {
   const context = await browser.newContext({ viewport: { width, height } });
@@ -72,20 +52,14 @@ async function adminApi(method, path, body) {
 
 before(async () => {
   mkdirSync(shots, { recursive: true });
-  base = await startServer();
-  // playwright gives every launch a fresh, empty user data dir of its own.
-  browser = await chromium.launch({
-    executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
-    headless: true,
-    args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-      "--disable-background-networking", "--disable-component-update", "--disable-sync"],
-  });
+  server = await startServer({ speed: "20", adminPassword: password });
+  base = server.base;
+  browser = await launchChromium();
 });
 
 after(async () => {
   await browser?.close();
-  server?.kill("SIGTERM");
-  if (work) rmSync(work, { recursive: true, force: true });
+  server?.stop();
 });
 
 test("an operator runs three trials and follows them to the trial record", async (t) => {

@@ -4,7 +4,7 @@
 import { api } from "./api.js";
 import { el, fmt, outcomeChip } from "./dom.js";
 import { planTopView } from "./plan_view.js";
-import { TraceChart } from "./trace_chart.js";
+import { TraceChart, recipeThresholds } from "./trace_chart.js";
 
 const kPage = 20;
 
@@ -107,9 +107,6 @@ export async function renderTrials(view, session, [selectedId]) {
   }
   chart.setPhases(t.events);
   const recipeRow = recipes.find((r) => r.name === t.recipe);
-  if (recipeRow) {
-    const s = recipeRow.recipe.signals;
-    chart.setThresholds([{ label: "hold", kpa: s.hold_pa / 1000, colour: "#1e7b34" }, { label: "part present", kpa: s.part_present_pa / 1000, colour: "#b35c00" }]);
-  }
+  if (recipeRow) chart.setThresholds(recipeThresholds(recipeRow.recipe));
   return () => chart.destroy();
 }

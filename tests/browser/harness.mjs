@@ -1,0 +1,45 @@
+// What the browser tests and the console benchmark share: a `pickcell serve`
+// on a fresh database and an ephemeral port, and Debian's chromium, headless.
+
+import { spawn } from "node:child_process";
+import { mkdtempSync, rmSync } from "node:fs";
+import { createRequire } from "node:module";
+import { tmpdir } from "node:os";
+import { dirname, join } from "node:path";
+import { createInterface } from "node:readline";
+import { fileURLToPath } from "node:url";
+
+export const root = join(dirname(fileURLToPath(import.meta.url)), "..", "..");
+const { chromium } = createRequire(join(root, "web", "package.json"))("playwright-core");
+
+/// Starts the server; resolves to {base, stop()}. `speed` as for --speed.
+export async function startServer({ speed = "1", adminPassword }) {
+  const work = mkdtempSync(join(tmpdir(), "pickcell-browser-"));
+  const bin = process.env.PICKCELL_BIN || join(root, "build", "release", "server", "pickcell");
+  const server = spawn(bin, ["serve", "--port", "0", "--speed", speed, "--db", join(work, "b.db"),
+    "--web", join(root, "web", "public")], {
+    env: { ...process.env, PICKCELL_ADMIN_PASSWORD: adminPassword, SPDLOG_LEVEL: "warn" },
+    stdio: ["ignore", "pipe", "inherit"],
+  });
+  const stop = () => {
+    server.kill("SIGTERM");
+    rmSync(work, { recursive: true, force: true });
+  };
+  for await (const line of createInterface({ input: server.stdout })) {
+    const match = line.match(/serving (http:\/\/\S+)/);
+    if (match) return { base: match[1], stop };
+  }
+  stop();
+  throw new Error("the server did not start");
+}
+
+/// Debian's chromium with the flags that work on this workplace's machines;
+/// playwright gives every launch a fresh, empty user data dir of its own.
+export function launchChromium() {
+  return chromium.launch({
+    executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
+    headless: true,
+    args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+      "--disable-background-networking", "--disable-component-update", "--disable-sync"],
+  });
+}
