@@ -112,6 +112,18 @@ TEST(CycleRunner, RunsNTrialsAndStopsInAControlledWay) {
   EXPECT_EQ(stopped.trials_run, 1);  // the held piece was placed, then the cycle stopped
 }
 
+TEST(CycleRunner, AStopGivenBeforeTheRunEndsItAndIsThenForgotten) {
+  Fixture f;
+  CycleRunner runner(f.cycle, f.cell.ports().clock);
+  runner.stop();  // the operator pressed Stop while the cell was starting
+  const CycleSummary stopped = runner.run(f.recipe, 5);
+  EXPECT_EQ(stopped.end, CycleEnd::kStopped);
+  EXPECT_EQ(stopped.trials_run, 0);
+  const CycleSummary next = runner.run(f.recipe, 1);
+  EXPECT_EQ(next.end, CycleEnd::kCompleted);
+  EXPECT_EQ(next.trials_run, 1);
+}
+
 TEST(CycleRunner, HoldPausesBetweenTrialsUntilResumed) {
   Fixture f;
   CycleRunner runner(f.cycle, f.cell.ports().clock);

@@ -25,11 +25,23 @@ std::string_view to_string(CycleEnd end) {
   return "completed";
 }
 
+CycleRunner::CycleRunner(PickCycle& cycle, CellClock& clock) : cycle_(cycle), clock_(clock) {
+  // The PickCycle outlives runners: nothing an earlier cycle asked for counts here.
+  cycle_.clear_requests();
+}
+
 CycleSummary CycleRunner::run(const Recipe& recipe, int trials, std::uint64_t first_index,
                               CycleObserver* observer) {
-  stop_ = false;
-  abort_ = false;
-  cycle_.clear_requests();
+  // A stop or abort given before run() starts ends this run; whatever was
+  // asked is cleared when it returns, so that the next run starts clean.
+  struct ClearOnReturn {
+    CycleRunner& runner;
+    ~ClearOnReturn() {
+      runner.stop_ = false;
+      runner.abort_ = false;
+      runner.cycle_.clear_requests();
+    }
+  } clear_on_return{*this};
   CycleSummary summary;
   summary.next_index = first_index;
   int failed_captures = 0;

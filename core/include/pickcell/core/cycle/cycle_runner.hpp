@@ -26,9 +26,11 @@ struct CycleSummary {
 /// threads (the server) and return at once.
 class CycleRunner {
  public:
-  CycleRunner(PickCycle& cycle, CellClock& clock) : cycle_(cycle), clock_(clock) {}
+  CycleRunner(PickCycle& cycle, CellClock& clock);
 
-  /// Runs up to `trials` trials, numbering them from `first_index`.
+  /// Runs up to `trials` trials, numbering them from `first_index`. A stop or
+  /// abort given before it starts ends it at once; requests are cleared when
+  /// it returns.
   CycleSummary run(const Recipe& recipe, int trials, std::uint64_t first_index = 0,
                    CycleObserver* observer = nullptr);
 
