@@ -135,8 +135,12 @@ TEST_F(Api, ACycleRunsLogsItsTrialsAndRefusesASecondOne) {
   const json cell = wait_for_state("Complete");
   EXPECT_EQ(cell["cycle"]["trials_done"], 3);
   EXPECT_EQ(cell["recipe"]["name"], "belly-rolling");
-  EXPECT_TRUE(cell["last_trial"].is_object());
   server_->shutdown(5.0);  // flushes the writer; dispatch still works without sockets
+  // last_trial is the last *stored* trial: the writer may commit it after the cell is Complete.
+  const json flushed = json_of(as_admin(verb::get, "/api/v1/cell"));
+  ASSERT_TRUE(flushed["last_trial"].is_object()) << flushed.dump();
+  EXPECT_EQ(flushed["last_trial"]["cycle_id"], cell["cycle"]["id"]);
+  EXPECT_EQ(flushed["last_trial"]["recipe"], "belly-rolling");
   const json cycle = json_of(as_admin(verb::get, location));
   EXPECT_EQ(cycle["trials"]["completed"], 3);
   EXPECT_EQ(cycle["end_reason"], "completed");
@@ -211,9 +215,10 @@ TEST_F(Api, CommandsFollowPackmlAndARunningRecipeCannotBeEdited) {
 
 TEST_F(Api, AStopRightAfterTheStartEndsTheCycle) {
   for (int attempt = 0; attempt < 5; ++attempt) {
-    ASSERT_EQ(as_admin(verb::post, "/api/v1/cycles", R"({"recipe": "belly-flat", "trials": 100000})")
-                  .result_int(),
-              202);
+    ASSERT_EQ(
+        as_admin(verb::post, "/api/v1/cycles", R"({"recipe": "belly-flat", "trials": 100000})")
+            .result_int(),
+        202);
     ASSERT_EQ(as_admin(verb::post, "/api/v1/cell/stop").result_int(), 200);
     wait_for_state("Stopped");
     ASSERT_EQ(as_admin(verb::post, "/api/v1/cell/reset").result_int(), 200);
