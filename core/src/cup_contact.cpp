@@ -1,9 +1,12 @@
 #include "pickcell/core/cup_contact.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
+
+#include "vector_clones.hpp"
 
 namespace pickcell {
 namespace {
@@ -20,14 +23,23 @@ class SupportRaster {
         ny_(static_cast<int>(std::ceil(box.sizes().y() / kSupportCell_m)) + 3),
         ox_(static_cast<float>(origin_.x())),
         oy_(static_cast<float>(origin_.y())),
+        max_ix_(static_cast<float>(nx_ - 1)),
+        max_iy_(static_cast<float>(ny_ - 1)),
+        row_(static_cast<float>(nx_)),
         occupied_(static_cast<std::size_t>(nx_ * ny_), 0) {}
 
-  void mark(float x, float y) {
-    // Clamped, because the box came from double-precision coordinates.
-    const int ix = std::clamp(static_cast<int>((x - ox_) * kInverseCell), 0, nx_ - 1);
-    const int iy = std::clamp(static_cast<int>((y - oy_) * kInverseCell), 0, ny_ - 1);
-    occupied_[static_cast<std::size_t>(iy * nx_ + ix)] = 1;
+  /// The cell a projected point falls in, as an index into the raster. Float
+  /// arithmetic throughout, so that it vectorises with baseline SSE2 (exact: the
+  /// raster has far fewer than 2^24 cells). Clamped, because the box came from
+  /// double-precision coordinates.
+  int cell_index(float x, float y) const {
+    const float fx = std::min(std::max((x - ox_) * kInverseCell, 0.0f), max_ix_);
+    const float fy = std::min(std::max((y - oy_) * kInverseCell, 0.0f), max_iy_);
+    return static_cast<int>(static_cast<float>(static_cast<int>(fy)) * row_ +
+                            static_cast<float>(static_cast<int>(fx)));
   }
+
+  void mark_cell(int index) { occupied_[static_cast<std::size_t>(index)] = 1; }
 
   void dilate() {
     dilated_.assign(occupied_.size(), 0);
@@ -61,9 +73,84 @@ class SupportRaster {
   int ny_ = 0;
   float ox_ = 0.0f;
   float oy_ = 0.0f;
+  float max_ix_ = 0.0f;
+  float max_iy_ = 0.0f;
+  float row_ = 0.0f;
   std::vector<unsigned char> occupied_;
   std::vector<unsigned char> dilated_;
 };
+
+/// Per cup: the lowest and highest point under it and how many points it covers.
+struct CupScan {
+  std::array<float, kCupCount> low{};
+  std::array<float, kCupCount> high{};
+  std::array<int, kCupCount> hits{};
+};
+
+/// The pass over every point of the cloud, in single precision: maps each point
+/// into the PCA frame, tests it against the three ellipses and notes its raster
+/// cell. Blocks of points go through a vectorised loop, whose cell indices are
+/// then marked by a short scalar loop: a scatter store does not vectorise, and
+/// inside the vector loop it would keep the rest from vectorising too.
+PICKCELL_VECTOR_CLONES CupScan scan_cups(const Points& points,
+                                         const Eigen::Isometry3f& X_pca_points,
+                                         const GripperSpec& gripper, const Vec2& offset_pca,
+                                         SupportRaster& raster) {
+  const auto spacing = static_cast<float>(gripper.spacing_m);
+  const auto inv_semi_x = static_cast<float>(2.0 / gripper.cup.minor_axis_m);
+  const auto inv_semi_y = static_cast<float>(2.0 / gripper.cup.major_axis_m);
+  const auto ox = static_cast<float>(offset_pca.x());
+  const auto oy = static_cast<float>(offset_pca.y());
+  const Eigen::Matrix3f R = X_pca_points.linear();
+  const Eigen::Vector3f t = X_pca_points.translation();
+  const float r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2);
+  const float r10 = R(1, 0), r11 = R(1, 1), r12 = R(1, 2);
+  const float r20 = R(2, 0), r21 = R(2, 1), r22 = R(2, 2);
+  const float t0 = t.x(), t1 = t.y(), t2 = t.z();
+  // Each cup's extremes are separate scalars so that they become vector
+  // reductions; "the cup under this point" as an index would be a scatter.
+  static_assert(kCupCount == 3, "the loop keeps three cups in registers");
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  float low0 = kInf, low1 = kInf, low2 = kInf;
+  float high0 = -kInf, high1 = -kInf, high2 = -kInf;
+  int hits0 = 0, hits1 = 0, hits2 = 0;
+
+  constexpr std::size_t kBlock = 256;
+  std::array<int, kBlock> cells;
+  const float* xyz = points.empty() ? nullptr : points.front().data();
+  for (std::size_t begin = 0; begin < points.size(); begin += kBlock) {
+    const std::size_t size = std::min(kBlock, points.size() - begin);
+    const float* block = xyz + 3 * begin;
+#pragma omp simd reduction(min : low0, low1, low2) reduction(max : high0, high1, high2) \
+    reduction(+ : hits0, hits1, hits2)
+    for (std::size_t i = 0; i < size; ++i) {
+      const float px = block[3 * i], py = block[3 * i + 1], pz = block[3 * i + 2];
+      const float x = r00 * px + r01 * py + r02 * pz + t0;
+      const float y = r10 * px + r11 * py + r12 * pz + t1;
+      const float z = r20 * px + r21 * py + r22 * pz + t2;
+      cells[i] = raster.cell_index(x, y);
+      const float u0 = (x - ox + spacing) * inv_semi_x;
+      const float u1 = (x - ox) * inv_semi_x;
+      const float u2 = (x - ox - spacing) * inv_semi_x;
+      const float v = (y - oy) * inv_semi_y;
+      const float vv = v * v;
+      const bool in0 = u0 * u0 + vv <= 1.0f;
+      const bool in1 = u1 * u1 + vv <= 1.0f;
+      const bool in2 = u2 * u2 + vv <= 1.0f;
+      low0 = std::min(low0, in0 ? z : kInf);
+      low1 = std::min(low1, in1 ? z : kInf);
+      low2 = std::min(low2, in2 ? z : kInf);
+      high0 = std::max(high0, in0 ? z : -kInf);
+      high1 = std::max(high1, in1 ? z : -kInf);
+      high2 = std::max(high2, in2 ? z : -kInf);
+      hits0 += in0 ? 1 : 0;
+      hits1 += in1 ? 1 : 0;
+      hits2 += in2 ? 1 : 0;
+    }
+    for (std::size_t i = 0; i < size; ++i) raster.mark_cell(cells[i]);
+  }
+  return {{low0, low1, low2}, {high0, high1, high2}, {hits0, hits1, hits2}};
+}
 
 double cup_support(const SupportRaster& raster, const GripperSpec& gripper, std::size_t cup,
                    const Vec2& offset_pca) {
@@ -99,54 +186,13 @@ ContactResult place_cups_on_surface(const Points& points, const Eigen::Isometry3
   lowest.fill(kInf);
   highest.fill(-kInf);
 
-  // Single precision in this loop: it runs over every point of the cloud.
-  const auto spacing = static_cast<float>(gripper.spacing_m);
-  const auto inv_semi_x = static_cast<float>(2.0 / gripper.cup.minor_axis_m);
-  const auto inv_semi_y = static_cast<float>(2.0 / gripper.cup.major_axis_m);
-  const auto ox = static_cast<float>(offset_pca.x());
-  const auto oy = static_cast<float>(offset_pca.y());
-  // Every point is tested against all three ellipses and each cup's extremes
-  // stay in registers. Picking "the cup under this point" first costs twice as
-  // much: on clouds in no particular order the index changes from point to
-  // point, and indexed updates of a cup's minimum stall on each other.
-  static_assert(kCupCount == 3, "the loop keeps three cups in registers");
-  constexpr float kInfF = std::numeric_limits<float>::infinity();
-  float low0 = kInfF, low1 = kInfF, low2 = kInfF;
-  float high0 = -kInfF, high1 = -kInfF, high2 = -kInfF;
-  int hits0 = 0, hits1 = 0, hits2 = 0;
   SupportRaster raster(box_pca);
-  const Eigen::Matrix3f R = X_pca_points.linear();
-  const Eigen::Vector3f t_pca = X_pca_points.translation();
-  for (const auto& point : points) {
-    const Eigen::Vector3f p = R * point + t_pca;
-    raster.mark(p.x(), p.y());
-    const float u0 = (p.x() - ox + spacing) * inv_semi_x;
-    const float u1 = (p.x() - ox) * inv_semi_x;
-    const float u2 = (p.x() - ox - spacing) * inv_semi_x;
-    const float v = (p.y() - oy) * inv_semi_y;
-    const float vv = v * v;
-    const bool in0 = u0 * u0 + vv <= 1.0f;
-    const bool in1 = u1 * u1 + vv <= 1.0f;
-    const bool in2 = u2 * u2 + vv <= 1.0f;
-    const float z = p.z();
-    low0 = std::min(low0, in0 ? z : kInfF);
-    low1 = std::min(low1, in1 ? z : kInfF);
-    low2 = std::min(low2, in2 ? z : kInfF);
-    high0 = std::max(high0, in0 ? z : -kInfF);
-    high1 = std::max(high1, in1 ? z : -kInfF);
-    high2 = std::max(high2, in2 ? z : -kInfF);
-    hits0 += static_cast<int>(in0);
-    hits1 += static_cast<int>(in1);
-    hits2 += static_cast<int>(in2);
-  }
-  const float low[] = {low0, low1, low2};
-  const float high[] = {high0, high1, high2};
-  const int hits[] = {hits0, hits1, hits2};
+  const CupScan scan = scan_cups(points, X_pca_points, gripper, offset_pca, raster);
   for (std::size_t i = 0; i < kCupCount; ++i) {
-    count[i] = static_cast<std::size_t>(hits[i]);
-    if (hits[i] > 0) {
-      lowest[i] = low[i];
-      highest[i] = high[i];
+    count[i] = static_cast<std::size_t>(scan.hits[i]);
+    if (scan.hits[i] > 0) {
+      lowest[i] = scan.low[i];
+      highest[i] = scan.high[i];
     }
   }
 

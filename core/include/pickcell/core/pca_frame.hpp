@@ -17,7 +17,8 @@ struct PcaFrame {
   Eigen::AlignedBox3d box_pca;
 };
 
-/// Computes the PCA frame in one pass over the points.
+/// Computes the PCA frame in two passes over the points: the moments, then the
+/// third moment and box along the axes they give.
 ///
 /// Sign convention, so that the frame is a function of the point *set* and follows
 /// the cloud when it moves (equivariance):
