@@ -135,12 +135,12 @@ TEST_F(Api, ACycleRunsLogsItsTrialsAndRefusesASecondOne) {
   const json cell = wait_for_state("Complete");
   EXPECT_EQ(cell["cycle"]["trials_done"], 3);
   EXPECT_EQ(cell["recipe"]["name"], "belly-rolling");
-  server_->shutdown(5.0);  // flushes the writer; dispatch still works without sockets
-  // last_trial is the last *stored* trial: the writer may commit it after the cell is Complete.
-  const json flushed = json_of(as_admin(verb::get, "/api/v1/cell"));
-  ASSERT_TRUE(flushed["last_trial"].is_object()) << flushed.dump();
-  EXPECT_EQ(flushed["last_trial"]["cycle_id"], cell["cycle"]["id"]);
-  EXPECT_EQ(flushed["last_trial"]["recipe"], "belly-rolling");
+  // Complete means stored: the cycle's last trial is already the last one written.
+  ASSERT_TRUE(cell["last_trial"].is_object()) << cell.dump();
+  EXPECT_EQ(cell["last_trial"]["cycle_id"], cell["cycle"]["id"]);
+  const json stored = json_of(as_admin(verb::get, location));
+  EXPECT_EQ(stored["trials"]["completed"], 3) << "Complete before every trial was stored";
+  server_->shutdown(5.0);  // dispatch still works without sockets
   const json cycle = json_of(as_admin(verb::get, location));
   EXPECT_EQ(cycle["trials"]["completed"], 3);
   EXPECT_EQ(cycle["end_reason"], "completed");

@@ -37,9 +37,13 @@ class Backpressure : public test::ServerTest {
     const auto started = as_admin(verb::post, "/api/v1/cycles",
                                   json{{"recipe", "belly-rolling"}, {"trials", trials}}.dump());
     EXPECT_EQ(started.result_int(), 202) << started.body();
+    const auto cycle_id = json::parse(started.body())["id"].get<std::int64_t>();
     for (bool complete = false; !complete;) {
       const json frame = watcher.next();
       if (frame["topic"] == "trial") {
+        // The cell is Complete only once its trials are stored, so all of them
+        // come before that state; a trial of another cycle would skew the pace.
+        EXPECT_EQ(frame["cycle_id"], cycle_id);
         ++run.trials;
         run.cell_s += frame["duration_s"].get<double>();
       } else if (frame["topic"] == "lost") {

@@ -270,37 +270,40 @@ void CellRuntime::run_job(const Job& job) {
   }
   writer_.end_cycle(failure.empty() ? std::string(to_string(summary.end)) : "failed: " + failure);
 
-  std::lock_guard lock(mutex_);
-  cycle_.end = std::string(to_string(summary.end));
-  cycle_.phase.clear();
-  refresh_driver_status();
-  if (!failure.empty()) raise_alarm("error", "cycle_failed", "the cycle failed: " + failure);
-  switch (summary.end) {
-    case CycleEnd::kCompleted:
-      set_state(PackmlState::kCompleting);
-      set_state(PackmlState::kComplete);
-      break;
-    case CycleEnd::kStopped:
-      set_state(PackmlState::kStopping);
-      set_state(PackmlState::kStopped);
-      break;
-    case CycleEnd::kAborted:
-      set_state(PackmlState::kAborting);
-      set_state(PackmlState::kAborted);
-      break;
-    case CycleEnd::kRobotStopped:
-      raise_alarm(
-          "error", "protective_stop",
-          "the robot reported a protective stop or fault; clear it on the cell, then reset");
-      set_state(PackmlState::kAborting);
-      set_state(PackmlState::kAborted);
-      break;
-    case CycleEnd::kNoPiece:
-      raise_alarm("warning", "no_piece", "the camera finds no piece: refill the box, then reset");
-      set_state(PackmlState::kStopping);
-      set_state(PackmlState::kStopped);
-      break;
+  {
+    std::lock_guard lock(mutex_);
+    cycle_.end = std::string(to_string(summary.end));
+    cycle_.phase.clear();
+    refresh_driver_status();
+    if (!failure.empty()) raise_alarm("error", "cycle_failed", "the cycle failed: " + failure);
+    switch (summary.end) {
+      case CycleEnd::kCompleted:
+        set_state(PackmlState::kCompleting);
+        break;
+      case CycleEnd::kStopped:
+        set_state(PackmlState::kStopping);
+        break;
+      case CycleEnd::kAborted:
+        set_state(PackmlState::kAborting);
+        break;
+      case CycleEnd::kRobotStopped:
+        raise_alarm(
+            "error", "protective_stop",
+            "the robot reported a protective stop or fault; clear it on the cell, then reset");
+        set_state(PackmlState::kAborting);
+        break;
+      case CycleEnd::kNoPiece:
+        raise_alarm("warning", "no_piece", "the camera finds no piece: refill the box, then reset");
+        set_state(PackmlState::kStopping);
+        break;
+    }
   }
+  // The cycle's final state says that its record is stored: an MES that sees
+  // Complete and then fetches the cycle's trials gets every one of them. The
+  // robot is done, so nothing waits on the disk but this state change.
+  writer_.flush();
+  std::lock_guard lock(mutex_);
+  set_state(packml_settled(state_));  // a stop or abort given meanwhile still counts
 }
 
 void CellRuntime::on_written(const db::WrittenTrial& trial) {
