@@ -37,6 +37,46 @@ std::vector<cv::Point> largest_contour(const cv::Mat& binary) {
   });
 }
 
+/// Drops the boundary points that pcl::ConcaveHull's triangles would bridge.
+/// `ring` runs counter-clockwise through the outermost point of each traced cell,
+/// so it zig-zags in and out between neighbouring cells' points. The hull keeps a
+/// Delaunay triangle when its circumradius is at most alpha; a dent b between
+/// its neighbours a and c therefore disappears under the hull when triangle abc
+/// is that small. A stack walk (like a convex-hull scan, with this test in place
+/// of "is it a left turn") takes those dents out, and the outline then runs in
+/// chords between the outermost points, as the hull's does.
+std::vector<cv::Point2f> bridge_small_dents(const std::vector<cv::Point2f>& ring, double alpha_m) {
+  const auto bridged = [alpha_m](const cv::Point2f& a, const cv::Point2f& b, const cv::Point2f& c) {
+    const double acx = c.x - a.x, acy = c.y - a.y;
+    const double abx = b.x - a.x, aby = b.y - a.y;
+    const double cross = acx * aby - acy * abx;  // > 0: b lies inside, left of a -> c
+    if (cross <= 0.0) return false;
+    const double ab = std::hypot(abx, aby);
+    const double bc = std::hypot(c.x - b.x, c.y - b.y);
+    const double ac = std::hypot(acx, acy);
+    return ab * bc * ac <= 2.0 * alpha_m * cross;  // circumradius abc/(2|cross|) <= alpha
+  };
+  std::vector<cv::Point2f> current = ring;
+  // Each pass is one walk round the ring; a second one settles the wrap-around.
+  for (int pass = 0; pass < 4 && current.size() > 3; ++pass) {
+    std::vector<cv::Point2f> kept;
+    kept.reserve(current.size());
+    for (const cv::Point2f& c : current) {
+      while (kept.size() >= 2 && bridged(kept[kept.size() - 2], kept.back(), c)) kept.pop_back();
+      kept.push_back(c);
+    }
+    while (kept.size() > 3 && bridged(kept[kept.size() - 2], kept.back(), kept.front())) {
+      kept.pop_back();
+    }
+    if (kept.size() == current.size()) break;
+    // Rotate so that the next pass starts where this one ended: the seam moves.
+    std::rotate(kept.begin(), kept.begin() + static_cast<std::ptrdiff_t>(kept.size() / 2),
+                kept.end());
+    current = std::move(kept);
+  }
+  return current;
+}
+
 }  // namespace
 
 Polygon2 RasterEdgeModel::outline(const Points& points_pca, double alpha_m) const {
@@ -113,6 +153,7 @@ Polygon2 RasterEdgeModel::outline(const Points& points_pca, double alpha_m) cons
     if (snapped.empty() || q != snapped.back()) snapped.push_back(q);
   }
   while (snapped.size() > 1 && snapped.front() == snapped.back()) snapped.pop_back();
+  snapped = bridge_small_dents(snapped, alpha_m);
   std::vector<cv::Point2f> simplified;
   cv::approxPolyDP(snapped, simplified, 0.25 * cell_m_, true);
 

@@ -26,13 +26,14 @@ Recipe recipe_for(sim::SyntheticShape shape) {
 
 // The fast edge model against pcl::ConcaveHull on every test shape, five seeds
 // each (30 clouds of 10k points):
-//  - the outlines overlap with IoU >= 0.98 (perimeters within 10%);
-//  - the optimised cup positions agree within 5 mm on at least 70% of the clouds
-//    (23 of 30 when this was written; the issue asks for all).
-// The last is a rate, not a rule for every cloud: a belly has a near-mirror
-// placement at its other end whose regret differs by less than the two models'
-// 1-2% difference in R, and there either end is a right answer (see the note on
-// issue 2 for the cases).
+//  - the outlines overlap with IoU >= 0.99 and their perimeters agree within 2%
+//    (measured: IoU 0.994-0.998, perimeters within 0.3%);
+//  - the optimised cup positions agree within 5 mm on at least 80% of the clouds.
+// The last is a rate, not a rule for every cloud: 27 of 30 agree, and the three
+// that do not are placements the regret cannot tell apart. A loin's mirror
+// placement at its other end has the same R to 2 digits; a back's R changes by
+// under 0.5% over 9 mm along x; and on one belly the best placement has a rim
+// point on the edge, where the two outlines, 2 mm apart, put it inside or out.
 TEST(EdgeModelsAgree, OnEveryTestShape) {
   const PclConcaveHullEdgeModel pcl_model;
   const RasterEdgeModel fast_model;
@@ -53,9 +54,8 @@ TEST(EdgeModelsAgree, OnEveryTestShape) {
       const Points points_pca = to_pca_frame(cloud, compute_pca_frame(cloud));
       const Polygon2 reference = pcl_model.outline(points_pca, recipe.rolling.hull_alpha_m);
       const Polygon2 fast = fast_model.outline(points_pca, recipe.rolling.hull_alpha_m);
-      EXPECT_GE(polygon_iou(reference, fast), 0.98);
-      // The fast outline zig-zags between boundary points (see edge_model.hpp).
-      EXPECT_NEAR(perimeter(fast) / perimeter(reference), 1.0, 0.10);
+      EXPECT_GE(polygon_iou(reference, fast), 0.99);
+      EXPECT_NEAR(perimeter(fast) / perimeter(reference), 1.0, 0.02);
 
       const GraspPlan with_pcl = plan_rolling_lift(cloud, recipe, pcl_model);
       const GraspPlan with_fast = plan_rolling_lift(cloud, recipe, fast_model);
@@ -68,7 +68,7 @@ TEST(EdgeModelsAgree, OnEveryTestShape) {
       within_5mm += worst_m <= 0.005 ? 1 : 0;
     }
   }
-  EXPECT_GE(within_5mm, (clouds * 7 + 9) / 10) << within_5mm << " of " << clouds << " within 5 mm";
+  EXPECT_GE(within_5mm, (clouds * 8 + 9) / 10) << within_5mm << " of " << clouds << " within 5 mm";
   std::printf("optimised cups within 5 mm on %d of %d clouds\n", within_5mm, clouds);
 }
 
@@ -82,7 +82,7 @@ TEST(EdgeModel, RasterOutlineOfASquareIsTheSquare) {
   const Polygon2 truth = {{0, 0}, {0.4, 0}, {0.4, 0.4}, {0, 0.4}};
   EXPECT_GT(polygon_iou(outline, truth, 0.0005), 0.99);
   EXPECT_GT(signed_area(outline), 0.0);
-  EXPECT_NEAR(perimeter(outline), 1.6, 0.24);  // +15%: the zig-zag of edge_model.hpp
+  EXPECT_NEAR(perimeter(outline), 1.6, 0.016);  // within 1%: chords, no zig-zag
 }
 
 TEST(EdgeModel, AlphaBridgesGapsNarrowerThanTwiceAlpha) {

@@ -37,9 +37,12 @@ class PclConcaveHullEdgeModel final : public EdgeModel {
 /// along the outline's normal, so the outline runs through cloud points as the
 /// concave hull's does: no pixel staircase and no half-cell bias. (Simplifying
 /// instead with approxPolyDP cuts corners inside the hull, and cups placed
-/// against that outline ended up over the reference edge.) The outline keeps
-/// a small zig-zag between neighbouring boundary points: its perimeter is 6-8%
-/// longer than the hull's chords, which the 10 mm resampling absorbs.
+/// against that outline ended up over the reference edge.) Those points zig-zag
+/// in and out between neighbouring cells; the dents that the hull's triangles
+/// would bridge (circumradius at most alpha) are then dropped, so the outline
+/// runs in chords between the outermost points like the hull's. On the test
+/// shapes the two outlines lie within 3 mm of each other everywhere, with IoU
+/// >= 0.994 and perimeters within 0.3% (the zig-zag alone made it 6-10% longer).
 class RasterEdgeModel final : public EdgeModel {
  public:
   explicit RasterEdgeModel(double cell_m = 0.002) : cell_m_(cell_m) {}
