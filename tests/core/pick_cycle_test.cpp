@@ -3,8 +3,10 @@
 #include "pickcell/core/cycle/pick_cycle.hpp"
 
 #include <gtest/gtest.h>
+#include <pthread.h>
 
 #include <chrono>
+#include <ctime>
 #include <thread>
 
 #include "pickcell/core/cycle/cycle_runner.hpp"
@@ -122,6 +124,37 @@ TEST(CycleRunner, AStopGivenBeforeTheRunEndsItAndIsThenForgotten) {
   const CycleSummary next = runner.run(f.recipe, 1);
   EXPECT_EQ(next.end, CycleEnd::kCompleted);
   EXPECT_EQ(next.trials_run, 1);
+}
+
+/// CPU seconds a thread has used so far.
+double thread_cpu_s(std::thread& thread) {
+  clockid_t clock;
+  if (pthread_getcpuclockid(thread.native_handle(), &clock) != 0) return -1.0;
+  timespec t{};
+  clock_gettime(clock, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+TEST(CycleRunner, AHeldCellCostsNoCpuEvenWhenSimulatedAtFullSpeed) {
+  Fixture f;  // the rig runs as fast as it can: its clock never sleeps in wait_for
+  CycleRunner runner(f.cycle, f.cell.ports().clock);
+  runner.hold();
+  CycleSummary summary;
+  std::thread cell_thread([&] { summary = runner.run(f.recipe, 1); });
+  while (!runner.held()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  const double cpu_before_s = thread_cpu_s(cell_thread);
+  const auto wall_before = std::chrono::steady_clock::now();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const double cpu_s = thread_cpu_s(cell_thread) - cpu_before_s;
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_before).count();
+  runner.abort();
+  cell_thread.join();
+  ASSERT_GE(cpu_before_s, 0.0);
+  // Spinning would use the whole interval; waiting for the operator uses almost none.
+  EXPECT_LT(cpu_s, 0.2 * wall_s) << cpu_s << " s of CPU in " << wall_s << " s held";
+  EXPECT_EQ(summary.end, CycleEnd::kAborted);
+  EXPECT_EQ(summary.trials_run, 0);
 }
 
 TEST(CycleRunner, HoldPausesBetweenTrialsUntilResumed) {

@@ -49,7 +49,7 @@ CycleSummary CycleRunner::run(const Recipe& recipe, int trials, std::uint64_t fi
     // Held: between trials, with nothing in the gripper.
     while (hold_ && !stop_ && !abort_) {
       held_ = true;
-      clock_.wait_for(kHeldPoll_s);
+      clock_.idle_for(kHeldPoll_s);
     }
     held_ = false;
     if (abort_) return summary.end = CycleEnd::kAborted, summary;

@@ -138,6 +138,11 @@ void SimClock::wait_for(double duration_s) {
   }
 }
 
+void SimClock::idle_for(double duration_s) {
+  wait_for(duration_s);
+  pacer_.idle(duration_s);
+}
+
 SimCell::SimCell(SimConfig config, double speed)
     : world_(std::move(config)),
       pacer_(speed),

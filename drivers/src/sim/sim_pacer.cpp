@@ -25,4 +25,9 @@ void SimPacer::pace(double cell_time_s) {
   if (due - now > std::chrono::milliseconds(1)) std::this_thread::sleep_until(due);
 }
 
+void SimPacer::idle(double cell_s) {
+  if (speed_ > 0.0) return;  // pace() already keeps to the speed
+  std::this_thread::sleep_for(std::chrono::duration<double>(cell_s));
+}
+
 }  // namespace pickcell::sim

@@ -12,6 +12,11 @@ class CellClock {
   virtual double now_s() const = 0;
   /// Lets `duration_s` of cell time pass.
   virtual void wait_for(double duration_s) = 0;
+  /// Lets `duration_s` of cell time pass while the cell waits for an operator
+  /// (held between trials). A clock whose wait_for does not sleep, like a
+  /// simulation run as fast as it can, must sleep here, so that a held cell
+  /// costs no CPU however long the operator takes.
+  virtual void idle_for(double duration_s) { wait_for(duration_s); }
 };
 
 }  // namespace pickcell

@@ -71,6 +71,7 @@ class SimClock final : public CellClock {
   SimClock(SimWorld& world, SimPacer& pacer) : world_(world), pacer_(pacer) {}
   double now_s() const override { return world_.now_s(); }
   void wait_for(double duration_s) override;
+  void idle_for(double duration_s) override;
 
  private:
   SimWorld& world_;

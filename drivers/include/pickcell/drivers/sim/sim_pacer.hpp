@@ -15,6 +15,9 @@ class SimPacer {
   double speed() const { return speed_; }
   /// Called after each simulation tick with the new cell time.
   void pace(double cell_time_s);
+  /// Called after `cell_s` of idle cell time (a held cell). Unpaced, the world
+  /// would race through it and spin a core; this sleeps it in real time instead.
+  void idle(double cell_s);
 
  private:
   using Clock = std::chrono::steady_clock;
