@@ -131,37 +131,63 @@ class Stream : public test::ServerTest {
 TEST_F(Stream, CarriesFullRateSamplesAndTrialResults) {
   test::StreamClient stream(port(), token_for("viewer"));
   EXPECT_EQ(stream.next()["topic"], "hello");
-  stream.subscribe({"vacuum", "trial", "state"});
+  stream.subscribe({"vacuum", "phase", "trial", "state"});
   EXPECT_EQ(stream.next()["topic"], "subscribed");
   ASSERT_EQ(as_admin(verb::post, "/api/v1/cycles", R"({"recipe": "belly-rolling", "trials": 2})")
                 .result_int(),
             202);
   std::map<int, std::vector<double>> times_by_cup;
-  json trial;
+  struct Span {
+    std::uint64_t trial;
+    double first_s;
+    double last_s;
+  };
+  std::vector<Span> frame_spans;
+  std::map<std::uint64_t, double> trial_start_s;  // its first phase's start
+  std::vector<json> trials;
   std::set<std::string> states;
-  while (trial.is_null()) {
+  while (!states.count("Complete")) {
     const json frame = stream.next();
     if (frame["topic"] == "vacuum") {
+      Span span{frame["trial"], 1e300, -1e300};
       for (const auto& cup : frame["cups"]) {
         auto& times = times_by_cup[cup["cup"]];
-        for (std::size_t i = 0; i < cup["kpa"].size(); ++i)
+        for (std::size_t i = 0; i < cup["kpa"].size(); ++i) {
           times.push_back(cup["t0_s"].get<double>() + i * cup["dt_s"].get<double>());
+          span.first_s = std::min(span.first_s, times.back());
+          span.last_s = std::max(span.last_s, times.back());
+        }
       }
+      frame_spans.push_back(span);
+    } else if (frame["topic"] == "phase") {
+      auto [it, inserted] = trial_start_s.try_emplace(frame["trial"], frame["start_s"]);
+      it->second = std::min(it->second, frame["start_s"].get<double>());
     } else if (frame["topic"] == "trial") {
-      trial = frame;
+      trials.push_back(frame);
     } else if (frame["topic"] == "state") {
       states.insert(frame["state"]);
     }
     ASSERT_NE(frame["topic"], "lost");
   }
   EXPECT_TRUE(states.count("Execute"));
-  EXPECT_TRUE(std::set<std::string>({"S", "FL", "FM", "FML"}).count(trial["outcome"]));
+  ASSERT_EQ(trials.size(), 2u);  // both stored before the cell said Complete
+  EXPECT_TRUE(std::set<std::string>({"S", "FL", "FM", "FML"}).count(trials[0]["outcome"]));
   ASSERT_EQ(times_by_cup.size(), 3u);
   for (const auto& [cup, times] : times_by_cup) {
-    ASSERT_GT(times.size(), 500u) << cup;
+    ASSERT_GT(times.size(), 1000u) << cup;
     // Every sample at the sensor's 500 Hz, none missing between frames.
     const double span = times.back() - times.front();
     EXPECT_NEAR((times.size() - 1) / span, 500.0, 5.0) << cup;
+  }
+  // Each frame carries the samples of the trial it names, and only those.
+  ASSERT_EQ(trial_start_s.size(), 2u);
+  const auto second = std::next(trial_start_s.begin());
+  for (const Span& span : frame_spans) {
+    ASSERT_TRUE(trial_start_s.count(span.trial)) << span.trial;
+    EXPECT_GE(span.first_s, trial_start_s[span.trial] - 1e-9) << "trial " << span.trial;
+    if (span.trial == trial_start_s.begin()->first) {
+      EXPECT_LT(span.last_s, second->second) << "a sample of the next trial";
+    }
   }
 }
 

@@ -104,6 +104,7 @@ TrialRecord PickCycle::run_trial(const Recipe& recipe, std::uint64_t index,
   record.recipe_name = recipe.name;
   record.strategy = recipe.strategy;
   record.start_s = ports_.clock.now_s();
+  if (observer) observer->on_trial_begin(index, record.start_s);
 
   auto finish = [&](TrialEnd end, std::string message) -> TrialRecord {
     // Whatever happened, leave the cup valves closed.

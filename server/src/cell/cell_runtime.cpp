@@ -16,6 +16,14 @@ using json = nlohmann::json;
 class CellRuntime::Tee final : public CycleObserver {
  public:
   explicit Tee(CellRuntime& runtime) : runtime_(runtime) {}
+  void on_trial_begin(std::uint64_t trial, double start_s) override {
+    std::lock_guard lock(runtime_.mutex_);
+    runtime_.cycle_.trial = trial;
+    auto& starts = runtime_.trial_starts_;
+    starts.emplace_back(trial, start_s);
+    // A stream batch spans 25 ms, far less than a trial: two starts would do.
+    if (starts.size() > 4) starts.pop_front();
+  }
   void on_phase(std::uint64_t trial, const PhaseMarker& marker) override {
     runtime_.writer_.on_phase(trial, marker);
     runtime_.events_.push({"phase",
@@ -352,9 +360,12 @@ void CellRuntime::shutdown(double grace_s) {
   writer_.flush();
 }
 
-std::uint64_t CellRuntime::current_trial() const {
+std::uint64_t CellRuntime::trial_at(double t_s) const {
   std::lock_guard lock(mutex_);
-  return cycle_.trial;
+  for (auto it = trial_starts_.rbegin(); it != trial_starts_.rend(); ++it) {
+    if (it->second <= t_s) return it->first;
+  }
+  return trial_starts_.empty() ? cycle_.trial : trial_starts_.front().first;
 }
 
 PackmlState CellRuntime::state() const {

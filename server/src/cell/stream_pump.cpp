@@ -50,7 +50,11 @@ void StreamPump::publish(const json& frame, const std::string& topic) {
 void StreamPump::tick() {
   runtime_.poll();
   std::vector<VacuumSample> samples = runtime_.live_samples().drain();
-  if (!samples.empty()) publish(vacuum_frame(runtime_.current_trial(), samples), "vacuum");
+  // One frame per trial: a batch can hold the end of one and the start of the next.
+  std::map<std::uint64_t, std::vector<VacuumSample>> by_trial;
+  for (const VacuumSample& sample : samples)
+    by_trial[runtime_.trial_at(sample.t_s)].push_back(sample);
+  for (const auto& [trial, batch] : by_trial) publish(vacuum_frame(trial, batch), "vacuum");
   for (StreamEvent& event : runtime_.events().drain()) {
     json frame = std::move(event.data);
     frame["topic"] = event.topic;

@@ -44,6 +44,8 @@ struct CycleSettings {
 class CycleObserver {
  public:
   virtual ~CycleObserver() = default;
+  /// A trial begins at cell time `start_s`: the samples from then on are its own.
+  virtual void on_trial_begin(std::uint64_t /*trial*/, double /*start_s*/) {}
   virtual void on_phase(std::uint64_t /*trial*/, const PhaseMarker& /*marker*/) {}
   virtual void on_vacuum(std::uint64_t /*trial*/, const std::vector<VacuumSample>& /*batch*/) {}
   virtual void on_trial(const TrialRecord& /*record*/) {}

@@ -6,6 +6,7 @@
 
 #include <condition_variable>
 #include <cstdint>
+#include <deque>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -87,8 +88,10 @@ class CellRuntime {
 
   /// Every vacuum sample as the sensors take it, for the live gauges.
   BoundedQueue<VacuumSample>& live_samples() { return live_samples_; }
-  /// The trial being run now (what live samples belong to).
-  std::uint64_t current_trial() const;
+  /// The trial that was running at cell time `t_s`: what a live sample taken
+  /// then belongs to. (A batch drained after a trial ended may hold the end of
+  /// one trial and the start of the next.)
+  std::uint64_t trial_at(double t_s) const;
   /// Phase events, state changes, alarms and stored trial results, for the stream.
   BoundedQueue<StreamEvent>& events() { return events_; }
 
@@ -138,6 +141,8 @@ class CellRuntime {
   std::optional<std::pair<std::int64_t, int>> recipe_id_version_;
   std::optional<Recipe> recipe_;
   ActiveCycle cycle_;
+  /// The latest trials' start times (cell time), oldest first, for trial_at.
+  std::deque<std::pair<std::uint64_t, double>> trial_starts_;
   nlohmann::json last_trial_;
   nlohmann::json drivers_ = nlohmann::json::array();
   std::vector<Alarm> alarms_;
