@@ -119,6 +119,15 @@ test("an operator runs three trials and follows them to the trial record", async
     assert.equal(await page.getByLabel("spacing (mm)").inputValue(), "160");
     await page.screenshot({ path: join(shots, "recipes.png"), fullPage: true });
   });
+  await t.test("a recipe is deleted after a second confirmation", async () => {
+    await page.getByRole("button", { name: "Delete recipe" }).click();
+    await page.getByRole("button", { name: "Keep it" }).click();  // nothing happens
+    assert.equal(await page.getByRole("table", { name: "Recipes" }).getByText("belly-flat-wide").count(), 1);
+    await page.getByRole("button", { name: "Delete recipe" }).click();
+    await page.getByRole("button", { name: "Yes, delete belly-flat-wide" }).click();
+    await page.getByRole("table", { name: "Recipes" }).getByText("belly-flat-wide").waitFor({ state: "detached" });
+    assert.equal((await adminApi("GET", "/recipes/belly-flat-wide")).status, 404);  // a problem document
+  });
   await t.test("the statistics page shows Table I", async () => {
     // A second strategy in the record, for the table and the chart.
     await adminApi("POST", "/cycles", { recipe: "belly-flat", trials: 12 });

@@ -164,12 +164,42 @@ export async function renderRecipes(view, session, [selectedId]) {
       showError(error.pointer === "/name" || !error.pointer ? Object.assign(error, { pointer: "/name" }) : error, [newName]);
     }
   });
+  // Deleting asks once more in place; the trials that ran it keep their versions.
+  const deleteStatus = el("p", { role: "status", class: "hint" });
+  const askDelete = allow(el("button", { type: "button" }, "Delete recipe"), editable,
+    "Deleting recipes needs the engineer role");
+  const confirmDelete = el("button", { type: "button", class: "danger" }, `Yes, delete ${current.name}`);
+  const cancelDelete = el("button", { type: "button" }, "Keep it");
+  const confirmRow = el("div", { class: "row", hidden: true },
+    el("span", {}, `Delete ${current.name}? New cycles can no longer use it; its trials keep their record.`),
+    confirmDelete, cancelDelete);
+  askDelete.addEventListener("click", () => {
+    confirmRow.hidden = false;
+    askDelete.hidden = true;
+    cancelDelete.focus();
+  });
+  cancelDelete.addEventListener("click", () => {
+    confirmRow.hidden = true;
+    askDelete.hidden = false;
+  });
+  confirmDelete.addEventListener("click", async () => {
+    deleteStatus.textContent = "";
+    try {
+      await api("DELETE", `/recipes/${current.id}`);
+      location.hash = "#/recipes";
+    } catch (error) {
+      deleteStatus.textContent = error.message;
+      cancelDelete.click();
+    }
+  });
+
   detail.append(
     el("h2", { id: "recipe-detail-title" }, `${current.name}, version ${current.version}`),
     el("p", { class: "hint" }, editable ? "Every save makes a new version; trials keep the version they ran."
       : "Read only: editing recipes needs the engineer role."),
     diagram, formNode,
     el("h2", {}, "New recipe"), createForm,
+    el("h2", {}, "Delete"), askDelete, confirmRow, deleteStatus,
     el("h2", {}, "Versions"),
     el("table", { "aria-label": "Versions" },
       el("thead", {}, el("tr", {}, ["Version", "Saved (UTC)", "Spacing (mm)", "Pressure (kPa)"].map((h) => el("th", {}, h)))),
