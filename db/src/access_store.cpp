@@ -1,6 +1,7 @@
 #include "pickcell/db/access_store.hpp"
 
 #include <SQLiteCpp/Statement.h>
+#include <SQLiteCpp/Transaction.h>
 #include <sodium.h>
 
 #include <algorithm>
@@ -152,7 +153,14 @@ void AccessStore::set_password(const std::string& name, const std::string& passw
   validate_password(password);
   const std::string hash = hash_password(password);
   std::lock_guard lock(mutex_);
+  SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
   update_user(db_, name, "password_hash", hash);
+  // Whoever knew the old password may hold a session: a new password ends them.
+  SQLite::Statement end_sessions(
+      db_, "DELETE FROM sessions WHERE user_id = (SELECT id FROM users WHERE name = ?)");
+  end_sessions.bind(1, name);
+  end_sessions.exec();
+  transaction.commit();
   ++generation_;
 }
 
@@ -277,6 +285,47 @@ std::optional<ApiToken> AccessStore::token_for_secret(const std::string& secret)
   query.bind(1, hash);
   if (!query.executeStep()) return std::nullopt;
   return read_token(query);
+}
+
+void AccessStore::add_session(const std::string& secret, std::int64_t user_id,
+                              const std::string& csrf, double expires_unix_s) {
+  std::lock_guard lock(mutex_);
+  SQLite::Statement insert(db_,
+                           "INSERT INTO sessions (secret_hash, user_id, csrf, created_utc, "
+                           "expires_unix_s) VALUES (?, ?, ?, ?, ?)");
+  insert.bind(1, token_hash(secret));
+  insert.bind(2, user_id);
+  insert.bind(3, csrf);
+  insert.bind(4, utc_now());
+  insert.bind(5, expires_unix_s);
+  insert.exec();
+}
+
+std::optional<StoredSession> AccessStore::session_for_secret(const std::string& secret,
+                                                             double now_unix_s) {
+  std::lock_guard lock(mutex_);
+  SQLite::Statement query(db_,
+                          "SELECT user_id, csrf, expires_unix_s FROM sessions "
+                          "WHERE secret_hash = ? AND expires_unix_s > ?");
+  query.bind(1, token_hash(secret));
+  query.bind(2, now_unix_s);
+  if (!query.executeStep()) return std::nullopt;
+  return StoredSession{query.getColumn(0).getInt64(), query.getColumn(1).getString(),
+                       query.getColumn(2).getDouble()};
+}
+
+void AccessStore::remove_session(const std::string& secret) {
+  std::lock_guard lock(mutex_);
+  SQLite::Statement remove(db_, "DELETE FROM sessions WHERE secret_hash = ?");
+  remove.bind(1, token_hash(secret));
+  remove.exec();
+}
+
+std::size_t AccessStore::remove_expired_sessions(double now_unix_s) {
+  std::lock_guard lock(mutex_);
+  SQLite::Statement remove(db_, "DELETE FROM sessions WHERE expires_unix_s <= ?");
+  remove.bind(1, now_unix_s);
+  return static_cast<std::size_t>(remove.exec());
 }
 
 void AccessStore::audit(const AuditEntry& entry) {

@@ -150,6 +150,19 @@ const std::vector<const char*>& migrations() {
       R"sql(
       ALTER TABLE trials ADD COLUMN cloud_preview BLOB;
       )sql",
+      // 5 -> 6: browser sessions, so that a server restart does not log the
+      // console out. Only a hash of the cookie is kept, as for API tokens.
+      R"sql(
+      CREATE TABLE sessions (
+        id INTEGER PRIMARY KEY,
+        secret_hash TEXT NOT NULL UNIQUE,
+        user_id INTEGER NOT NULL REFERENCES users(id) ON DELETE CASCADE,
+        csrf TEXT NOT NULL,
+        created_utc TEXT NOT NULL,
+        expires_unix_s REAL NOT NULL
+      );
+      CREATE INDEX sessions_by_user ON sessions (user_id);
+      )sql",
   };
   return steps;
 }

@@ -76,6 +76,38 @@ TEST_F(AccessStoreTest, TokensAreKeptOnlyAsHashesAndCanBeRevoked) {
   EXPECT_FALSE(access.tokens().front().revoked_utc.empty());
 }
 
+TEST_F(AccessStoreTest, SessionsAreStoredAsHashesUntilTheyExpireOrTheirUserGoes) {
+  const std::string secret = "0123456789abcdef0123456789abcdef";
+  std::int64_t olga = 0;
+  {
+    auto access = open();
+    olga = access.add_user("olga", "operator-pw", Role::kOperator).id;
+    access.add_session(secret, olga, "csrf-1", 1000.0);
+    access.add_session("short-lived", olga, "csrf-2", 100.0);
+  }
+  auto access = open();  // another process, or the same server restarted
+  const auto session = access.session_for_secret(secret, 500.0);
+  ASSERT_TRUE(session);
+  EXPECT_EQ(session->user_id, olga);
+  EXPECT_EQ(session->csrf, "csrf-1");
+  EXPECT_FALSE(access.session_for_secret(secret, 1000.0));  // expired by then
+  EXPECT_FALSE(access.session_for_secret(secret + "x", 500.0));
+  SQLite::Database raw(file("a.db").string());
+  EXPECT_EQ(raw.execAndGet("SELECT count(*) FROM sessions WHERE secret_hash LIKE '%" +
+                           secret.substr(0, 12) + "%'")
+                .getInt(),
+            0);
+  EXPECT_EQ(access.remove_expired_sessions(500.0), 1u);  // the short-lived one
+  EXPECT_TRUE(access.session_for_secret(secret, 500.0));
+
+  access.set_password("olga", "another-password");
+  EXPECT_FALSE(access.session_for_secret(secret, 500.0));
+  access.add_session(secret, olga, "csrf-3", 1000.0);
+  access.remove_user("olga");
+  EXPECT_FALSE(access.session_for_secret(secret, 500.0));
+  EXPECT_EQ(raw.execAndGet("SELECT count(*) FROM sessions").getInt(), 0);
+}
+
 TEST_F(AccessStoreTest, AuditLogPagesNewestFirst) {
   auto access = open();
   for (int i = 0; i < 5; ++i)

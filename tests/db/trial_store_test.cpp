@@ -53,6 +53,7 @@ TEST_F(TrialStoreTest, NewFileIsMigratedToTheCurrentSchema) {
 // Takes a current file back to the tables of version 3 (before users and
 // deletable recipes).
 void downgrade_to_v3(SQLite::Database& raw) {
+  raw.exec("DROP TABLE sessions;");
   raw.exec("DROP TABLE users; DROP TABLE api_tokens; DROP TABLE audit;");
   raw.exec("DROP INDEX trials_by_cycle; ALTER TABLE recipes DROP COLUMN deleted_utc;");
   raw.exec("ALTER TABLE trials DROP COLUMN cloud_preview;");
@@ -111,6 +112,19 @@ TEST_F(TrialStoreTest, OlderSchemaVersionsAreUpgradedAndNewerRefused) {
     SQLite::Database raw(path("v3.db").string());
     EXPECT_TRUE(raw.tableExists("users"));
     EXPECT_TRUE(raw.tableExists("audit"));
+  }
+  {  // version 5: before stored sessions
+    db::TrialStore current(path("v5.db"));
+    current.save_recipe(test::recipe("belly-flat"));
+    SQLite::Database raw(path("v5.db").string(), SQLite::OPEN_READWRITE);
+    raw.exec("DROP TABLE sessions; PRAGMA user_version = 5");
+  }
+  {
+    db::TrialStore upgraded(path("v5.db"));
+    EXPECT_EQ(upgraded.schema_version(), db::kSchemaVersion);
+    EXPECT_EQ(upgraded.recipes().size(), 1u);
+    SQLite::Database raw(path("v5.db").string());
+    EXPECT_TRUE(raw.tableExists("sessions"));
   }
   {
     SQLite::Database raw(path("v9.db").string(), SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);

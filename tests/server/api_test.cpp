@@ -262,6 +262,41 @@ TEST_F(Api, SessionsUseACookieWithCsrfAndEndWhenTheUserIsLocked) {
   EXPECT_EQ(call(verb::get, "/api/v1/cell", "", with_cookie).result_int(), 401);
 }
 
+TEST_F(Api, SessionsOutliveARestartAndEndAtLogoutOrANewPassword) {
+  ASSERT_EQ(as_admin(verb::post, "/api/v1/users",
+                     R"({"username": "olga", "password": "operator-pw", "role": "operator"})")
+                .result_int(),
+            201);
+  const auto login =
+      call(verb::post, "/api/v1/login", R"({"username": "olga", "password": "operator-pw"})");
+  ASSERT_EQ(login.result_int(), 200);
+  const std::string cookie(login[test::http::field::set_cookie]);
+  const test::Headers with_cookie = {{"Cookie", cookie.substr(0, cookie.find(';'))}};
+  const std::string csrf = json_of(login)["csrf"];
+
+  restart();  // a new server process on the same database
+  const json session = json_of(call(verb::get, "/api/v1/session", "", with_cookie));
+  EXPECT_EQ(session["authenticated"], true) << session.dump();
+  EXPECT_EQ(session["user"], "olga");
+  EXPECT_EQ(session["csrf"], csrf);  // for a console page reopened on the cookie
+  test::Headers mutating = with_cookie;
+  mutating.emplace_back("X-CSRF-Token", csrf);  // the CSRF token is the same session's
+  EXPECT_EQ(call(verb::post, "/api/v1/cell/stop", "", mutating).result_int(), 200);
+  EXPECT_EQ(call(verb::get, "/api/v1/cell", "", bearer(admin_token_)).result_int(), 200);
+
+  ASSERT_EQ(call(verb::post, "/api/v1/logout", "", mutating).result_int(), 204);
+  EXPECT_EQ(call(verb::get, "/api/v1/cell", "", with_cookie).result_int(), 401);
+
+  // A new password ends the sessions opened with the old one.
+  const std::string again = json_of(call(
+      verb::post, "/api/v1/login", R"({"username": "olga", "password": "operator-pw"})"))["token"];
+  EXPECT_EQ(call(verb::get, "/api/v1/cell", "", bearer(again)).result_int(), 200);
+  ASSERT_EQ(
+      as_admin(verb::put, "/api/v1/users/olga", R"({"password": "a-new-password"})").result_int(),
+      200);
+  EXPECT_EQ(call(verb::get, "/api/v1/cell", "", bearer(again)).result_int(), 401);
+}
+
 TEST_F(Api, ARevokedTokenLosesAccessAtTheNextRequest) {
   const std::string mes = token_for("mes");
   EXPECT_EQ(call(verb::get, "/api/v1/cell", "", bearer(mes)).result_int(), 200);

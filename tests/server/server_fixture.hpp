@@ -25,16 +25,21 @@ class ServerTest : public TempDirTest {
   void SetUp() override {
     TempDirTest::SetUp();
     setenv("PICKCELL_ADMIN_PASSWORD", kAdminPassword, 1);
-    server::ServerConfig config;
-    config.port = 0;
-    config.db = file("server.db");
-    config.web = std::filesystem::path(PICKCELL_SOURCE_DIR) / "web" / "public";
-    config.speed = speed();
-    config.fast_password_hashing = true;
-    adjust(config);
-    server_ = std::make_unique<server::PickcellServer>(config);
+    config_.port = 0;
+    config_.db = file("server.db");
+    config_.web = std::filesystem::path(PICKCELL_SOURCE_DIR) / "web" / "public";
+    config_.speed = speed();
+    config_.fast_password_hashing = true;
+    adjust(config_);
+    server_ = std::make_unique<server::PickcellServer>(config_);
     server_->start();
     admin_token_ = login("admin", kAdminPassword)["token"];
+  }
+  /// Shuts the server down and starts a new one on the same database.
+  void restart() {
+    server_.reset();
+    server_ = std::make_unique<server::PickcellServer>(config_);
+    server_->start();
   }
   void TearDown() override {
     server_.reset();
@@ -73,6 +78,7 @@ class ServerTest : public TempDirTest {
     return token;
   }
 
+  server::ServerConfig config_;
   std::unique_ptr<server::PickcellServer> server_;
   std::string admin_token_;
   std::map<std::string, std::string> tokens_;

@@ -54,14 +54,15 @@ void add_session_routes(Router& router, ApiServices& s) {
                                            {Right::kAdminister, "administer"}}) {
                   if (role_has(p.role, right)) rights.push_back(name);
                 }
-                return json_response(
-                    http::status::ok,
-                    {{"authenticated", true},
-                     {"user", p.name},
-                     {"role", std::string(db::to_string(p.role))},
-                     {"via", p.via == Principal::Via::kSession ? "session" : "token"},
-                     {"rights", rights}},
-                    c.request);
+                json body = {{"authenticated", true},
+                             {"user", p.name},
+                             {"role", std::string(db::to_string(p.role))},
+                             {"via", p.via == Principal::Via::kSession ? "session" : "token"},
+                             {"rights", rights}};
+                // A page reopened on a live session cookie needs its CSRF token
+                // again; only same-origin script can read this answer.
+                if (p.via == Principal::Via::kSession) body["csrf"] = p.csrf;
+                return json_response(http::status::ok, body, c.request);
               }});
 }
 

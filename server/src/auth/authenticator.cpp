@@ -7,6 +7,14 @@
 #include "pickcell/server/http/problem.hpp"
 
 namespace pickcell::server {
+namespace {
+
+/// Wall-clock seconds: stored session expiries must mean the same after a restart.
+double unix_now_s() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
 
 std::string random_hex_token() {
   std::array<unsigned char, 32> bytes{};
@@ -31,22 +39,15 @@ NewSession Authenticator::login(const std::string& name, const std::string& pass
   }
   limiter_.record_success(name);
   NewSession session{random_hex_token(), random_hex_token(), *user};
-  std::lock_guard lock(mutex_);
-  const auto now = std::chrono::steady_clock::now();
+  const double now_s = unix_now_s();
   // Expired sessions are swept at each login, so that the table stays small.
-  for (auto it = sessions_.begin(); it != sessions_.end();)
-    it = it->second.expires <= now ? sessions_.erase(it) : std::next(it);
-  sessions_[session.id] =
-      Session{user->id, session.csrf,
-              now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(ttl_)};
+  access_.remove_expired_sessions(now_s);
+  access_.add_session(session.id, user->id, session.csrf, now_s + ttl_.count());
   return session;
 }
 
 void Authenticator::logout(const std::string& session_id) {
-  {
-    std::lock_guard lock(mutex_);
-    sessions_.erase(session_id);
-  }
+  access_.remove_session(session_id);
   std::lock_guard lock(cache_mutex_);
   cache_.clear();
 }
@@ -77,20 +78,11 @@ void Authenticator::remember(const std::string& key, const std::optional<Princip
 }
 
 std::optional<Principal> Authenticator::from_session(const std::string& id) {
-  Session session;
-  {
-    std::lock_guard lock(mutex_);
-    const auto it = sessions_.find(id);
-    if (it == sessions_.end()) return std::nullopt;
-    if (it->second.expires <= std::chrono::steady_clock::now()) {
-      sessions_.erase(it);
-      return std::nullopt;
-    }
-    session = it->second;
-  }
-  const auto user = access_.user(session.user_id);
+  const auto session = access_.session_for_secret(id, unix_now_s());
+  if (!session) return std::nullopt;
+  const auto user = access_.user(session->user_id);
   if (!user || user->locked) return std::nullopt;
-  return Principal{user->name, user->role, Principal::Via::kSession, session.csrf};
+  return Principal{user->name, user->role, Principal::Via::kSession, session->csrf};
 }
 
 std::optional<Principal> Authenticator::authenticate_secret(const std::string& secret) {

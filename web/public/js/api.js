@@ -28,6 +28,12 @@ export async function api(method, path, body) {
   return data;
 }
 
+/// The CSRF token of a session found on start (the cookie outlived the tab).
+export function useCsrf(token) {
+  csrf = token;
+  sessionStorage.setItem("pickcell.csrf", csrf);
+}
+
 export async function login(username, password) {
   const session = await api("POST", "/login", { username, password });
   csrf = session.csrf;

@@ -1,6 +1,6 @@
 // The console's shell: login, navigation between the four pages, the banner.
 
-import { api, login, logout } from "./api.js";
+import { api, login, logout, useCsrf } from "./api.js";
 import { renderRun } from "./run_page.js";
 import { renderRecipes } from "./recipes_page.js";
 import { renderTrials } from "./trials_page.js";
@@ -57,6 +57,7 @@ async function start() {
     session = null;
   }
   if (!session?.authenticated) return showLogin();
+  if (session.csrf) useCsrf(session.csrf);
   $("login").hidden = true;
   $("nav").hidden = false;
   $("logout").hidden = false;

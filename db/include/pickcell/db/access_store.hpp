@@ -1,7 +1,8 @@
 #pragma once
 // Who may use the server: users with Argon2id password hashes, API tokens kept
-// only as hashes, and the audit log of every change and failed login. Lives in
-// the trial database file (schema version 4 and on).
+// only as hashes, browser sessions (also as hashes), and the audit log of every
+// change and failed login. Lives in the trial database file (schema version 4
+// and on; sessions from version 6).
 
 #include <SQLiteCpp/Database.h>
 
@@ -51,6 +52,13 @@ struct AuditEntry {
   std::string result;  ///< "ok", or the HTTP status and reason
 };
 
+/// A browser session as stored (never its secret, the cookie's value).
+struct StoredSession {
+  std::int64_t user_id = 0;
+  std::string csrf;
+  double expires_unix_s = 0.0;  ///< wall clock, so that it means the same after a restart
+};
+
 /// The cost of hashing a password (libsodium's crypto_pwhash limits).
 struct PasswordCost {
   unsigned long long ops;
@@ -90,6 +98,16 @@ class AccessStore {
   void revoke_token(const std::string& name);
   /// The valid token whose secret this is.
   std::optional<ApiToken> token_for_secret(const std::string& secret);
+
+  /// Browser sessions, kept as a hash of their secret. A session ends when it
+  /// expires, at logout, or with its user (removed, or a new password set).
+  void add_session(const std::string& secret, std::int64_t user_id, const std::string& csrf,
+                   double expires_unix_s);
+  /// The session whose secret this is, unless it expired by `now_unix_s`.
+  std::optional<StoredSession> session_for_secret(const std::string& secret, double now_unix_s);
+  void remove_session(const std::string& secret);
+  /// Forgets the sessions expired by `now_unix_s`; returns how many.
+  std::size_t remove_expired_sessions(double now_unix_s);
 
   /// Changes with every change to users or tokens made through this store,
   /// so that callers may cache what they read until it moves.

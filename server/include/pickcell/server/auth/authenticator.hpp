@@ -1,6 +1,8 @@
 #pragma once
 // Who is asking: browser sessions (an HttpOnly, SameSite=Strict cookie plus a
 // CSRF token for mutating requests) and API tokens (Authorization: Bearer).
+// Sessions are stored (as hashes) in the access store, so that they outlive a
+// restart of the server.
 // A credential's principal is cached for at most a second, and only until any
 // user or token changes through the server: a user locked, deleted or whose
 // token is revoked over the API loses access at the next request; one changed
@@ -48,11 +50,6 @@ class Authenticator {
   static std::optional<std::string> bearer_secret(const Request& request);
 
  private:
-  struct Session {
-    std::int64_t user_id;
-    std::string csrf;
-    std::chrono::steady_clock::time_point expires;
-  };
   std::optional<Principal> from_session(const std::string& id);
   std::optional<Principal> cached(const std::string& key);
   void remember(const std::string& key, const std::optional<Principal>& principal);
@@ -65,8 +62,6 @@ class Authenticator {
   db::AccessStore& access_;
   std::chrono::duration<double> ttl_;
   LoginLimiter limiter_;
-  std::mutex mutex_;
-  std::map<std::string, Session> sessions_;
   std::mutex cache_mutex_;
   std::map<std::string, Remembered> cache_;
 };
