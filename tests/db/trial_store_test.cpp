@@ -113,6 +113,23 @@ TEST_F(TrialStoreTest, OlderSchemaVersionsAreUpgradedAndNewerRefused) {
     EXPECT_TRUE(raw.tableExists("users"));
     EXPECT_TRUE(raw.tableExists("audit"));
   }
+  {  // version 4: before cloud previews and stored sessions
+    db::TrialStore current(path("v4.db"));
+    current.save_recipe(test::recipe("belly-flat"));
+    SQLite::Database raw(path("v4.db").string(), SQLite::OPEN_READWRITE);
+    raw.exec("DROP TABLE sessions; ALTER TABLE trials DROP COLUMN cloud_preview;");
+    raw.exec("PRAGMA user_version = 4");
+  }
+  {
+    db::TrialStore upgraded(path("v4.db"));
+    EXPECT_EQ(upgraded.schema_version(), db::kSchemaVersion);
+    SQLite::Database raw(path("v4.db").string());
+    EXPECT_TRUE(raw.tableExists("sessions"));
+    EXPECT_EQ(raw.execAndGet("SELECT count(*) FROM pragma_table_info('trials') "
+                             "WHERE name = 'cloud_preview'")
+                  .getInt(),
+              1);
+  }
   {  // version 5: before stored sessions
     db::TrialStore current(path("v5.db"));
     current.save_recipe(test::recipe("belly-flat"));
