@@ -4,6 +4,7 @@ add_library(pickcell_core
   src/classify/trial_classifier.cpp
   src/cup_contact.cpp
   src/utc_time.cpp
+  src/vector_code.cpp
   src/cycle/cycle_runner.cpp
   src/cycle/packml_state.cpp
   src/cycle/pick_cycle.cpp
@@ -31,5 +32,5 @@ target_include_directories(pickcell_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(pickcell_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ${OpenCV_LIBS}
   PRIVATE pickcell_warnings ${PCL_COMMON_LIBRARIES} ${PCL_SURFACE_LIBRARIES})
-# `#pragma omp simd` in the per-point loops (see src/vector_clones.hpp); no OpenMP runtime.
+# `#pragma omp simd` in the per-point loops (see src/vector_dispatch.hpp); no OpenMP runtime.
 target_compile_options(pickcell_core PRIVATE -fopenmp-simd)

@@ -21,6 +21,7 @@ pickcell_test(core_tests
   core/pca_frame_test.cpp
   core/recipe_test.cpp
   core/flat_grasp_test.cpp
+  core/vector_code_test.cpp
   core/regret_test.cpp
   core/rolling_lift_test.cpp
   core/edge_model_test.cpp

@@ -6,7 +6,7 @@
 #include <limits>
 #include <string>
 
-#include "vector_clones.hpp"
+#include "vector_dispatch.hpp"
 
 namespace pickcell {
 namespace {
@@ -92,10 +92,10 @@ struct CupScan {
 /// cell. Blocks of points go through a vectorised loop, whose cell indices are
 /// then marked by a short scalar loop: a scatter store does not vectorise, and
 /// inside the vector loop it would keep the rest from vectorising too.
-PICKCELL_VECTOR_CLONES CupScan scan_cups(const Points& points,
-                                         const Eigen::Isometry3f& X_pca_points,
-                                         const GripperSpec& gripper, const Vec2& offset_pca,
-                                         SupportRaster& raster) {
+PICKCELL_VECTOR_BODY CupScan scan_cups_body(const Points& points,
+                                            const Eigen::Isometry3f& X_pca_points,
+                                            const GripperSpec& gripper, const Vec2& offset_pca,
+                                            SupportRaster& raster) {
   const auto spacing = static_cast<float>(gripper.spacing_m);
   const auto inv_semi_x = static_cast<float>(2.0 / gripper.cup.minor_axis_m);
   const auto inv_semi_y = static_cast<float>(2.0 / gripper.cup.major_axis_m);
@@ -151,6 +151,11 @@ PICKCELL_VECTOR_CLONES CupScan scan_cups(const Points& points,
   }
   return {{low0, low1, low2}, {high0, high1, high2}, {hits0, hits1, hits2}};
 }
+PICKCELL_VECTOR_DISPATCH(CupScan, scan_cups,
+                         (const Points& points, const Eigen::Isometry3f& X_pca_points,
+                          const GripperSpec& gripper, const Vec2& offset_pca,
+                          SupportRaster& raster),
+                         (points, X_pca_points, gripper, offset_pca, raster))
 
 double cup_support(const SupportRaster& raster, const GripperSpec& gripper, std::size_t cup,
                    const Vec2& offset_pca) {

@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "pickcell/core/errors.hpp"
-#include "vector_clones.hpp"
+#include "vector_dispatch.hpp"
 
 namespace pickcell {
 namespace {
@@ -19,7 +19,7 @@ struct Moments {
   Eigen::Matrix3d sum_outer = Eigen::Matrix3d::Zero();
 };
 
-PICKCELL_VECTOR_CLONES Moments sum_moments(const Points& points, const Vec3& shift) {
+PICKCELL_VECTOR_BODY Moments sum_moments_body(const Points& points, const Vec3& shift) {
   // Double precision, as an Eigen loop had it; scalar accumulators so that the
   // loop vectorises (an Eigen 3x3 accumulator does not).
   const float* xyz = points.front().data();
@@ -46,6 +46,8 @@ PICKCELL_VECTOR_CLONES Moments sum_moments(const Points& points, const Vec3& shi
   m.sum_outer << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
   return m;
 }
+PICKCELL_VECTOR_DISPATCH(Moments, sum_moments, (const Points& points, const Vec3& shift),
+                         (points, shift))
 
 /// The second pass: third central moment along x and the box in the frame (x, y, z).
 struct Spread {
@@ -53,8 +55,8 @@ struct Spread {
   Eigen::AlignedBox3d box;
 };
 
-PICKCELL_VECTOR_CLONES Spread measure_spread(const Points& points, const Vec3& centroid,
-                                             const Eigen::Matrix3d& axes) {
+PICKCELL_VECTOR_BODY Spread measure_spread_body(const Points& points, const Vec3& centroid,
+                                                const Eigen::Matrix3d& axes) {
   const float* xyz = points.front().data();
   const std::size_t n = points.size();
   const double c0 = centroid.x(), c1 = centroid.y(), c2 = centroid.z();
@@ -84,6 +86,9 @@ PICKCELL_VECTOR_CLONES Spread measure_spread(const Points& points, const Vec3& c
   }
   return {m3, Eigen::AlignedBox3d(Vec3(u_lo, v_lo, w_lo), Vec3(u_hi, v_hi, w_hi))};
 }
+PICKCELL_VECTOR_DISPATCH(Spread, measure_spread,
+                         (const Points& points, const Vec3& centroid, const Eigen::Matrix3d& axes),
+                         (points, centroid, axes))
 
 }  // namespace
 

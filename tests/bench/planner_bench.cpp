@@ -1,6 +1,6 @@
 // Grasp planner benchmarks: flat grasp and rolling lift at 10k, 100k and 300k
-// points, the rolling lift with both edge models in the same run. After the
-// table it prints the fast/PCL speed ratio at each size.
+// points, the rolling lift with both edge models in the same run, and the flat
+// grasp's baseline (non-AVX2) copy. After the table it prints the ratios.
 
 #include <benchmark/benchmark.h>
 
@@ -9,6 +9,7 @@
 
 #include "pickcell/core/flat_grasp.hpp"
 #include "pickcell/core/rolling_lift.hpp"
+#include "pickcell/core/vector_code.hpp"
 #include "pickcell/drivers/sim/synthetic_cloud.hpp"
 
 namespace {
@@ -34,6 +35,14 @@ void BM_FlatGrasp(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 
+/// The same with the baseline (non-AVX2) copy of the per-point loops, which
+/// machines without AVX2 run.
+void BM_FlatGrasp_baseline(benchmark::State& state) {
+  force_baseline_vector_code(true);
+  BM_FlatGrasp(state);
+  force_baseline_vector_code(false);
+}
+
 template <typename Model>
 void BM_RollingLift(benchmark::State& state) {
   const Points& cloud = belly(static_cast<std::size_t>(state.range(0)));
@@ -44,6 +53,7 @@ void BM_RollingLift(benchmark::State& state) {
 }
 
 BENCHMARK(BM_FlatGrasp)->Arg(10000)->Arg(100000)->Arg(300000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FlatGrasp_baseline)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_RollingLift, RasterEdgeModel)
     ->Name("BM_RollingLift_fast")
     ->Arg(10000)
@@ -66,6 +76,13 @@ class RatioReporter : public benchmark::ConsoleReporter {
     for (const Run& run : runs) seconds_[run.benchmark_name()] = run.GetAdjustedRealTime();
   }
   void print_ratios() const {
+    const auto best = seconds_.find("BM_FlatGrasp/100000");
+    const auto baseline = seconds_.find("BM_FlatGrasp_baseline/100000");
+    if (best != seconds_.end() && baseline != seconds_.end()) {
+      std::printf("flat grasp at 100000 points: %s copy %.3f ms, baseline copy %.3f ms (%.1fx)\n",
+                  std::string(to_string(active_vector_code())).c_str(), best->second,
+                  baseline->second, baseline->second / best->second);
+    }
     for (const char* size : {"10000", "100000", "300000"}) {
       const auto fast = seconds_.find(std::string("BM_RollingLift_fast/") + size);
       const auto pcl = seconds_.find(std::string("BM_RollingLift_pcl/") + size + "/iterations:3");
