@@ -92,19 +92,24 @@ PICKCELL_VECTOR_DISPATCH(Spread, measure_spread,
 
 }  // namespace
 
-PcaFrame compute_pca_frame(const Points& points, const Vec3& up) {
-  if (points.empty()) throw InvalidInput("cannot compute a PCA frame of an empty cloud");
-
+CloudMoments compute_moments(const Points& points) {
+  if (points.empty()) throw InvalidInput("cannot compute the moments of an empty cloud");
   // Sums are shifted by the first point so that clouds far from the origin keep
   // their precision in the covariance.
   const Vec3 shift = points.front().cast<double>();
   const Moments moments = sum_moments(points, shift);
   const double n = static_cast<double>(points.size());
   const Vec3 mean_shifted = moments.sum / n;
-  const Eigen::Matrix3d cov = moments.sum_outer / n - mean_shifted * mean_shifted.transpose();
-  const Vec3 centroid = shift + mean_shifted;
+  return {shift + mean_shifted, moments.sum_outer / n - mean_shifted * mean_shifted.transpose()};
+}
 
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(cov);
+PcaFrame compute_pca_frame(const Points& points, const Vec3& up) {
+  if (points.empty()) throw InvalidInput("cannot compute a PCA frame of an empty cloud");
+  const CloudMoments moments = compute_moments(points);
+  const Vec3& centroid = moments.centroid;
+  const double n = static_cast<double>(points.size());
+
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(moments.covariance);
   // Eigen returns ascending eigenvalues: column 2 is the largest axis.
   Vec3 x = solver.eigenvectors().col(2);
   Vec3 z = solver.eigenvectors().col(0);

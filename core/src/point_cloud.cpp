@@ -6,6 +6,7 @@
 #include <string>
 
 #include "pickcell/core/errors.hpp"
+#include "pickcell/core/pca_frame.hpp"
 
 namespace pickcell {
 
@@ -27,16 +28,8 @@ CloudReport sanitize_cloud(Points& points, const CloudLimits& limits) {
 
   // Degeneracy: the spread along the second principal axis tells a line or a
   // single spot apart from a surface patch.
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& p : points) mean += p.cast<double>();
-  mean /= static_cast<double>(points.size());
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const auto& p : points) {
-    const Eigen::Vector3d d = p.cast<double>() - mean;
-    cov.noalias() += d * d.transpose();
-  }
-  cov /= static_cast<double>(points.size());
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(cov, Eigen::EigenvaluesOnly);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(compute_moments(points).covariance,
+                                                        Eigen::EigenvaluesOnly);
   const Eigen::Vector3d variances = solver.eigenvalues();  // ascending
   const double largest_sd = std::sqrt(std::max(0.0, variances(2)));
   const double second_sd = std::sqrt(std::max(0.0, variances(1)));

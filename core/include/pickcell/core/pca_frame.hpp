@@ -17,6 +17,15 @@ struct PcaFrame {
   Eigen::AlignedBox3d box_pca;
 };
 
+/// Centroid and covariance of a cloud, in one (vectorised) pass.
+struct CloudMoments {
+  Vec3 centroid = Vec3::Zero();
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  ///< m², divided by n
+};
+
+/// Throws InvalidInput for an empty cloud.
+CloudMoments compute_moments(const Points& points);
+
 /// Computes the PCA frame in two passes over the points: the moments, then the
 /// third moment and box along the axes they give.
 ///
