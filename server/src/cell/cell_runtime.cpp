@@ -20,7 +20,7 @@ class CellRuntime::Tee final : public CycleObserver {
     std::lock_guard lock(runtime_.mutex_);
     runtime_.cycle_.trial = trial;
     auto& starts = runtime_.trial_starts_;
-    starts.emplace_back(trial, start_s);
+    starts.push_back({trial, start_s});
     // A stream batch spans 25 ms, far less than a trial: two starts would do.
     if (starts.size() > 4) starts.pop_front();
   }
@@ -32,7 +32,6 @@ class CellRuntime::Tee final : public CycleObserver {
                             {"start_s", marker.start_s},
                             {"end_s", marker.end_s}}});
     std::lock_guard lock(runtime_.mutex_);
-    runtime_.cycle_.trial = trial;
     runtime_.cycle_.phase = std::string(to_string(marker.phase));
     runtime_.refresh_driver_status();
   }
@@ -360,12 +359,16 @@ void CellRuntime::shutdown(double grace_s) {
   writer_.flush();
 }
 
-std::uint64_t CellRuntime::trial_at(double t_s) const {
+std::vector<TrialStart> CellRuntime::recent_trial_starts() const {
   std::lock_guard lock(mutex_);
-  for (auto it = trial_starts_.rbegin(); it != trial_starts_.rend(); ++it) {
-    if (it->second <= t_s) return it->first;
+  return {trial_starts_.begin(), trial_starts_.end()};
+}
+
+std::uint64_t trial_at(const std::vector<TrialStart>& starts, double t_s) {
+  for (auto it = starts.rbegin(); it != starts.rend(); ++it) {
+    if (it->start_s <= t_s) return it->trial;
   }
-  return trial_starts_.empty() ? cycle_.trial : trial_starts_.front().first;
+  return starts.empty() ? 0 : starts.front().trial;
 }
 
 PackmlState CellRuntime::state() const {

@@ -51,9 +51,10 @@ void StreamPump::tick() {
   runtime_.poll();
   std::vector<VacuumSample> samples = runtime_.live_samples().drain();
   // One frame per trial: a batch can hold the end of one and the start of the next.
+  const std::vector<TrialStart> starts = runtime_.recent_trial_starts();
   std::map<std::uint64_t, std::vector<VacuumSample>> by_trial;
   for (const VacuumSample& sample : samples)
-    by_trial[runtime_.trial_at(sample.t_s)].push_back(sample);
+    by_trial[trial_at(starts, sample.t_s)].push_back(sample);
   for (const auto& [trial, batch] : by_trial) publish(vacuum_frame(trial, batch), "vacuum");
   for (StreamEvent& event : runtime_.events().drain()) {
     json frame = std::move(event.data);

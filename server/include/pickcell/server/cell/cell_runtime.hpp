@@ -15,6 +15,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "pickcell/core/cycle/bounded_queue.hpp"
 #include "pickcell/core/cycle/cycle_runner.hpp"
@@ -29,6 +30,16 @@ struct StreamEvent {
   std::string topic;  ///< "state", "trial", "alarm"
   nlohmann::json data;
 };
+
+/// A trial and the cell time it began at.
+struct TrialStart {
+  std::uint64_t trial = 0;
+  double start_s = 0.0;
+};
+
+/// The trial of `starts` (oldest first) running at cell time `t_s`; the oldest
+/// one for an earlier time, and 0 when there are none.
+std::uint64_t trial_at(const std::vector<TrialStart>& starts, double t_s);
 
 /// An active alarm, until a reset acknowledges it.
 struct Alarm {
@@ -88,10 +99,10 @@ class CellRuntime {
 
   /// Every vacuum sample as the sensors take it, for the live gauges.
   BoundedQueue<VacuumSample>& live_samples() { return live_samples_; }
-  /// The trial that was running at cell time `t_s`: what a live sample taken
-  /// then belongs to. (A batch drained after a trial ended may hold the end of
-  /// one trial and the start of the next.)
-  std::uint64_t trial_at(double t_s) const;
+  /// When the latest few trials began (cell time), oldest first: what the
+  /// stream needs to say which trial a live sample belongs to. (A batch drained
+  /// after a trial ended may hold the end of one trial and the start of the next.)
+  std::vector<TrialStart> recent_trial_starts() const;
   /// Phase events, state changes, alarms and stored trial results, for the stream.
   BoundedQueue<StreamEvent>& events() { return events_; }
 
@@ -141,8 +152,7 @@ class CellRuntime {
   std::optional<std::pair<std::int64_t, int>> recipe_id_version_;
   std::optional<Recipe> recipe_;
   ActiveCycle cycle_;
-  /// The latest trials' start times (cell time), oldest first, for trial_at.
-  std::deque<std::pair<std::uint64_t, double>> trial_starts_;
+  std::deque<TrialStart> trial_starts_;  ///< see recent_trial_starts()
   nlohmann::json last_trial_;
   nlohmann::json drivers_ = nlohmann::json::array();
   std::vector<Alarm> alarms_;
