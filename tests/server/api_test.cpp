@@ -36,6 +36,14 @@ class Api : public test::ServerTest {
   std::string recipe_json(const std::string& name) {
     return recipe_to_json(*builtin_recipe(name)).dump();
   }
+  /// Adds the operator "olga" (password "operator-pw") and logs her in.
+  test::HttpResponse add_operator_and_log_in() {
+    EXPECT_EQ(as_admin(verb::post, "/api/v1/users",
+                       R"({"username": "olga", "password": "operator-pw", "role": "operator"})")
+                  .result_int(),
+              201);
+    return call(verb::post, "/api/v1/login", R"({"username": "olga", "password": "operator-pw"})");
+  }
 };
 
 TEST_F(Api, HealthIsPublicAndTheRestNeedsCredentials) {
@@ -227,13 +235,8 @@ TEST_F(Api, AStopRightAfterTheStartEndsTheCycle) {
 }
 
 TEST_F(Api, SessionsUseACookieWithCsrfAndEndWhenTheUserIsLocked) {
-  ASSERT_EQ(as_admin(verb::post, "/api/v1/users",
-                     R"({"username": "olga", "password": "operator-pw", "role": "operator"})")
-                .result_int(),
-            201);
-  const auto login =
-      call(verb::post, "/api/v1/login", R"({"username": "olga", "password": "operator-pw"})");
-  ASSERT_EQ(login.result_int(), 200);
+  const auto login = add_operator_and_log_in();
+  ASSERT_EQ(login.result_int(), 200) << login.body();
   const std::string cookie(login[test::http::field::set_cookie]);
   EXPECT_THAT(cookie, HasSubstr("HttpOnly"));
   EXPECT_THAT(cookie, HasSubstr("SameSite=Strict"));
@@ -263,13 +266,8 @@ TEST_F(Api, SessionsUseACookieWithCsrfAndEndWhenTheUserIsLocked) {
 }
 
 TEST_F(Api, SessionsOutliveARestartAndEndAtLogoutOrANewPassword) {
-  ASSERT_EQ(as_admin(verb::post, "/api/v1/users",
-                     R"({"username": "olga", "password": "operator-pw", "role": "operator"})")
-                .result_int(),
-            201);
-  const auto login =
-      call(verb::post, "/api/v1/login", R"({"username": "olga", "password": "operator-pw"})");
-  ASSERT_EQ(login.result_int(), 200);
+  const auto login = add_operator_and_log_in();
+  ASSERT_EQ(login.result_int(), 200) << login.body();
   const std::string cookie(login[test::http::field::set_cookie]);
   const test::Headers with_cookie = {{"Cookie", cookie.substr(0, cookie.find(';'))}};
   const std::string csrf = json_of(login)["csrf"];
