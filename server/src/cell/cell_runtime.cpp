@@ -1,5 +1,6 @@
 #include "pickcell/server/cell/cell_runtime.hpp"
 
+#include <pthread.h>
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -222,6 +223,8 @@ void CellRuntime::poll() {
 }
 
 void CellRuntime::worker() {
+  // Named, so that `top -H` and tests can tell the control loop from the I/O threads.
+  pthread_setname_np(pthread_self(), kCycleThreadName);
   for (;;) {
     Job job;
     {

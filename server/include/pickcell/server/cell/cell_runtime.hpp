@@ -67,6 +67,9 @@ struct CellRuntimeOptions {
   std::size_t events = 1024;        ///< events awaiting the stream
 };
 
+/// The cycle thread's name (Linux allows 15 characters).
+inline constexpr const char* kCycleThreadName = "pickcell-cycle";
+
 class CellRuntime {
  public:
   explicit CellRuntime(CellRuntimeOptions options);
