@@ -11,6 +11,7 @@ add_library(pickcell_core
   src/cycle/trial_record.cpp
   src/ports/lifecycle.cpp
   src/flat_grasp.cpp
+  src/json_input.cpp
   src/geometry.cpp
   src/grasp_plan.cpp
   src/gripper.cpp
@@ -24,6 +25,7 @@ add_library(pickcell_core
   src/recipe_library.cpp
   src/regret.cpp
   src/rolling_lift.cpp
+  src/text_input.cpp
 )
 target_include_directories(pickcell_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # OpenCV is public: the camera port hands out cv::Mat images.

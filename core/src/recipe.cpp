@@ -1,5 +1,6 @@
 #include "pickcell/core/recipe.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <functional>
@@ -9,6 +10,7 @@
 #include <sstream>
 
 #include "pickcell/core/errors.hpp"
+#include "pickcell/core/json_input.hpp"
 
 namespace pickcell {
 namespace {
@@ -62,6 +64,7 @@ const std::vector<NumberField>& number_fields() {
 
 constexpr std::array<std::string_view, 3> kStringFields = {"/name", "/product", "/strategy"};
 constexpr std::size_t kMaxNameLength = 64;
+constexpr std::size_t kMaxMembers = 64;
 
 std::string format_number(double value) {
   std::ostringstream out;
@@ -78,23 +81,40 @@ std::string format_number(double value) {
 }
 
 /// Every leaf of `value` must be a known field; arrays of numbers are leaves
-/// addressed by index.
-void reject_unknown_fields(const json& value, const std::string& pointer,
-                           const std::set<std::string, std::less<>>& known) {
-  if (value.is_object()) {
-    for (const auto& [key, child] : value.items()) {
-      reject_unknown_fields(child, pointer + "/" + key, known);
+/// addressed by index. The walk keeps its own stack, so a deep document cannot
+/// overflow the thread's, and a pointer longer than any known one stops it.
+void reject_unknown_fields(const json& value, const std::set<std::string, std::less<>>& known) {
+  std::vector<std::pair<const json*, std::string>> pending{{&value, ""}};
+  while (!pending.empty()) {
+    auto [node, pointer] = std::move(pending.back());
+    pending.pop_back();
+    if (pointer.size() >= kMaxPointerBytes) {
+      throw InvalidInput("unknown recipe field " + pointer.substr(1), pointer);
     }
-    return;
-  }
-  if (value.is_array()) {
-    for (std::size_t i = 0; i < value.size(); ++i) {
-      reject_unknown_fields(value[i], pointer + "/" + std::to_string(i), known);
+    // No recipe object has this many members: a wide document is refused
+    // before its members are queued.
+    if (node->is_structured() && node->size() > kMaxMembers) {
+      throw InvalidInput((pointer.empty() ? std::string("the recipe") : pointer.substr(1)) +
+                             " has " + std::to_string(node->size()) + " members; at most " +
+                             std::to_string(kMaxMembers) + " are known",
+                         pointer);
     }
-    return;
-  }
-  if (!known.contains(pointer)) {
-    throw InvalidInput("unknown recipe field " + pointer.substr(1), pointer);
+    // Children go on in reverse, so the first bad field in document order is named.
+    const std::size_t first = pending.size();
+    if (node->is_object()) {
+      for (const auto& [key, child] : node->items())
+        pending.emplace_back(&child, pointer_child(pointer, key));
+    } else if (node->is_array()) {
+      for (std::size_t i = 0; i < node->size(); ++i)
+        pending.emplace_back(&(*node)[i], pointer_child(pointer, std::to_string(i)));
+    }
+    if (node->is_structured()) {
+      std::reverse(pending.begin() + static_cast<std::ptrdiff_t>(first), pending.end());
+      continue;
+    }
+    if (!known.contains(pointer)) {
+      throw InvalidInput("unknown recipe field " + pointer.substr(1), pointer);
+    }
   }
 }
 
@@ -201,7 +221,7 @@ Recipe recipe_from_json(const json& value) {
 
   std::set<std::string, std::less<>> known(kStringFields.begin(), kStringFields.end());
   for (const NumberField& field : number_fields()) known.emplace(field.pointer);
-  reject_unknown_fields(value, "", known);
+  reject_unknown_fields(value, known);
 
   Recipe recipe;
   if (value.contains("name")) {
