@@ -2,26 +2,23 @@
 
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "pickcell/core/errors.hpp"
+#include "pickcell/core/json_input.hpp"
 #include "pickcell/core/recipe_library.hpp"
 
 namespace pickcell {
 
 Recipe read_recipe_file(const std::filesystem::path& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError(path.string() + ": cannot open the recipe file");
-  std::stringstream text;
-  text << in.rdbuf();
-  nlohmann::json json;
+  // One byte past the limit is enough to know the file is too long.
+  const JsonLimits limits;
+  std::string text(limits.max_bytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
   try {
-    json = nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InvalidInput(path.string() + ": not valid JSON (" + e.what() + ")");
-  }
-  try {
-    return recipe_from_json(json);
+    return recipe_from_json(parse_json_input(text, "the recipe file", limits));
   } catch (const InvalidInput& e) {
     throw InvalidInput(path.string() + ": " + e.what(), e.field());
   }

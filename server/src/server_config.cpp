@@ -5,6 +5,7 @@
 #include <set>
 
 #include "pickcell/core/errors.hpp"
+#include "pickcell/core/json_input.hpp"
 
 namespace pickcell::server {
 namespace {
@@ -112,16 +113,15 @@ void apply_config_json(const json& root, ServerConfig& c) {
 }
 
 void apply_config_file(const std::filesystem::path& path, ServerConfig& config) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError(path.string() + ": cannot read the config file");
-  json root;
+  // One byte past the limit is enough to know the file is too long.
+  const JsonLimits limits;
+  std::string text(limits.max_bytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
   try {
-    root = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw InvalidInput(path.string() + ": not JSON (" + e.what() + ")");
-  }
-  try {
-    apply_config_json(root, config);
+    apply_config_json(parse_json_input(text, "the config file", limits), config);
   } catch (const InvalidInput& e) {
     throw InvalidInput(path.string() + ": " + e.what(), e.field());
   }

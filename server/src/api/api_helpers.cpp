@@ -1,3 +1,4 @@
+#include "pickcell/core/json_input.hpp"
 #include "pickcell/server/api/api.hpp"
 #include "pickcell/server/http/problem.hpp"
 
@@ -19,13 +20,8 @@ Router api_router(ApiServices& services) {
 json json_body(const RequestContext& context) {
   if (context.request.body().empty())
     throw ApiError(http::status::bad_request, "the request needs a JSON body");
-  json body;
-  try {
-    body = json::parse(context.request.body());
-  } catch (const json::parse_error& e) {
-    throw ApiError(http::status::bad_request,
-                   "malformed JSON at byte " + std::to_string(e.byte) + ": " + e.what());
-  }
+  // Depth and size are limited while parsing; InvalidInput is a 400.
+  const json body = parse_json_input(context.request.body(), "the JSON body");
   if (!body.is_object())
     throw ApiError(http::status::bad_request, "the body must be a JSON object", "");
   return body;

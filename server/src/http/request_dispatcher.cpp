@@ -3,9 +3,12 @@
 #include <spdlog/spdlog.h>
 
 #include <boost/asio/post.hpp>
+#include <cctype>
 #include <chrono>
+#include <optional>
 
 #include "pickcell/core/errors.hpp"
+#include "pickcell/core/text_input.hpp"
 #include "pickcell/server/http/problem.hpp"
 
 namespace pickcell::server {
@@ -28,34 +31,125 @@ std::string allow_header(const std::vector<http::verb>& methods) {
   return out;
 }
 
-/// The problem document for whatever a handler threw.
+/// The request's method and path for a log line: escaped, and without the
+/// query, which may carry a token.
+std::string request_line(const Request& request) {
+  const std::string_view target = request.target();
+  return printable(request.method_string(), 16) + " " +
+         printable(target.substr(0, target.find('?')));
+}
+
+/// The last resort: a 500 built without JSON, which nothing can make throw.
+Response bare_internal_error(unsigned version) {
+  Response response{http::status::internal_server_error, version};
+  response.set(http::field::content_type, "application/problem+json");
+  response.set(http::field::cache_control, "no-store");
+  response.keep_alive(false);
+  response.body() = R"({"type":"about:blank","title":"Internal Server Error","status":500,)"
+                    R"("detail":"internal error"})";
+  response.prepare_payload();
+  return response;
+}
+
+/// The problem document for whatever a handler threw. Our exceptions carry
+/// messages written for clients; anything else is logged and answered with
+/// words of our own, never the library's text.
 Response error_response_for(std::exception_ptr error, const Request& request) {
   const unsigned v = request.version();
   const bool keep = request.keep_alive();
   try {
-    std::rethrow_exception(error);
-  } catch (const ApiError& e) {
-    Response r = problem_response(e.status(), e.what(), e.pointer(), v, keep);
-    for (const auto& [name, value] : e.headers()) r.set(name, value);
-    return r;
-  } catch (const InvalidInput& e) {
-    return problem_response(http::status::bad_request, e.what(), e.field(), v, keep);
-  } catch (const NotFound& e) {
-    return problem_response(http::status::not_found, e.what(), "", v, keep);
-  } catch (const StateError& e) {
-    return problem_response(http::status::conflict, e.what(), "", v, keep);
-  } catch (const IoError& e) {
-    spdlog::error("storage error: {}", e.what());
-    return problem_response(http::status::service_unavailable, e.what(), "", v, keep);
-  } catch (const nlohmann::json::exception& e) {
-    // A handler reading a field of the wrong type.
-    return problem_response(http::status::bad_request, e.what(), "", v, keep);
-  } catch (const std::exception& e) {
-    spdlog::error("internal error on {} {}: {}", std::string(request.method_string()),
-                  std::string(request.target()), e.what());
-    return problem_response(http::status::internal_server_error, "internal error", "", v, keep);
+    try {
+      std::rethrow_exception(error);
+    } catch (const ApiError& e) {
+      Response r = problem_response(e.status(), e.what(), e.pointer(), v, keep);
+      for (const auto& [name, value] : e.headers()) r.set(name, value);
+      return r;
+    } catch (const InvalidInput& e) {
+      return problem_response(http::status::bad_request, e.what(), e.field(), v, keep);
+    } catch (const NotFound& e) {
+      return problem_response(http::status::not_found, e.what(), "", v, keep);
+    } catch (const StateError& e) {
+      return problem_response(http::status::conflict, e.what(), "", v, keep);
+    } catch (const IoError& e) {
+      spdlog::error("storage error: {}", printable(e.what(), 1024));
+      return problem_response(http::status::service_unavailable, e.what(), "", v, keep);
+    } catch (const nlohmann::json::exception& e) {
+      // A handler reading a field of the wrong type.
+      spdlog::warn("JSON error on {}: {}", request_line(request), printable(e.what(), 1024));
+      return problem_response(http::status::bad_request,
+                              "a field of the JSON body has the wrong type or is missing", "", v,
+                              keep);
+    } catch (const std::exception& e) {
+      spdlog::error("internal error on {}: {}", request_line(request), printable(e.what(), 1024));
+      return problem_response(http::status::internal_server_error, "internal error", "", v, keep);
+    } catch (...) {
+      spdlog::error("internal error on {}: an exception that is not a std::exception",
+                    request_line(request));
+      return problem_response(http::status::internal_server_error, "internal error", "", v, keep);
+    }
+  } catch (...) {
+    // Building the answer failed too (out of memory, say).
+    return bare_internal_error(v);
   }
 }
+
+/// An origin's parts, lower case, with the scheme's default port filled in.
+struct Origin {
+  std::string scheme;
+  std::string host;
+  std::string port;
+  bool operator==(const Origin&) const = default;
+};
+
+std::string lower(std::string_view text) {
+  std::string out(text);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+std::string default_port(const std::string& scheme) {
+  if (scheme == "http" || scheme == "ws") return "80";
+  if (scheme == "https" || scheme == "wss") return "443";
+  return "";
+}
+
+/// "host[:port]" (a Host header, or an origin after its scheme), IPv6 in brackets.
+std::optional<Origin> origin_of(std::string scheme, std::string_view authority) {
+  if (authority.empty() || authority.find_first_of("/?#@ \t") != std::string_view::npos)
+    return std::nullopt;
+  std::string_view host = authority;
+  std::string_view port;
+  if (authority.front() == '[') {
+    const std::size_t close = authority.find(']');
+    if (close == std::string_view::npos) return std::nullopt;
+    host = authority.substr(0, close + 1);
+    const std::string_view rest = authority.substr(close + 1);
+    if (!rest.empty()) {
+      if (rest.front() != ':') return std::nullopt;
+      port = rest.substr(1);
+    }
+  } else if (const std::size_t colon = authority.rfind(':'); colon != std::string_view::npos) {
+    host = authority.substr(0, colon);
+    port = authority.substr(colon + 1);
+  }
+  if (host.empty()) return std::nullopt;
+  std::string port_text(port);
+  if (port_text.empty()) port_text = default_port(scheme);
+  if (port_text.empty() || port_text.size() > 5 ||
+      port_text.find_first_not_of("0123456789") != std::string::npos)
+    return std::nullopt;
+  return Origin{std::move(scheme), lower(host), std::move(port_text)};
+}
+
+/// "scheme://host[:port]" (RFC 6454); nullopt for anything else ("null", paths).
+std::optional<Origin> parse_origin(std::string_view text) {
+  const std::size_t sep = text.find("://");
+  if (sep == std::string_view::npos || sep == 0) return std::nullopt;
+  return origin_of(lower(text.substr(0, sep)), text.substr(sep + 3));
+}
+
+/// The scheme this server is reached by. (A TLS listener serves "https".)
+constexpr std::string_view kServedScheme = "http";
 
 }  // namespace
 
@@ -79,7 +173,10 @@ bool RequestDispatcher::is_stream_target(const Request& request) {
          (target.size() == kStreamPath.size() || target[kStreamPath.size()] == '?');
 }
 
-Response RequestDispatcher::dispatch(const Request& request, const std::string& remote) {
+// The function-try-block is the dispatcher's last resort: whatever escapes
+// (a failing log or audit, an exception from building an answer) becomes a 500
+// for this request alone.
+Response RequestDispatcher::dispatch(const Request& request, const std::string& remote) try {
   const auto start = std::chrono::steady_clock::now();
   std::string path;
   std::map<std::string, std::string> query;
@@ -106,6 +203,10 @@ Response RequestDispatcher::dispatch(const Request& request, const std::string& 
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   log(request, response, user, remote, seconds);
   return response;
+} catch (...) {
+  spdlog::error("internal error on {}: the request failed outside its handler",
+                request_line(request));
+  return bare_internal_error(request.version());
 }
 
 Response RequestDispatcher::run(const Request& request, const std::string& remote, RouteMatch match,
@@ -181,20 +282,33 @@ void RequestDispatcher::dispatch_async(std::shared_ptr<const Request> request, s
   }
   if (!slow) return done(dispatch(*request, remote));
   boost::asio::post(slow_pool_, [this, request = std::move(request), remote = std::move(remote),
-                                 done = std::move(done)] { done(dispatch(*request, remote)); });
+                                 done = std::move(done)] {
+    // An exception escaping a pool thread would end the process.
+    try {
+      done(dispatch(*request, remote));
+    } catch (...) {
+      spdlog::error("internal error on {}: the answer could not be handed back",
+                    request_line(*request));
+    }
+  });
 }
 
 bool RequestDispatcher::origin_allowed(const Request& request) const {
-  const auto origin = request.find(http::field::origin);
-  if (origin == request.end()) return true;  // not a browser: nothing to check
-  const std::string value(origin->value());
+  const auto origin_field = request.find(http::field::origin);
+  if (origin_field == request.end()) return true;  // not a browser: nothing to check
+  const std::string_view value = origin_field->value();
+  const std::optional<Origin> origin = parse_origin(value);
+  // The server's own origin: scheme, host and port must all match; a page
+  // served over another scheme is another origin.
   const auto host = request.find(http::field::host);
-  if (host != request.end()) {
-    const std::string own(host->value());
-    if (value == "http://" + own || value == "https://" + own) return true;
+  if (origin && host != request.end() &&
+      origin_of(std::string(kServedScheme), host->value()) == origin)
+    return true;
+  for (const std::string& allowed : allowed_origins_) {
+    if (allowed == value) return true;
+    if (origin && parse_origin(allowed) == origin) return true;
   }
-  return std::find(allowed_origins_.begin(), allowed_origins_.end(), value) !=
-         allowed_origins_.end();
+  return false;
 }
 
 std::variant<Principal, Response> RequestDispatcher::authorize_stream(const Request& request) {
@@ -225,19 +339,16 @@ Response RequestDispatcher::error_response(http::status status, const std::strin
                                            unsigned version) {
   Response response = problem_response(status, detail, "", version, false);
   metrics_.record("-", static_cast<int>(status), 0.0);
-  spdlog::info("- - {} 0.0ms - ({})", static_cast<int>(status), detail);
+  spdlog::info("- - {} 0.0ms - ({})", static_cast<int>(status), printable(detail));
   return response;
 }
 
 void RequestDispatcher::log(const Request& request, const Response& response,
                             const std::string& user, const std::string& remote, double seconds) {
   metrics_.record(std::string(request.method_string()), response.result_int(), seconds);
-  // The query string may carry a token: only the path is logged.
-  const std::string_view target = request.target();
-  const std::string_view path = target.substr(0, target.find('?'));
-  spdlog::info("{} {} {} {} {:.2f}ms {}", remote.empty() ? "-" : remote,
-               std::string(request.method_string()), std::string(path), response.result_int(),
-               seconds * 1e3, user);
+  // The query string may carry a token: only the path is logged, escaped.
+  spdlog::info("{} {} {} {:.2f}ms {}", remote.empty() ? "-" : printable(remote, 64),
+               request_line(request), response.result_int(), seconds * 1e3, printable(user, 64));
 }
 
 }  // namespace pickcell::server

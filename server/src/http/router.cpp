@@ -1,5 +1,6 @@
 #include "pickcell/server/http/router.hpp"
 
+#include "pickcell/core/text_input.hpp"
 #include "pickcell/server/http/problem.hpp"
 
 namespace pickcell::server {
@@ -81,17 +82,28 @@ std::string url_decode(std::string_view text, bool plus_is_space) {
 
 void split_target(std::string_view target, std::string& path,
                   std::map<std::string, std::string>& query) {
+  // Checked before anything else sees them: the decoded path and query reach
+  // messages, JSON documents and the log.
   const std::size_t q = target.find('?');
   path = url_decode(target.substr(0, q));
+  if (!valid_utf8(path))
+    throw ApiError(http::status::bad_request, "the path is not valid UTF-8 once %-decoded");
+  if (has_control_bytes(path))
+    throw ApiError(http::status::bad_request, "the path holds control characters");
   if (q == std::string_view::npos) return;
+  const auto checked = [](std::string text) {
+    if (!valid_utf8(text))
+      throw ApiError(http::status::bad_request, "the query is not valid UTF-8 once %-decoded");
+    return text;
+  };
   std::string_view rest = target.substr(q + 1);
   while (!rest.empty()) {
     const std::size_t amp = rest.find('&');
     const std::string_view pair = rest.substr(0, amp);
     const std::size_t eq = pair.find('=');
     if (!pair.empty()) {
-      query[url_decode(pair.substr(0, eq), true)] =
-          eq == std::string_view::npos ? "" : url_decode(pair.substr(eq + 1), true);
+      query[checked(url_decode(pair.substr(0, eq), true))] =
+          eq == std::string_view::npos ? "" : checked(url_decode(pair.substr(eq + 1), true));
     }
     if (amp == std::string_view::npos) break;
     rest = rest.substr(amp + 1);
