@@ -37,6 +37,7 @@ add_library(pickcell_server
   src/http/router.cpp
   src/http/static_files.cpp
   src/http/stream_hub.cpp
+  src/http/stream_subscription.cpp
   src/http/websocket_session.cpp
   src/pickcell_server.cpp
   src/recipe_file.cpp

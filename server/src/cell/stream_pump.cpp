@@ -1,9 +1,12 @@
 #include "pickcell/server/cell/stream_pump.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <chrono>
 #include <cmath>
 #include <map>
 
+#include "pickcell/core/text_input.hpp"
 #include "pickcell/server/display_units.hpp"
 
 namespace pickcell::server {
@@ -44,22 +47,31 @@ void StreamPump::stop() {
 }
 
 void StreamPump::publish(const json& frame, const std::string& topic) {
-  hub_.publish({topic, std::make_shared<const std::string>(frame.dump())});
+  // Event texts come from many places: a byte that is not UTF-8 is replaced, never thrown on.
+  hub_.publish({topic, std::make_shared<const std::string>(
+                           frame.dump(-1, ' ', false, json::error_handler_t::replace))});
 }
 
 void StreamPump::tick() {
-  runtime_.poll();
-  std::vector<VacuumSample> samples = runtime_.live_samples().drain();
-  // One frame per trial: a batch can hold the end of one and the start of the next.
-  const std::vector<TrialStart> starts = runtime_.recent_trial_starts();
-  std::map<std::uint64_t, std::vector<VacuumSample>> by_trial;
-  for (const VacuumSample& sample : samples)
-    by_trial[trial_at(starts, sample.t_s)].push_back(sample);
-  for (const auto& [trial, batch] : by_trial) publish(vacuum_frame(trial, batch), "vacuum");
-  for (StreamEvent& event : runtime_.events().drain()) {
-    json frame = std::move(event.data);
-    frame["topic"] = event.topic;
-    publish(frame, event.topic);
+  // The last resort: a tick that throws loses its frames, not the timer.
+  try {
+    runtime_.poll();
+    std::vector<VacuumSample> samples = runtime_.live_samples().drain();
+    // One frame per trial: a batch can hold the end of one and the start of the next.
+    const std::vector<TrialStart> starts = runtime_.recent_trial_starts();
+    std::map<std::uint64_t, std::vector<VacuumSample>> by_trial;
+    for (const VacuumSample& sample : samples)
+      by_trial[trial_at(starts, sample.t_s)].push_back(sample);
+    for (const auto& [trial, batch] : by_trial) publish(vacuum_frame(trial, batch), "vacuum");
+    for (StreamEvent& event : runtime_.events().drain()) {
+      json frame = std::move(event.data);
+      frame["topic"] = event.topic;
+      publish(frame, event.topic);
+    }
+  } catch (const std::exception& e) {
+    spdlog::error("stream pump: a tick failed: {}", printable(e.what()));
+  } catch (...) {
+    spdlog::error("stream pump: a tick failed with an exception that is not a std::exception");
   }
   start();
 }

@@ -1,5 +1,7 @@
 #include "pickcell/server/http/http_session.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <boost/asio/dispatch.hpp>
 #include <boost/asio/post.hpp>
 #include <boost/beast/websocket.hpp>
@@ -45,7 +47,8 @@ void HttpSession::do_read() {
                    beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
 }
 
-void HttpSession::on_read(beast::error_code ec, std::size_t) {
+// The function-try-block is the session's last resort (see its catch).
+void HttpSession::on_read(beast::error_code ec, std::size_t) try {
   if (ec == http::error::end_of_stream || ec == beast::error::timeout ||
       ec == net::error::operation_aborted) {
     return close();
@@ -90,6 +93,16 @@ void HttpSession::on_read(beast::error_code ec, std::size_t) {
       self->send(std::move(response));
     });
   });
+} catch (...) {
+  // Whatever escaped the dispatcher answers this one request with a 500 and
+  // ends the connection; the I/O thread and every other client go on.
+  spdlog::error("internal error on a request from {}: it failed outside the dispatcher", remote_);
+  try {
+    send(dispatcher_.error_response(http::status::internal_server_error, "internal error", 11));
+  } catch (...) {
+    beast::error_code ignored;
+    stream_.socket().close(ignored);
+  }
 }
 
 void HttpSession::send(Response response) {

@@ -7,17 +7,13 @@
 #include <nlohmann/json.hpp>
 
 #include "pickcell/server/http/stream_hub.hpp"
+#include "pickcell/server/http/stream_subscription.hpp"
 
 namespace pickcell::server {
 
 namespace beast = boost::beast;
 namespace websocket = beast::websocket;
 namespace net = boost::asio;
-
-const std::set<std::string>& stream_topics() {
-  static const std::set<std::string> topics = {"vacuum", "phase", "trial", "state", "alarm"};
-  return topics;
-}
 
 WebsocketSession::WebsocketSession(net::ip::tcp::socket&& socket, StreamHub& hub,
                                    const ServerLimits& limits, Principal principal,
@@ -72,31 +68,17 @@ void WebsocketSession::do_read() {
 
 void WebsocketSession::on_read(beast::error_code ec, std::size_t) {
   if (ec) return;  // closed, timed out, or over the message limit: the session ends
-  const std::string text = beast::buffers_to_string(buffer_.data());
-  buffer_.consume(buffer_.size());
-  nlohmann::json message;
   try {
-    message = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error&) {
-    reply(R"({"topic":"error","detail":"a message must be JSON: {\"subscribe\": [topics]}"})");
-    return do_read();
+    const std::string text = beast::buffers_to_string(buffer_.data());
+    buffer_.consume(buffer_.size());
+    StreamSubscription answer = parse_subscription(text);
+    if (answer.topics) topics_ = std::move(*answer.topics);
+    reply(answer.reply);
+  } catch (...) {
+    // The last resort: an escaped exception must not end the I/O thread.
+    buffer_.consume(buffer_.size());
+    spdlog::error("stream: a client message failed outside the parser");
   }
-  if (!message.is_object() || !message.contains("subscribe") || !message["subscribe"].is_array()) {
-    reply(R"({"topic":"error","detail":"expected {\"subscribe\": [topics]}"})");
-    return do_read();
-  }
-  std::set<std::string> topics;
-  for (const auto& t : message["subscribe"]) {
-    if (!t.is_string() || !stream_topics().count(t.get<std::string>())) {
-      reply(nlohmann::json{
-          {"topic", "error"}, {"detail", "unknown topic " + t.dump()}, {"topics", stream_topics()}}
-                .dump());
-      return do_read();
-    }
-    topics.insert(t.get<std::string>());
-  }
-  topics_ = std::move(topics);
-  reply(nlohmann::json{{"topic", "subscribed"}, {"topics", topics_}}.dump());
   do_read();
 }
 
