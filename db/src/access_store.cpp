@@ -33,12 +33,16 @@ std::string to_hex(const unsigned char* data, std::size_t size) {
   return hex;
 }
 
-std::string token_hash(const std::string& secret) {
+}  // namespace
+
+std::string secret_hash(const std::string& secret) {
   std::array<unsigned char, crypto_hash_sha256_BYTES> digest{};
   crypto_hash_sha256(digest.data(), reinterpret_cast<const unsigned char*>(secret.data()),
                      secret.size());
   return to_hex(digest.data(), digest.size());
 }
+
+namespace {
 
 User read_user(SQLite::Statement& row) {
   return User{row.getColumn(0).getInt64(),
@@ -139,49 +143,96 @@ User AccessStore::add_user(const std::string& name, const std::string& password,
 }
 
 namespace {
-void update_user(SQLite::Database& db, const std::string& name, const std::string& set,
-                 const std::string& value) {
-  SQLite::Statement update(db, "UPDATE users SET " + set + " = ?, changed_utc = ? WHERE name = ?");
-  update.bind(1, value);
-  update.bind(2, utc_now());
-  update.bind(3, name);
-  if (update.exec() == 0) throw NotFound("no user \"" + name + "\"");
+
+std::optional<User> find_user(SQLite::Database& db, const std::string& name) {
+  SQLite::Statement query(db, std::string(kUserColumns) + "WHERE name = ?");
+  query.bind(1, name);
+  if (!query.executeStep()) return std::nullopt;
+  return read_user(query);
 }
+
+/// Refuses a change that would leave no one able to administer the server:
+/// `before` is an active admin who would stop being one, and no other is left.
+/// Called inside the write transaction, so that the count cannot change under it.
+void keep_an_active_admin(SQLite::Database& db, const User& before) {
+  if (before.role != Role::kAdmin || before.locked) return;
+  SQLite::Statement others(
+      db, "SELECT count(*) FROM users WHERE role = 'admin' AND locked = 0 AND id <> ?");
+  others.bind(1, before.id);
+  others.executeStep();
+  if (others.getColumn(0).getInt64() == 0) {
+    throw StateError("\"" + before.name +
+                     "\" is the last active admin; add or unlock another admin first");
+  }
+}
+
 }  // namespace
 
-void AccessStore::set_password(const std::string& name, const std::string& password) {
-  validate_password(password);
-  const std::string hash = hash_password(password);
+User AccessStore::update_user(const std::string& name, const UserUpdate& update) {
+  if (update.role == Role::kMes)
+    throw InvalidInput("mes is a role for API tokens, not users", "/role");
+  std::optional<std::string> hash;
+  if (update.password) {
+    validate_password(*update.password);
+    hash = hash_password(*update.password);  // slow: before the lock
+  }
   std::lock_guard lock(mutex_);
   SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
-  update_user(db_, name, "password_hash", hash);
-  // Whoever knew the old password may hold a session: a new password ends them.
-  SQLite::Statement end_sessions(
-      db_, "DELETE FROM sessions WHERE user_id = (SELECT id FROM users WHERE name = ?)");
-  end_sessions.bind(1, name);
-  end_sessions.exec();
+  const auto before = find_user(db_, name);
+  if (!before) throw NotFound("no user \"" + name + "\"");
+  if (!update.role && !update.locked && !update.password) return *before;
+  User after = *before;
+  after.role = update.role.value_or(before->role);
+  after.locked = update.locked.value_or(before->locked);
+  if (after.role != Role::kAdmin || after.locked) keep_an_active_admin(db_, *before);
+  after.changed_utc = utc_now();
+  SQLite::Statement write(
+      db_,
+      "UPDATE users SET role = ?, locked = ?, "
+      "password_hash = coalesce(?, password_hash), changed_utc = ? WHERE id = ?");
+  write.bind(1, std::string(to_string(after.role)));
+  write.bind(2, after.locked ? 1 : 0);
+  if (hash) {
+    write.bind(3, *hash);
+  } else {
+    write.bind(3);  // NULL: the hash stays
+  }
+  write.bind(4, after.changed_utc);
+  write.bind(5, after.id);
+  write.exec();
+  if (hash) {
+    // Whoever knew the old password may hold a session: a new password ends them.
+    SQLite::Statement end_sessions(db_, "DELETE FROM sessions WHERE user_id = ?");
+    end_sessions.bind(1, after.id);
+    end_sessions.exec();
+  }
   transaction.commit();
   ++generation_;
+  return after;
+}
+
+void AccessStore::set_password(const std::string& name, const std::string& password) {
+  update_user(name, UserUpdate{std::nullopt, std::nullopt, password});
 }
 
 void AccessStore::set_role(const std::string& name, Role role) {
-  if (role == Role::kMes) throw InvalidInput("mes is a role for API tokens, not users", "/role");
-  std::lock_guard lock(mutex_);
-  update_user(db_, name, "role", std::string(to_string(role)));
-  ++generation_;
+  update_user(name, UserUpdate{role, std::nullopt, std::nullopt});
 }
 
 void AccessStore::set_locked(const std::string& name, bool locked) {
-  std::lock_guard lock(mutex_);
-  update_user(db_, name, "locked", locked ? "1" : "0");
-  ++generation_;
+  update_user(name, UserUpdate{std::nullopt, locked, std::nullopt});
 }
 
 void AccessStore::remove_user(const std::string& name) {
   std::lock_guard lock(mutex_);
-  SQLite::Statement remove(db_, "DELETE FROM users WHERE name = ?");
-  remove.bind(1, name);
-  if (remove.exec() == 0) throw NotFound("no user \"" + name + "\"");
+  SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
+  const auto before = find_user(db_, name);
+  if (!before) throw NotFound("no user \"" + name + "\"");
+  keep_an_active_admin(db_, *before);
+  SQLite::Statement remove(db_, "DELETE FROM users WHERE id = ?");
+  remove.bind(1, before->id);
+  remove.exec();
+  transaction.commit();
   ++generation_;
 }
 
@@ -195,10 +246,7 @@ std::vector<User> AccessStore::users() {
 
 std::optional<User> AccessStore::user(const std::string& name) {
   std::lock_guard lock(mutex_);
-  SQLite::Statement query(db_, std::string(kUserColumns) + "WHERE name = ?");
-  query.bind(1, name);
-  if (!query.executeStep()) return std::nullopt;
-  return read_user(query);
+  return find_user(db_, name);
 }
 
 std::optional<User> AccessStore::user(std::int64_t id) {
@@ -252,7 +300,7 @@ std::pair<ApiToken, std::string> AccessStore::create_token(const std::string& na
                            "VALUES (?, ?, ?, ?) ON CONFLICT (name) DO NOTHING");
   insert.bind(1, name);
   insert.bind(2, std::string(to_string(role)));
-  insert.bind(3, token_hash(secret));
+  insert.bind(3, secret_hash(secret));
   insert.bind(4, now);
   if (insert.exec() == 0) throw InvalidInput("token \"" + name + "\" already exists", "/name");
   ++generation_;
@@ -278,7 +326,10 @@ void AccessStore::revoke_token(const std::string& name) {
 }
 
 std::optional<ApiToken> AccessStore::token_for_secret(const std::string& secret) {
-  const std::string hash = token_hash(secret);
+  return token_for_hash(secret_hash(secret));
+}
+
+std::optional<ApiToken> AccessStore::token_for_hash(const std::string& hash) {
   std::lock_guard lock(mutex_);
   SQLite::Statement query(
       db_, std::string(kTokenColumns) + "WHERE token_hash = ? AND revoked_utc IS NULL");
@@ -293,7 +344,7 @@ void AccessStore::add_session(const std::string& secret, std::int64_t user_id,
   SQLite::Statement insert(db_,
                            "INSERT INTO sessions (secret_hash, user_id, csrf, created_utc, "
                            "expires_unix_s) VALUES (?, ?, ?, ?, ?)");
-  insert.bind(1, token_hash(secret));
+  insert.bind(1, secret_hash(secret));
   insert.bind(2, user_id);
   insert.bind(3, csrf);
   insert.bind(4, utc_now());
@@ -303,11 +354,16 @@ void AccessStore::add_session(const std::string& secret, std::int64_t user_id,
 
 std::optional<StoredSession> AccessStore::session_for_secret(const std::string& secret,
                                                              double now_unix_s) {
+  return session_for_hash(secret_hash(secret), now_unix_s);
+}
+
+std::optional<StoredSession> AccessStore::session_for_hash(const std::string& hash,
+                                                           double now_unix_s) {
   std::lock_guard lock(mutex_);
   SQLite::Statement query(db_,
                           "SELECT user_id, csrf, expires_unix_s FROM sessions "
                           "WHERE secret_hash = ? AND expires_unix_s > ?");
-  query.bind(1, token_hash(secret));
+  query.bind(1, hash);
   query.bind(2, now_unix_s);
   if (!query.executeStep()) return std::nullopt;
   return StoredSession{query.getColumn(0).getInt64(), query.getColumn(1).getString(),
@@ -317,7 +373,7 @@ std::optional<StoredSession> AccessStore::session_for_secret(const std::string& 
 void AccessStore::remove_session(const std::string& secret) {
   std::lock_guard lock(mutex_);
   SQLite::Statement remove(db_, "DELETE FROM sessions WHERE secret_hash = ?");
-  remove.bind(1, token_hash(secret));
+  remove.bind(1, secret_hash(secret));
   remove.exec();
 }
 

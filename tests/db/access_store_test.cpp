@@ -108,6 +108,78 @@ TEST_F(AccessStoreTest, SessionsAreStoredAsHashesUntilTheyExpireOrTheirUserGoes)
   EXPECT_EQ(raw.execAndGet("SELECT count(*) FROM sessions").getInt(), 0);
 }
 
+TEST_F(AccessStoreTest, AUserUpdateIsOneTransactionAllOrNothing) {
+  auto access = open();
+  access.add_user("olga", "password1", Role::kOperator);
+  access.add_session("olga-session", access.user("olga")->id, "csrf", 1e12);
+  // A bad field refuses the whole update: the valid role is not written either.
+  EXPECT_THROW(access.update_user("olga", {Role::kEngineer, true, "short"}), InvalidInput);
+  EXPECT_THROW(access.update_user("olga", {Role::kMes, std::nullopt, std::nullopt}), InvalidInput);
+  auto unchanged = access.user("olga");
+  EXPECT_EQ(unchanged->role, Role::kOperator);
+  EXPECT_FALSE(unchanged->locked);
+  EXPECT_TRUE(access.check_password("olga", "password1"));
+  EXPECT_TRUE(access.session_for_secret("olga-session", 0.0));
+
+  const auto generation = access.generation();
+  const db::User after = access.update_user("olga", {Role::kEngineer, true, "password2"});
+  EXPECT_EQ(after.role, Role::kEngineer);
+  EXPECT_TRUE(after.locked);
+  EXPECT_GT(access.generation(), generation);
+  const auto stored = access.user("olga");
+  EXPECT_EQ(stored->role, Role::kEngineer);
+  EXPECT_TRUE(stored->locked);
+  EXPECT_EQ(stored->changed_utc, after.changed_utc);
+  access.set_locked("olga", false);
+  EXPECT_FALSE(access.check_password("olga", "password1"));
+  EXPECT_TRUE(access.check_password("olga", "password2"));
+  EXPECT_FALSE(access.session_for_secret("olga-session", 0.0));  // the new password ended it
+  EXPECT_THROW(access.update_user("nobody", {Role::kViewer, std::nullopt, std::nullopt}), NotFound);
+}
+
+TEST_F(AccessStoreTest, TheLastActiveAdminCannotBeRemovedLockedOrDemoted) {
+  auto access = open();
+  access.add_user("root", "password1", Role::kAdmin);
+  access.add_user("olga", "password1", Role::kOperator);
+  EXPECT_THROW(access.remove_user("root"), StateError);
+  EXPECT_THROW(access.set_locked("root", true), StateError);
+  EXPECT_THROW(access.set_role("root", Role::kEngineer), StateError);
+  EXPECT_THROW(access.update_user("root", {Role::kViewer, true, "password2"}), StateError);
+  EXPECT_TRUE(access.check_password("root", "password1"));  // nothing of it was written
+  EXPECT_EQ(access.user("root")->role, Role::kAdmin);
+  // What keeps an admin active is allowed.
+  access.set_password("root", "password2");
+  access.set_locked("root", false);
+  access.set_role("root", Role::kAdmin);
+  access.remove_user("olga");
+
+  // A locked admin does not count: with "ivan" locked, root is still the last.
+  access.add_user("ivan", "password1", Role::kAdmin);
+  access.set_locked("ivan", true);
+  EXPECT_THROW(access.set_role("root", Role::kOperator), StateError);
+  access.set_locked("ivan", false);
+  access.set_role("root", Role::kOperator);  // ivan is left
+  EXPECT_THROW(access.remove_user("ivan"), StateError);
+  access.set_role("root", Role::kAdmin);
+  access.remove_user("ivan");
+  EXPECT_EQ(access.users().size(), 1u);
+}
+
+TEST_F(AccessStoreTest, CredentialsAreFoundByTheHashOfTheirSecret) {
+  auto access = open();
+  const auto [token, secret] = access.create_token("mes-line-3", Role::kMes);
+  EXPECT_EQ(db::secret_hash(secret).size(), 64u);
+  EXPECT_NE(db::secret_hash(secret), db::secret_hash(secret + "x"));
+  EXPECT_EQ(access.token_for_hash(db::secret_hash(secret))->name, "mes-line-3");
+  EXPECT_FALSE(access.token_for_hash(secret));  // the secret itself is not a key
+  const auto olga = access.add_user("olga", "password1", Role::kOperator).id;
+  access.add_session("cookie-secret", olga, "csrf", 1000.0);
+  EXPECT_EQ(access.session_for_hash(db::secret_hash("cookie-secret"), 500.0)->user_id, olga);
+  EXPECT_FALSE(access.session_for_hash(db::secret_hash("cookie-secret"), 1000.0));
+  access.revoke_token("mes-line-3");
+  EXPECT_FALSE(access.token_for_hash(db::secret_hash(secret)));
+}
+
 TEST_F(AccessStoreTest, AuditLogPagesNewestFirst) {
   auto access = open();
   for (int i = 0; i < 5; ++i)

@@ -59,6 +59,13 @@ struct StoredSession {
   double expires_unix_s = 0.0;  ///< wall clock, so that it means the same after a restart
 };
 
+/// What one user update changes; each field left empty stays as it is.
+struct UserUpdate {
+  std::optional<Role> role;
+  std::optional<bool> locked;
+  std::optional<std::string> password;
+};
+
 /// The cost of hashing a password (libsodium's crypto_pwhash limits).
 struct PasswordCost {
   unsigned long long ops;
@@ -79,10 +86,16 @@ class AccessStore {
 
   /// Throws InvalidInput for a bad name, a short password or a taken name.
   User add_user(const std::string& name, const std::string& password, Role role);
-  /// Each throws NotFound for an unknown user.
+  /// Applies every change of `update` in one transaction: all or nothing.
+  /// Throws NotFound for an unknown user, InvalidInput for a bad password or
+  /// role, and StateError when it would leave no active (unlocked) admin.
+  /// A new password ends the user's sessions.
+  User update_user(const std::string& name, const UserUpdate& update);
+  /// One-field updates (as update_user).
   void set_password(const std::string& name, const std::string& password);
   void set_role(const std::string& name, Role role);
   void set_locked(const std::string& name, bool locked);
+  /// Throws NotFound for an unknown user, StateError for the last active admin.
   void remove_user(const std::string& name);
   std::vector<User> users();
   std::optional<User> user(const std::string& name);
@@ -98,6 +111,9 @@ class AccessStore {
   void revoke_token(const std::string& name);
   /// The valid token whose secret this is.
   std::optional<ApiToken> token_for_secret(const std::string& secret);
+  /// The same by the secret's hash (secret_hash), for re-checking a
+  /// credential whose secret is no longer at hand.
+  std::optional<ApiToken> token_for_hash(const std::string& hash);
 
   /// Browser sessions, kept as a hash of their secret. A session ends when it
   /// expires, at logout, or with its user (removed, or a new password set).
@@ -105,6 +121,8 @@ class AccessStore {
                    double expires_unix_s);
   /// The session whose secret this is, unless it expired by `now_unix_s`.
   std::optional<StoredSession> session_for_secret(const std::string& secret, double now_unix_s);
+  /// The same by the secret's hash (secret_hash).
+  std::optional<StoredSession> session_for_hash(const std::string& hash, double now_unix_s);
   void remove_session(const std::string& secret);
   /// Forgets the sessions expired by `now_unix_s`; returns how many.
   std::size_t remove_expired_sessions(double now_unix_s);
@@ -124,6 +142,9 @@ class AccessStore {
   std::mutex mutex_;
   SQLite::Database db_;
 };
+
+/// How tokens and sessions are kept: the SHA-256 of the secret, as hex.
+std::string secret_hash(const std::string& secret);
 
 /// Checks a user name (1-64 of [A-Za-z0-9_.-]) and password (8-256 bytes);
 /// throws InvalidInput naming the field.
