@@ -1,10 +1,10 @@
-// The route table, URL decoding and the login limiter, without a server.
+// The route table and URL decoding, without a server (the login limiter:
+// auth_hardening_test.cpp).
 
 #include "pickcell/server/http/router.hpp"
 
 #include <gtest/gtest.h>
 
-#include "pickcell/server/auth/login_limiter.hpp"
 #include "pickcell/server/http/problem.hpp"
 
 namespace pickcell::server {
@@ -48,19 +48,6 @@ TEST(Router, TargetsAreDecodedAndBadEscapesRefused) {
   EXPECT_EQ(url_decode("%2e%2E/"), "../");
   EXPECT_THROW(url_decode("%4"), ApiError);
   EXPECT_THROW(url_decode("%zz"), ApiError);
-}
-
-TEST(LoginLimiter, RefusesPastTheLimitUntilTheMinutePasses) {
-  LoginLimiter limiter(3);
-  const auto t0 = LoginLimiter::Clock::now();
-  for (int i = 0; i < 3; ++i) {
-    EXPECT_FALSE(limiter.retry_after_s("olga", "10.0.0.1", t0));
-    limiter.record_failure("olga", "10.0.0.1", t0);
-  }
-  EXPECT_EQ(limiter.retry_after_s("olga", "10.0.0.9", t0), 60);  // by name
-  EXPECT_TRUE(limiter.retry_after_s("ivan", "10.0.0.1", t0));    // by address
-  EXPECT_FALSE(limiter.retry_after_s("ivan", "10.0.0.9", t0));
-  EXPECT_FALSE(limiter.retry_after_s("olga", "10.0.0.9", t0 + std::chrono::seconds(61)));
 }
 
 }  // namespace
