@@ -5,7 +5,9 @@ pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 add_library(pickcell_db
   src/access_store.cpp
   src/catalogue_queries.cpp
+  src/cycle_recovery.cpp
   src/sqlite_common.cpp
+  src/store_integrity.cpp
   src/trace_blob.cpp
   src/trial_store.cpp
   src/trial_writer.cpp

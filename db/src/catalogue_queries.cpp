@@ -84,7 +84,8 @@ std::optional<CycleInfo> TrialStore::cycle(std::int64_t id) {
            count(t.id) FILTER (WHERE t.outcome = 'S'),
            count(t.id) FILTER (WHERE t.outcome = 'FL'),
            count(t.id) FILTER (WHERE t.outcome = 'FM'),
-           count(t.id) FILTER (WHERE t.outcome = 'FML')
+           count(t.id) FILTER (WHERE t.outcome = 'FML'),
+           coalesce(c.end_detail, '')
     FROM cycles c
     JOIN recipe_versions v ON v.id = c.recipe_version_id
     JOIN recipes r ON r.id = v.recipe_id
@@ -108,6 +109,7 @@ std::optional<CycleInfo> TrialStore::cycle(std::int64_t id) {
   out.fl = query.getColumn(12).getInt64();
   out.fm = query.getColumn(13).getInt64();
   out.fml = query.getColumn(14).getInt64();
+  out.end_detail = query.getColumn(15).getString();
   return out;
 }
 

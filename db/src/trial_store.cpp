@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "checked_open.hpp"
+#include "cycle_recovery.hpp"
 #include "pickcell/core/errors.hpp"
 #include "pickcell/db/trace_blob.hpp"
 #include "sqlite_common.hpp"
@@ -163,6 +165,11 @@ const std::vector<const char*>& migrations() {
       );
       CREATE INDEX sessions_by_user ON sessions (user_id);
       )sql",
+      // 6 -> 7: why a cycle ended, beside the end_reason code (a cycle the
+      // trial writer closes at start says that the server stopped).
+      R"sql(
+      ALTER TABLE cycles ADD COLUMN end_detail TEXT;
+      )sql",
   };
   return steps;
 }
@@ -236,7 +243,7 @@ StatsGroup stats_group_from_string(const std::string& text) {
 }
 
 TrialStore::TrialStore(const std::filesystem::path& path, StoreLimits limits, Recovery recovery)
-    : path_(path.string()), db_(open_database(path)) {
+    : path_(path.string()), db_(open_checked_database(path)) {
   if (limits.max_size_bytes > 0) {
     const std::int64_t page = db_.execAndGet("PRAGMA page_size").getInt64();
     db_.exec("PRAGMA max_page_count = " +
@@ -476,6 +483,7 @@ int TrialStore::abort_interrupted_trials() {
   const int aborted = db_.exec(
       "UPDATE trials SET state = 'aborted', outcome = 'aborted', "
       "reason = 'interrupted: the process ended during the trial' WHERE state = 'running'");
+  close_interrupted_cycles(db_);
   transaction.commit();
   return aborted;
 }

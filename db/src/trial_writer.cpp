@@ -37,6 +37,7 @@ TrialWriter::TrialWriter(const std::filesystem::path& path, std::size_t capacity
         if (std::holds_alternative<Samples>(job)) --queued_samples_;
         busy_ = true;
       }
+      const bool trial_record = std::holds_alternative<CompleteTrial>(job);
       try {
         if (auto* begin = std::get_if<BeginCycle>(&job)) {
           recipe = begin->recipe;
@@ -67,6 +68,7 @@ TrialWriter::TrialWriter(const std::filesystem::path& path, std::size_t capacity
           trial_id = 0;
           std::lock_guard lock(mutex_);
           ++written_;
+          trial_write_failed_ = false;
         }
       } catch (const std::exception& e) {
         // The store rolled the write back; the cell runtime decides what to do.
@@ -74,6 +76,7 @@ TrialWriter::TrialWriter(const std::filesystem::path& path, std::size_t capacity
         std::lock_guard lock(mutex_);
         ++write_errors_;
         last_error_ = e.what();
+        if (trial_record) trial_write_failed_ = true;
       }
       {
         std::lock_guard lock(mutex_);
@@ -146,6 +149,11 @@ std::size_t TrialWriter::written() const {
 std::size_t TrialWriter::write_errors() const {
   std::lock_guard lock(mutex_);
   return write_errors_;
+}
+
+bool TrialWriter::trial_write_failed() const {
+  std::lock_guard lock(mutex_);
+  return trial_write_failed_;
 }
 
 std::string TrialWriter::last_error() const {

@@ -57,6 +57,7 @@ void downgrade_to_v3(SQLite::Database& raw) {
   raw.exec("DROP TABLE users; DROP TABLE api_tokens; DROP TABLE audit;");
   raw.exec("DROP INDEX trials_by_cycle; ALTER TABLE recipes DROP COLUMN deleted_utc;");
   raw.exec("ALTER TABLE trials DROP COLUMN cloud_preview;");
+  raw.exec("ALTER TABLE cycles DROP COLUMN end_detail;");
   raw.exec("PRAGMA user_version = 3");
 }
 
@@ -118,7 +119,7 @@ TEST_F(TrialStoreTest, OlderSchemaVersionsAreUpgradedAndNewerRefused) {
     current.save_recipe(test::recipe("belly-flat"));
     SQLite::Database raw(path("v4.db").string(), SQLite::OPEN_READWRITE);
     raw.exec("DROP TABLE sessions; ALTER TABLE trials DROP COLUMN cloud_preview;");
-    raw.exec("PRAGMA user_version = 4");
+    raw.exec("ALTER TABLE cycles DROP COLUMN end_detail; PRAGMA user_version = 4");
   }
   {
     db::TrialStore upgraded(path("v4.db"));
@@ -134,7 +135,8 @@ TEST_F(TrialStoreTest, OlderSchemaVersionsAreUpgradedAndNewerRefused) {
     db::TrialStore current(path("v5.db"));
     current.save_recipe(test::recipe("belly-flat"));
     SQLite::Database raw(path("v5.db").string(), SQLite::OPEN_READWRITE);
-    raw.exec("DROP TABLE sessions; PRAGMA user_version = 5");
+    raw.exec("DROP TABLE sessions; ALTER TABLE cycles DROP COLUMN end_detail;");
+    raw.exec("PRAGMA user_version = 5");
   }
   {
     db::TrialStore upgraded(path("v5.db"));
@@ -142,6 +144,20 @@ TEST_F(TrialStoreTest, OlderSchemaVersionsAreUpgradedAndNewerRefused) {
     EXPECT_EQ(upgraded.recipes().size(), 1u);
     SQLite::Database raw(path("v5.db").string());
     EXPECT_TRUE(raw.tableExists("sessions"));
+  }
+  {  // version 6: before cycles.end_detail
+    { db::TrialStore current(path("v6.db")); }
+    SQLite::Database raw(path("v6.db").string(), SQLite::OPEN_READWRITE);
+    raw.exec("ALTER TABLE cycles DROP COLUMN end_detail; PRAGMA user_version = 6");
+  }
+  {
+    db::TrialStore upgraded(path("v6.db"));
+    EXPECT_EQ(upgraded.schema_version(), db::kSchemaVersion);
+    SQLite::Database raw(path("v6.db").string());
+    EXPECT_EQ(raw.execAndGet("SELECT count(*) FROM pragma_table_info('cycles') "
+                             "WHERE name = 'end_detail'")
+                  .getInt(),
+              1);
   }
   {
     SQLite::Database raw(path("v9.db").string(), SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);

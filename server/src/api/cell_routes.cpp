@@ -34,6 +34,7 @@ json cycle_json(const db::CycleInfo& c) {
           {"started_utc", c.started_utc},
           {"ended_utc", c.ended_utc.empty() ? json() : json(c.ended_utc)},
           {"end_reason", c.end_reason.empty() ? json() : json(c.end_reason)},
+          {"end_detail", c.end_detail.empty() ? json() : json(c.end_detail)},
           {"trials", {{"completed", c.completed}, {"running", c.running}, {"aborted", c.aborted}}},
           {"outcomes", {{"S", c.s}, {"FL", c.fl}, {"FM", c.fm}, {"FML", c.fml}}}};
 }

@@ -20,7 +20,7 @@
 namespace pickcell::db {
 
 /// The schema version this build writes; open() upgrades older files to it.
-inline constexpr int kSchemaVersion = 6;
+inline constexpr int kSchemaVersion = 7;
 
 /// One group of the failure-rate table (Table I of the meat paper).
 struct StatsRow {
@@ -93,6 +93,7 @@ struct CycleInfo {
   int recipe_version = 0;
   int requested_trials = 0;
   std::string started_utc, ended_utc, end_reason;  ///< ended_* empty while it runs
+  std::string end_detail;  ///< why it ended, in words, when end_reason needs more
   long running = 0, completed = 0, aborted = 0;
   long s = 0, fl = 0, fm = 0, fml = 0;
 };
@@ -107,7 +108,8 @@ struct StoreLimits {
 /// What opening a store does about trials a crash left running.
 enum class Recovery {
   kNone,              ///< leave them: a live cell may be running one (queries, the CLI, users)
-  kAbortInterrupted,  ///< mark them aborted with their partial traces: the trial writer, at start
+  kAbortInterrupted,  ///< mark them aborted with their partial traces, and end their cycles
+                      ///< as aborted: the trial writer, at start
 };
 
 /// The store. Not thread-safe: one writer thread owns it. Every write is one
@@ -116,7 +118,9 @@ enum class Recovery {
 class TrialStore {
  public:
   /// Opens (creating if needed) and migrates. Throws IoError for a file that is
-  /// not a database or cannot be opened, and InvalidInput for a newer schema.
+  /// not a database or cannot be opened, CorruptDatabase (an IoError) for one
+  /// that fails quick_check, before writing anything to it, and InvalidInput
+  /// for a newer schema.
   /// Only the process that writes trials (its TrialWriter) opens with
   /// kAbortInterrupted: a second opener must not end a live cell's trial.
   explicit TrialStore(const std::filesystem::path& path, StoreLimits limits = {},
@@ -153,7 +157,8 @@ class TrialStore {
   /// Stores samples of a running trial as they arrive (one transaction).
   void append_samples(std::int64_t trial_id, const std::vector<VacuumSample>& samples);
   /// Trials left running by a crash become aborted, keeping the samples they
-  /// had as their traces; returns how many.
+  /// had as their traces, and cycles left open end as aborted (end_detail: the
+  /// server stopped), in one transaction; returns how many trials.
   int abort_interrupted_trials();
 
   /// The failure-rate table, from the outcome counts kept with every trial,

@@ -66,6 +66,9 @@ class TrialWriter final : public CycleObserver {
   /// Writes that failed (a full disk, a read-only file), and the last reason.
   std::size_t write_errors() const;
   std::string last_error() const;
+  /// Whether the latest finished trial could not be written: trials are being
+  /// lost now. The next trial that is written clears it.
+  bool trial_write_failed() const;
 
  private:
   struct BeginCycle {
@@ -101,6 +104,7 @@ class TrialWriter final : public CycleObserver {
   std::size_t queued_samples_ = 0;
   std::size_t samples_dropped_ = 0;
   std::size_t write_errors_ = 0;
+  bool trial_write_failed_ = false;
   std::string last_error_;
   StoreLimits limits_;
   std::function<void(const WrittenTrial&)> on_written_;
