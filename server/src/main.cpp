@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   commands["batch"] = pickcell::cli::add_batch_command(app);
   commands["stats"] = pickcell::cli::add_stats_command(app);
   commands["export"] = pickcell::cli::add_export_command(app);
+  commands["db"] = pickcell::cli::add_db_command(app);
   commands["serve"] = pickcell::cli::add_serve_command(app);
   commands["user"] = pickcell::cli::add_user_command(app);
   commands["token"] = pickcell::cli::add_token_command(app);

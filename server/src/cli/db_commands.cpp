@@ -1,4 +1,5 @@
-// `pickcell batch`, `pickcell stats` and `pickcell export`: the trial record.
+// `pickcell batch`, `pickcell stats`, `pickcell export` and `pickcell db check`:
+// the trial record.
 
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include "pickcell/core/cycle/cycle_runner.hpp"
 #include "pickcell/core/errors.hpp"
 #include "pickcell/core/recipe_library.hpp"
+#include "pickcell/db/store_integrity.hpp"
 #include "pickcell/db/trial_store.hpp"
 #include "pickcell/db/trial_writer.hpp"
 #include "pickcell/drivers/sim/sim_rig.hpp"
@@ -109,7 +111,46 @@ int run_export(const ExportOptions& options) {
   }
 }
 
+struct CheckOptions {
+  std::string db;
+};
+
+constexpr int kMaxReportedProblems = 100;
+
+int run_db_check(const CheckOptions& options) {
+  try {
+    const db::IntegrityReport report =
+        db::check_integrity(options.db, db::IntegrityDepth::kFull, kMaxReportedProblems);
+    if (report.ok()) {
+      std::cout << "ok\n";
+      return 0;
+    }
+    std::cout << options.db << ": SQLite integrity_check found "
+              << (report.problems.size() >= static_cast<std::size_t>(kMaxReportedProblems)
+                      ? "at least "
+                      : "")
+              << report.problems.size() << " problems (the file was not changed):\n";
+    for (const std::string& line : report.problems) std::cout << "  " << line << "\n";
+    return kExitBadInput;
+  } catch (const pickcell::Error& e) {
+    std::cerr << "pickcell db check: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+}
+
 }  // namespace
+
+CommandRunner add_db_command(CLI::App& app) {
+  auto options = std::make_shared<CheckOptions>();
+  CLI::App* db = app.add_subcommand("db", "Look after the trial database file");
+  db->require_subcommand(1);
+  CLI::App* check = db->add_subcommand(
+      "check",
+      "Run SQLite's full integrity_check, read-only: prints ok (exit 0) or the problems "
+      "(exit 2)");
+  check->add_option("--db", options->db, "SQLite trial database")->required();
+  return [options] { return run_db_check(*options); };
+}
 
 CommandRunner add_batch_command(CLI::App& app) {
   auto options = std::make_shared<BatchOptions>();

@@ -22,6 +22,7 @@ CommandRunner add_sim_command(CLI::App& app);
 CommandRunner add_batch_command(CLI::App& app);
 CommandRunner add_stats_command(CLI::App& app);
 CommandRunner add_export_command(CLI::App& app);
+CommandRunner add_db_command(CLI::App& app);  ///< `db check`
 CommandRunner add_serve_command(CLI::App& app);
 CommandRunner add_user_command(CLI::App& app);
 CommandRunner add_token_command(CLI::App& app);
