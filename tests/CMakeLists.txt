@@ -39,11 +39,16 @@ pickcell_test(drivers_tests
 )
 pickcell_test(db_tests
   db/access_store_test.cpp
+  db/cycle_recovery_test.cpp
+  db/store_integrity_test.cpp
   db/trial_store_test.cpp
 )
 pickcell_test(server_tests
   server/plan_cli_test.cpp
+  server/cycle_recovery_api_test.cpp
+  server/db_check_test.cpp
   server/db_cli_test.cpp
+  server/health_test.cpp
   server/access_cli_test.cpp
   server/api_test.cpp
   server/role_matrix_test.cpp

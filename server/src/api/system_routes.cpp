@@ -1,8 +1,10 @@
 // GET /health, /openapi.json and /metrics.
 
+#include <cmath>
 #include <sstream>
 
 #include "pickcell/server/api/api.hpp"
+#include "pickcell/server/api/health_report.hpp"
 #include "pickcell/server/http/problem.hpp"
 
 namespace pickcell::server {
@@ -61,13 +63,46 @@ std::string prometheus_text(ApiServices& s) {
 
 }  // namespace
 
+HealthReport health_report(const CellHealth& h) {
+  json reasons = json::array();
+  bool failing = false;
+  auto reason = [&](const char* code, std::string message, bool fails) {
+    reasons.push_back({{"code", code}, {"message", std::move(message)}});
+    failing = failing || fails;
+  };
+  if (h.trial_write_failed) {
+    reason("db_write_failing",
+           "the latest trial could not be written to the trial database: trials are not being "
+           "stored",
+           true);
+  }
+  if (h.since_poll_s && *h.since_poll_s > kSupervisionStaleS) {
+    reason("cell_unsupervised",
+           "the cell runtime has not checked the cell for " +
+               std::to_string(std::lround(*h.since_poll_s)) + " s",
+           true);
+  }
+  for (const Alarm& alarm : h.alarms) {
+    if (alarm.code != "db_write") continue;
+    reason("db_write_alarm",
+           "a write to the trial database failed at " + alarm.since_utc + " (alarm " +
+               std::to_string(alarm.id) + "); reset the cell to acknowledge it",
+           false);
+  }
+  for (const std::string& device : h.devices_in_error)
+    reason("device_error", "the " + device + " is in Error", false);
+  const char* status = failing ? "failing" : reasons.empty() ? "ok" : "degraded";
+  return {failing ? http::status::service_unavailable : http::status::ok,
+          {{"status", status},
+           {"cell", std::string(to_string(h.state))},
+           {"reasons", std::move(reasons)}}};
+}
+
 void add_system_routes(Router& router, ApiServices& s) {
   const std::string base = kApiBase;
   router.add({http::verb::get, base + "/health", Right::kPublic, [&s](RequestContext& c) {
-                return json_response(
-                    http::status::ok,
-                    {{"status", "ok"}, {"cell", std::string(to_string(s.cell.state()))}},
-                    c.request);
+                const HealthReport report = health_report(s.cell.health());
+                return json_response(report.status, report.body, c.request);
               }});
   router.add({http::verb::get, base + "/openapi.json", Right::kPublic, [](RequestContext& c) {
                 return json_response(http::status::ok, openapi_document(), c.request);

@@ -211,6 +211,7 @@ void CellRuntime::command(PackmlCommand command) {
 
 void CellRuntime::poll() {
   std::lock_guard lock(mutex_);
+  last_poll_ = std::chrono::steady_clock::now();
   if (state_ == PackmlState::kHolding && runner_ && runner_->held()) set_state(PackmlState::kHeld);
   counters_.writer_samples_dropped = writer_.samples_dropped();
   const std::size_t errors = writer_.write_errors();
@@ -427,6 +428,25 @@ std::optional<json> CellRuntime::cycle_progress(std::int64_t cycle_id) const {
   return json{{"running", cycle_.end.empty()},
               {"trials_done", cycle_.done},
               {"last_phase", cycle_.phase.empty() ? json() : json(cycle_.phase)}};
+}
+
+CellHealth CellRuntime::health() const {
+  CellHealth health;
+  health.trial_write_failed = writer_.trial_write_failed();
+  std::lock_guard lock(mutex_);
+  health.state = state_;
+  health.alarms = alarms_;
+  // The drivers' states as the cycle last published them: reading the ports
+  // here would race with the cycle thread that drives them.
+  const std::string error(to_string(LifecycleState::kError));
+  for (const json& device : drivers_) {
+    if (device.value("state", "") == error) health.devices_in_error.push_back(device["device"]);
+  }
+  if (last_poll_) {
+    health.since_poll_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - *last_poll_).count();
+  }
+  return health;
 }
 
 CellCounters CellRuntime::counters() const {

@@ -4,6 +4,7 @@
 // handlers call it from any thread; nothing they do waits on the cycle, and
 // the cycle never waits on them: its signals leave through bounded queues.
 
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -59,6 +60,17 @@ struct CellCounters {
   std::size_t writer_errors = 0;
 };
 
+/// What /health reports about the cell, read under one short lock.
+struct CellHealth {
+  PackmlState state = PackmlState::kIdle;
+  std::vector<Alarm> alarms;                  ///< active (not yet reset)
+  std::vector<std::string> devices_in_error;  ///< "robot", "vacuum", "camera"
+  bool trial_write_failed = false;            ///< the latest trial could not be stored
+  /// Since the stream pump's timer last called poll() (which raises the
+  /// database alarms); empty before the first call.
+  std::optional<double> since_poll_s;
+};
+
 struct CellRuntimeOptions {
   std::filesystem::path db;
   double speed = 1.0;  ///< sim time per wall time; 0 = as fast as possible
@@ -96,6 +108,7 @@ class CellRuntime {
   /// The running or last cycle's live progress, if it is this one.
   std::optional<nlohmann::json> cycle_progress(std::int64_t cycle_id) const;
   CellCounters counters() const;
+  CellHealth health() const;
 
   /// Every vacuum sample as the sensors take it, for the live gauges.
   BoundedQueue<VacuumSample>& live_samples() { return live_samples_; }
@@ -158,6 +171,7 @@ class CellRuntime {
   std::vector<Alarm> alarms_;
   std::int64_t next_alarm_id_ = 1;
   CellCounters counters_;
+  std::optional<std::chrono::steady_clock::time_point> last_poll_;
   std::thread thread_;
 };
 
