@@ -4,16 +4,40 @@
 # file from pickcell, and the same static file from nginx. Prints requests/s
 # and the ratios; the goal is >= 0.7 of nginx.
 #
-#   tests/bench/http_bench.sh [seconds] [connections]
+#   tests/bench/http_bench.sh [--baseline OLD_PICKCELL] [--rounds N] [seconds] [connections]
 #
-# Installs wrk and nginx with apt-get when missing. Not part of CI: the numbers
-# depend on the machine; run it by hand after a release build.
+# With --baseline, an older pickcell binary runs beside this build (each on its
+# own fresh database), and every round measures the two alternately (old, new,
+# then new, old: ABBA, so that a drift of the machine's load hits both alike)
+# against the same nginx. It prints each round, the medians, and the change of
+# this build against the baseline (a fall of more than 5% is flagged).
+#
+# GET /cell authenticates with an API token (`pickcell token create`), which
+# every version accepts. Installs wrk and nginx with apt-get when missing. Not
+# part of CI: the numbers depend on the machine; run it by hand after a
+# release build.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+baseline=
+rounds=
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --baseline) baseline=$(realpath "$2"); shift 2 ;;
+    --rounds) rounds=$2; shift 2 ;;
+    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
+    *) break ;;
+  esac
+done
 seconds=${1:-10}
 connections=${2:-10}
 bin=build/release/server/pickcell
 [ -x "$bin" ] || scripts/build release
+if [ -n "$baseline" ]; then
+  [ -x "$baseline" ] || { echo "http_bench: $baseline is not an executable" >&2; exit 2; }
+  rounds=${rounds:-3}
+else
+  rounds=${rounds:-1}
+fi
 
 need=()
 command -v wrk >/dev/null || need+=(wrk)
@@ -24,22 +48,43 @@ if [ ${#need[@]} -gt 0 ]; then
 fi
 
 work=$(mktemp -d)
+pids=()
 cleanup() {
-  [ -n "${server_pid:-}" ] && kill "$server_pid" 2>/dev/null && wait "$server_pid" 2>/dev/null
+  for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null && wait "$pid" 2>/dev/null; done
   [ -f "$work/nginx.pid" ] && kill "$(cat "$work/nginx.pid")" 2>/dev/null
   rm -rf "$work"
 }
 trap cleanup EXIT
 
-port=18181
 nginx_port=18182
-SPDLOG_LEVEL=${SPDLOG_LEVEL:-info} PICKCELL_ADMIN_PASSWORD=bench-password "$bin" serve --port $port --db "$work/bench.db" \
-  --web web/public --speed 1 >"$work/server.out" 2>"$work/server.log" &
-server_pid=$!
-for _ in $(seq 100); do curl -sf "http://127.0.0.1:$port/api/v1/health" >/dev/null && break; sleep 0.05; done
-token=$(curl -sf -X POST -H 'Content-Type: application/json' \
-  -d '{"username":"admin","password":"bench-password"}' "http://127.0.0.1:$port/api/v1/login" |
-  sed -E 's/.*"token":"([^"]+)".*/\1/')
+# start_server NAME BINARY PORT: a server on a fresh database with a viewer
+# token for GET /cell in $work/NAME.token.
+start_server() {
+  local name=$1 binary=$2 port=$3
+  "$binary" token create --name bench --role viewer --db "$work/$name.db" | tail -n 1 \
+    >"$work/$name.token"
+  SPDLOG_LEVEL=${SPDLOG_LEVEL:-info} PICKCELL_ADMIN_PASSWORD=bench-password "$binary" serve \
+    --port "$port" --db "$work/$name.db" --web web/public --speed 1 \
+    >"$work/$name.out" 2>"$work/$name.log" &
+  pids+=($!)
+  for _ in $(seq 100); do
+    curl -sf "http://127.0.0.1:$port/api/v1/health" >/dev/null && return 0
+    sleep 0.05
+  done
+  echo "http_bench: $binary did not start; its log:" >&2
+  cat "$work/$name.log" >&2
+  exit 1
+}
+
+names=(new)
+declare -A binary=([new]=$bin) port=([new]=18181) label=([new]="this build")
+if [ -n "$baseline" ]; then
+  names=(old new)
+  binary[old]=$baseline
+  port[old]=18183
+  label[old]="baseline"
+fi
+for name in "${names[@]}"; do start_server "$name" "${binary[$name]}" "${port[$name]}"; done
 
 cat >"$work/nginx.conf" <<NGINX
 worker_processes 2;
@@ -56,14 +101,52 @@ NGINX
 sleep 0.3
 
 rate() { wrk -t2 -c"$connections" -d"${seconds}s" "$@" | awk '/Requests\/sec/ {print $2}'; }
-echo "wrk -t2 -c$connections -d${seconds}s on loopback, $(nproc) cores; pickcell with 2 I/O threads, nginx with 2 workers"
-cell=$(rate -H "Authorization: Bearer $token" "http://127.0.0.1:$port/api/v1/cell")
-static=$(rate "http://127.0.0.1:$port/index.html")
-nginx=$(rate "http://127.0.0.1:$nginx_port/index.html")
+median() { printf '%s\n' "$@" | sort -g | awk '{v[NR] = $1} END {
+  print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 size=$(stat -c %s web/public/index.html)
-printf '%-38s %12s req/s\n' "pickcell GET /api/v1/cell (Bearer)" "$cell"
-printf '%-38s %12s req/s\n' "pickcell GET /index.html ($size B)" "$static"
-printf '%-38s %12s req/s\n' "nginx    GET /index.html ($size B)" "$nginx"
-awk -v a="$static" -v b="$nginx" -v c="$cell" 'BEGIN {
+echo "wrk -t2 -c$connections -d${seconds}s on loopback, $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg);" \
+  "pickcell with 2 I/O threads, nginx with 2 workers; $rounds round(s)"
+if [ -n "$baseline" ]; then echo "baseline: $baseline; this build: $bin"; fi
+
+declare -A cells statics
+nginxs=()
+for round in $(seq "$rounds"); do
+  order=("${names[@]}")
+  if [ $((round % 2)) -eq 0 ] && [ ${#names[@]} -eq 2 ]; then order=(new old); fi
+  line="round $round:"
+  for name in "${order[@]}"; do
+    p=${port[$name]}
+    c=$(rate -H "Authorization: Bearer $(cat "$work/$name.token")" "http://127.0.0.1:$p/api/v1/cell")
+    s=$(rate "http://127.0.0.1:$p/index.html")
+    cells[$name]="${cells[$name]:-} $c"
+    statics[$name]="${statics[$name]:-} $s"
+    line+=" $name cell $c, static $s;"
+  done
+  n=$(rate "http://127.0.0.1:$nginx_port/index.html")
+  nginxs+=("$n")
+  echo "$line nginx static $n"
+done
+
+nginx=$(median "${nginxs[@]}")
+[ "$rounds" -gt 1 ] && echo "medians of $rounds rounds:"
+for name in "${names[@]}"; do
+  # shellcheck disable=SC2086  # the lists are space-separated numbers
+  cell=$(median ${cells[$name]})
+  # shellcheck disable=SC2086
+  static=$(median ${statics[$name]})
+  eval "cell_$name=$cell static_$name=$static"
+  printf '%-48s %12s req/s\n' "pickcell GET /api/v1/cell (token), ${label[$name]}" "$cell"
+  printf '%-48s %12s req/s\n' "pickcell GET /index.html ($size B), ${label[$name]}" "$static"
+done
+printf '%-48s %12s req/s\n' "nginx    GET /index.html ($size B)" "$nginx"
+# shellcheck disable=SC2154  # cell_new, static_new (and _old) are set by eval above
+awk -v a="$static_new" -v b="$nginx" -v c="$cell_new" 'BEGIN {
   printf "static file: pickcell / nginx = %.2f (goal >= 0.70)\n", a / b;
   printf "GET /cell:   pickcell / nginx static = %.2f\n", c / b }'
+if [ -n "$baseline" ]; then
+  # shellcheck disable=SC2154
+  awk -v co="$cell_old" -v cn="$cell_new" -v so="$static_old" -v sn="$static_new" 'BEGIN {
+    dc = 100 * (cn / co - 1); ds = 100 * (sn / so - 1);
+    printf "this build against the baseline: GET /cell %+.1f%%, static file %+.1f%% (limit: -5%%)\n", dc, ds;
+    if (dc < -5 || ds < -5) { print "FELL BY MORE THAN 5%"; exit 1 } }'
+fi
