@@ -52,6 +52,7 @@ pickcell_test(server_tests
   server/serve_shutdown_test.cpp
   server/static_files_test.cpp
   server/stream_backpressure_test.cpp
+  server/hostile_input_test.cpp
 )
 add_dependencies(server_tests pickcell)
 

@@ -23,6 +23,12 @@ json parse_json_input(std::string_view text, std::string_view what, const JsonLi
   if (const std::size_t bad = invalid_utf8_at(text); bad != std::string_view::npos) {
     throw InvalidInput(name + " is not valid UTF-8 (byte " + std::to_string(bad) + ")");
   }
+  // nlohmann's lexer takes a NUL byte for the end of the input and would
+  // accept `{}\0anything`; JSON text never holds a raw NUL (strings escape it).
+  if (const std::size_t nul = text.find('\0'); nul != std::string_view::npos) {
+    throw InvalidInput(name + " is not valid JSON (malformed JSON at byte " + std::to_string(nul) +
+                       ": a NUL byte)");
+  }
   // The callback sees every container as it opens, with the number of
   // containers around it: the parse stops there, before anything deeper is
   // built. (nlohmann's parser itself keeps its stack on the heap.)
