@@ -1,6 +1,7 @@
 # pickcell_server: the only library that knows all others: the CLI, the HTTP and
 # WebSocket server, auth, the REST routes and the cell runtime.
 find_package(Boost 1.74 REQUIRED COMPONENTS system)
+find_package(OpenSSL REQUIRED)  # HTTPS and WSS (the config's tls section)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 
@@ -29,15 +30,20 @@ add_library(pickcell_server
   src/cli/serve_command.cpp
   src/cli/sim_command.cpp
   src/cli/synth_command.cpp
+  src/http/connection_slots.cpp
   src/http/http_session.cpp
   src/http/io_pool.cpp
   src/http/listener.cpp
+  src/http/plain_http_session.cpp
   src/http/problem.cpp
   src/http/request_dispatcher.cpp
   src/http/router.cpp
+  src/http/ssl_http_session.cpp
   src/http/static_files.cpp
   src/http/stream_hub.cpp
+  src/http/tls_context.cpp
   src/http/websocket_session.cpp
+  src/http/websocket_session_on.cpp
   src/pickcell_server.cpp
   src/recipe_file.cpp
   src/server_config.cpp
@@ -46,6 +52,7 @@ target_include_directories(pickcell_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
                                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/api)
 target_link_libraries(pickcell_server
   PUBLIC pickcell_core pickcell_drivers pickcell_db CLI11::CLI11 Boost::system spdlog::spdlog
+         OpenSSL::SSL OpenSSL::Crypto
   PRIVATE PkgConfig::SODIUM pickcell_warnings)
 
 # Beast speaks std::string_view, like the rest of the code.

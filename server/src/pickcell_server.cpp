@@ -17,6 +17,7 @@
 #include "pickcell/server/http/listener.hpp"
 #include "pickcell/server/http/request_dispatcher.hpp"
 #include "pickcell/server/http/stream_hub.hpp"
+#include "pickcell/server/http/tls_context.hpp"
 
 namespace pickcell::server {
 
@@ -57,23 +58,29 @@ std::unique_ptr<StaticFiles> open_web(const std::filesystem::path& web) {
   }
 }
 
+std::shared_ptr<net::ssl::context> open_tls(const ServerConfig& c) {
+  return c.tls ? make_tls_context(*c.tls) : nullptr;
+}
+
 }  // namespace
 
 struct PickcellServer::Parts {
   explicit Parts(const ServerConfig& c)
-      : pool(c.io_threads),
+      : tls(open_tls(c)),  // first: a bad certificate stops the start before anything opens
+        pool(c.io_threads),
         store(c.db),
         access(c.db, c.fast_password_hashing ? db::PasswordCost::minimum()
                                              : db::PasswordCost::interactive()),
         cell(CellRuntimeOptions{c.db, c.speed, c.seed}),
         auth(access, c.limits.session_ttl_s, c.limits.login_failures_per_minute),
-        services{cell, store, access, auth, metrics, hub, c.limits.session_ttl_s},
+        services{cell, store, access, auth, metrics, hub, c.limits.session_ttl_s, tls != nullptr},
         dispatcher(api_router(services), auth, access, open_web(c.web), metrics, c.allowed_origins),
         listener(std::make_shared<Listener>(
             pool, net::ip::tcp::endpoint(net::ip::make_address(c.host), c.port), dispatcher, hub,
-            c.limits)),
+            c.limits, tls)),
         pump(pool.main(), cell, hub) {}
 
+  std::shared_ptr<net::ssl::context> tls;
   IoPool pool;
   LockedStore store;
   db::AccessStore access;
@@ -111,7 +118,8 @@ void PickcellServer::start() {
   parts_->listener->run();
   parts_->pump.start();
   parts_->pool.start();
-  spdlog::info("pickcell serving http://{}:{} (simulated cell, speed {})", config_.host, port(),
+  spdlog::info("pickcell serving {}://{}:{} (simulated cell, speed {})",
+               config_.tls ? "https" : "http", config_.host, port(),
                config_.speed == 0.0 ? std::string("max") : std::to_string(config_.speed));
 }
 

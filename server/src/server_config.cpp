@@ -38,28 +38,46 @@ void each_field(
 }
 
 void apply_limits(const json& object, ServerLimits& l) {
-  each_field(object, "/limits",
-             {"read_timeout_s", "ws_send_buffer_bytes", "header_limit_bytes", "body_limit_bytes",
-              "max_connections", "ws_message_limit_bytes", "ws_handshake_timeout_s",
-              "ws_idle_timeout_s", "ws_queue_frames", "session_ttl_s", "login_failures_per_minute"},
+  each_field(
+      object, "/limits",
+      {"read_timeout_s", "first_byte_timeout_s", "keep_alive_timeout_s",
+       "max_connections_per_address", "ws_send_buffer_bytes", "header_limit_bytes",
+       "body_limit_bytes", "max_connections", "ws_message_limit_bytes", "ws_handshake_timeout_s",
+       "ws_idle_timeout_s", "ws_queue_frames", "session_ttl_s", "login_failures_per_minute"},
+      [&](const std::string& key, const json& v, const std::string& at) {
+        auto bytes = [&](double low, double high) {
+          return static_cast<std::size_t>(number_in(v, at, low, high));
+        };
+        if (key == "read_timeout_s") l.read_timeout_s = number_in(v, at, 0.1, 3600);
+        if (key == "first_byte_timeout_s") l.first_byte_timeout_s = number_in(v, at, 0.1, 3600);
+        if (key == "keep_alive_timeout_s") l.keep_alive_timeout_s = number_in(v, at, 0.1, 3600);
+        if (key == "max_connections_per_address") l.max_connections_per_address = bytes(1, 100000);
+        if (key == "ws_send_buffer_bytes") l.ws_send_buffer_bytes = bytes(0, 64 << 20);
+        if (key == "header_limit_bytes") l.header_limit_bytes = bytes(1024, 1 << 20);
+        if (key == "body_limit_bytes") l.body_limit_bytes = bytes(1024, 64 << 20);
+        if (key == "max_connections") l.max_connections = bytes(1, 100000);
+        if (key == "ws_message_limit_bytes") l.ws_message_limit_bytes = bytes(1024, 1 << 24);
+        if (key == "ws_handshake_timeout_s") l.ws_handshake_timeout_s = number_in(v, at, 0.1, 600);
+        if (key == "ws_idle_timeout_s") l.ws_idle_timeout_s = number_in(v, at, 1, 3600);
+        if (key == "ws_queue_frames") l.ws_queue_frames = bytes(1, 1 << 20);
+        if (key == "session_ttl_s") l.session_ttl_s = number_in(v, at, 60, 30 * 86400.0);
+        if (key == "login_failures_per_minute")
+          l.login_failures_per_minute = static_cast<int>(number_in(v, at, 1, 1000));
+      });
+}
+
+TlsConfig tls_config(const json& object) {
+  TlsConfig tls;
+  each_field(object, "/tls", {"cert_file", "key_file"},
              [&](const std::string& key, const json& v, const std::string& at) {
-               auto bytes = [&](double low, double high) {
-                 return static_cast<std::size_t>(number_in(v, at, low, high));
-               };
-               if (key == "read_timeout_s") l.read_timeout_s = number_in(v, at, 0.1, 3600);
-               if (key == "ws_send_buffer_bytes") l.ws_send_buffer_bytes = bytes(0, 64 << 20);
-               if (key == "header_limit_bytes") l.header_limit_bytes = bytes(1024, 1 << 20);
-               if (key == "body_limit_bytes") l.body_limit_bytes = bytes(1024, 64 << 20);
-               if (key == "max_connections") l.max_connections = bytes(1, 100000);
-               if (key == "ws_message_limit_bytes") l.ws_message_limit_bytes = bytes(1024, 1 << 24);
-               if (key == "ws_handshake_timeout_s")
-                 l.ws_handshake_timeout_s = number_in(v, at, 0.1, 600);
-               if (key == "ws_idle_timeout_s") l.ws_idle_timeout_s = number_in(v, at, 1, 3600);
-               if (key == "ws_queue_frames") l.ws_queue_frames = bytes(1, 1 << 20);
-               if (key == "session_ttl_s") l.session_ttl_s = number_in(v, at, 60, 30 * 86400.0);
-               if (key == "login_failures_per_minute")
-                 l.login_failures_per_minute = static_cast<int>(number_in(v, at, 1, 1000));
+               if (key == "cert_file") tls.cert_file = text(v, at);
+               if (key == "key_file") tls.key_file = text(v, at);
              });
+  if (tls.cert_file.empty())
+    throw InvalidInput("/tls/cert_file: the certificate file is required", "/tls/cert_file");
+  if (tls.key_file.empty())
+    throw InvalidInput("/tls/key_file: the key file is required", "/tls/key_file");
+  return tls;
 }
 
 }  // namespace
@@ -79,7 +97,7 @@ void apply_config_json(const json& root, ServerConfig& c) {
   each_field(
       root, "",
       {"host", "port", "io_threads", "db", "web", "allowed_origins", "limits", "speed", "seed",
-       "drivers"},
+       "drivers", "tls"},
       [&](const std::string& key, const json& v, const std::string& at) {
         if (key == "host") c.host = text(v, at);
         if (key == "port") c.port = static_cast<unsigned short>(number_in(v, at, 0, 65535));
@@ -92,6 +110,7 @@ void apply_config_json(const json& root, ServerConfig& c) {
         }
         if (key == "seed") c.seed = static_cast<std::uint64_t>(number_in(v, at, 0, 1e15));
         if (key == "limits") apply_limits(v, c.limits);
+        if (key == "tls") c.tls = tls_config(v);
         if (key == "allowed_origins") {
           if (!v.is_array()) throw InvalidInput(at + ": must be a list of origins", at);
           c.allowed_origins.clear();

@@ -138,6 +138,9 @@ int main(int argc, char** argv) {
                    ("pickcell-stream-bench-" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const std::string db = (dir / "bench.db").string();
+  // All clients come from 127.0.0.1: lift the cap per address above them.
+  const std::string config = (dir / "bench.json").string();
+  std::ofstream(config) << R"({"limits": {"max_connections_per_address": )" << clients + 8 << "}}";
 
   int out[2];
   if (pipe(out) != 0) return 1;
@@ -148,7 +151,7 @@ int main(int argc, char** argv) {
     setenv("PICKCELL_ADMIN_PASSWORD", "bench-password", 1);
     setenv("SPDLOG_LEVEL", "warn", 1);
     execl(PICKCELL_BIN, PICKCELL_BIN, "serve", "--port", "0", "--db", db.c_str(), "--speed", "1",
-          static_cast<char*>(nullptr));
+          "--config", config.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
   close(out[1]);

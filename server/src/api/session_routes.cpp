@@ -18,9 +18,9 @@ void add_session_routes(Router& router, ApiServices& s) {
                 const NewSession session = s.auth.login(name, password, c.remote);
                 const long ttl = static_cast<long>(s.session_ttl_s);
                 c.response_headers.emplace_back(
-                    "Set-Cookie",
-                    std::string(kSessionCookie) + "=" + session.id +
-                        "; Path=/; HttpOnly; SameSite=Strict; Max-Age=" + std::to_string(ttl));
+                    "Set-Cookie", std::string(kSessionCookie) + "=" + session.id +
+                                      "; Path=/; HttpOnly; SameSite=Strict; Max-Age=" +
+                                      std::to_string(ttl) + (s.secure_cookies ? "; Secure" : ""));
                 return json_response(http::status::ok,
                                      {{"token", session.id},
                                       {"csrf", session.csrf},
@@ -37,7 +37,8 @@ void add_session_routes(Router& router, ApiServices& s) {
                   s.auth.logout(*secret);
                 c.response_headers.emplace_back(
                     "Set-Cookie", std::string(kSessionCookie) +
-                                      "=; Path=/; HttpOnly; SameSite=Strict; Max-Age=0");
+                                      "=; Path=/; HttpOnly; SameSite=Strict; Max-Age=0" +
+                                      (s.secure_cookies ? "; Secure" : ""));
                 return no_content_response(c.request);
               }});
   // Public, so that a page can ask whether it is logged in without a 401.

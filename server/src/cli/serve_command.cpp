@@ -58,7 +58,8 @@ int run_serve(const ServeOptions& options, CLI::App& command) {
       if (!ec) spdlog::info("signal {}: shutting down", signal);
     });
     server.start();
-    std::cout << "pickcell: serving http://" << config.host << ":" << server.port() << std::endl;
+    std::cout << "pickcell: serving " << (config.tls ? "https" : "http") << "://" << config.host
+              << ":" << server.port() << std::endl;
     signal_io.run();
     server.shutdown();
     return 0;

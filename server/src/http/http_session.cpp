@@ -1,48 +1,55 @@
 #include "pickcell/server/http/http_session.hpp"
 
-#include <boost/asio/dispatch.hpp>
 #include <boost/asio/post.hpp>
 #include <boost/beast/websocket.hpp>
 
 #include "pickcell/server/http/request_dispatcher.hpp"
-#include "pickcell/server/http/websocket_session.hpp"
+#include "pickcell/server/http/security_headers.hpp"
 
 namespace pickcell::server {
 
 namespace beast = boost::beast;
 namespace net = boost::asio;
 
-namespace {
-std::chrono::milliseconds millis(double seconds) {
+std::chrono::milliseconds session_millis(double seconds) {
   return std::chrono::milliseconds(static_cast<long>(seconds * 1000));
 }
-}  // namespace
 
-HttpSession::HttpSession(net::ip::tcp::socket&& socket, RequestDispatcher& dispatcher,
-                         StreamHub& hub, const ServerLimits& limits, std::shared_ptr<void> slot)
-    : stream_(std::move(socket)),
-      dispatcher_(dispatcher),
+HttpSession::HttpSession(RequestDispatcher& dispatcher, StreamHub& hub, const ServerLimits& limits,
+                         std::shared_ptr<void> slot, std::string remote)
+    : dispatcher_(dispatcher),
       hub_(hub),
       limits_(limits),
-      slot_(std::move(slot)) {
-  beast::error_code ec;
-  const auto endpoint = stream_.socket().remote_endpoint(ec);
-  if (!ec) remote_ = endpoint.address().to_string();
-}
+      slot_(std::move(slot)),
+      remote_(std::move(remote)) {}
 
-void HttpSession::run() {
-  net::dispatch(stream_.get_executor(),
-                beast::bind_front_handler(&HttpSession::do_read, shared_from_this()));
+std::string HttpSession::remote_of(const net::ip::tcp::socket& socket) {
+  beast::error_code ec;
+  const auto endpoint = socket.remote_endpoint(ec);
+  return ec ? std::string() : endpoint.address().to_string();
 }
 
 void HttpSession::do_read() {
   parser_.emplace();
   parser_->header_limit(static_cast<std::uint32_t>(limits_.header_limit_bytes));
   parser_->body_limit(limits_.body_limit_bytes);
-  // One deadline for the whole request: a client that dribbles it is cut off.
-  stream_.expires_after(millis(limits_.read_timeout_s));
-  http::async_read(stream_, buffer_, *parser_,
-                   beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
+  // A client that dribbles its request is cut off at the read timeout; one
+  // that sends nothing (a fresh socket, or an idle keep-alive one) already at
+  // the shorter header deadline, so that it gives its slot back.
+  const auto now = std::chrono::steady_clock::now();
+  request_deadline_ = now + session_millis(limits_.read_timeout_s);
+  const double header_s =
+      first_request_ ? limits_.first_byte_timeout_s : limits_.keep_alive_timeout_s;
+  first_request_ = false;
+  tcp().expires_at(std::min(request_deadline_, now + session_millis(header_s)));
+  read_header();
+}
+
+void HttpSession::on_header(beast::error_code ec, std::size_t bytes) {
+  if (ec || parser_->is_done()) return on_read(ec, bytes);
+  // The body has what is left of the read timeout.
+  tcp().expires_at(request_deadline_);
+  read_body();
 }
 
 void HttpSession::on_read(beast::error_code ec, std::size_t) {
@@ -72,11 +79,8 @@ void HttpSession::on_read(beast::error_code ec, std::size_t) {
       RequestDispatcher::is_stream_target(parser_->get())) {
     auto verdict = dispatcher_.authorize_stream(parser_->get());
     if (auto* principal = std::get_if<Principal>(&verdict)) {
-      stream_.expires_never();  // the WebSocket's own timeouts take over
-      std::make_shared<WebsocketSession>(stream_.release_socket(), hub_, limits_,
-                                         std::move(*principal), slot_)
-          ->run(parser_->release());
-      return;
+      tcp().expires_never();  // the WebSocket's own timeouts take over
+      return upgrade(std::move(*principal));
     }
     Response refusal = std::move(std::get<Response>(verdict));
     refusal.keep_alive(false);
@@ -86,7 +90,7 @@ void HttpSession::on_read(beast::error_code ec, std::size_t) {
   auto request = std::make_shared<const Request>(parser_->release());
   dispatcher_.dispatch_async(request, remote_, [self = shared_from_this()](Response response) {
     // Slow routes answer from the work pool: back to this connection's strand.
-    net::post(self->stream_.get_executor(), [self, response = std::move(response)]() mutable {
+    net::post(self->tcp().get_executor(), [self, response = std::move(response)]() mutable {
       self->send(std::move(response));
     });
   });
@@ -95,11 +99,11 @@ void HttpSession::on_read(beast::error_code ec, std::size_t) {
 void HttpSession::send(Response response) {
   pending_ = std::make_shared<Response>(std::move(response));
   pending_->set(http::field::server, "pickcell");
+  // Here, so that every answer on the wire has them: pages, API, errors.
+  set_security_headers(*pending_);
   const bool keep_alive = pending_->keep_alive();
-  stream_.expires_after(millis(limits_.read_timeout_s));
-  http::async_write(
-      stream_, *pending_,
-      beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), keep_alive));
+  tcp().expires_after(session_millis(limits_.read_timeout_s));
+  write(keep_alive);
 }
 
 void HttpSession::on_write(bool keep_alive, beast::error_code ec, std::size_t) {
@@ -107,30 +111,6 @@ void HttpSession::on_write(bool keep_alive, beast::error_code ec, std::size_t) {
   pending_.reset();
   if (!keep_alive) return close();
   do_read();
-}
-
-void HttpSession::close() {
-  // A lingering close (as nginx does): stop sending, then read and drop what
-  // the client still sends for a moment. Closing with unread bytes would
-  // reset the connection and could destroy the response (a 413 sent while
-  // the client is still writing its body) before the client reads it.
-  beast::error_code ec;
-  stream_.socket().shutdown(net::ip::tcp::socket::shutdown_send, ec);
-  if (ec) {
-    stream_.socket().close(ec);
-    return;
-  }
-  stream_.expires_after(std::chrono::seconds(1));
-  drain();
-}
-
-void HttpSession::drain() {
-  stream_.async_read_some(net::buffer(scratch_),
-                          [self = shared_from_this()](beast::error_code ec, std::size_t) {
-                            if (!ec) return self->drain();
-                            beast::error_code ignored;
-                            self->stream_.socket().close(ignored);
-                          });
 }
 
 }  // namespace pickcell::server

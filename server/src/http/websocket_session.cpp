@@ -19,38 +19,15 @@ const std::set<std::string>& stream_topics() {
   return topics;
 }
 
-WebsocketSession::WebsocketSession(net::ip::tcp::socket&& socket, StreamHub& hub,
-                                   const ServerLimits& limits, Principal principal,
+WebsocketSession::WebsocketSession(StreamHub& hub, const ServerLimits& limits, Principal principal,
                                    std::shared_ptr<void> slot)
-    : ws_(std::move(socket)),
-      hub_(hub),
+    : hub_(hub),
       queue_limit_(limits.ws_queue_frames),
       principal_(std::move(principal)),
-      slot_(std::move(slot)) {
-  websocket::stream_base::timeout timeout{};
-  timeout.handshake_timeout =
-      std::chrono::milliseconds(static_cast<long>(limits.ws_handshake_timeout_s * 1000));
-  timeout.idle_timeout =
-      std::chrono::milliseconds(static_cast<long>(limits.ws_idle_timeout_s * 1000));
-  timeout.keep_alive_pings = true;  // a ping at half the idle timeout; no pong closes
-  ws_.set_option(timeout);
-  ws_.read_message_max(limits.ws_message_limit_bytes);
-  if (limits.ws_send_buffer_bytes > 0) {
-    beast::error_code ignored;
-    beast::get_lowest_layer(ws_).socket().set_option(
-        net::socket_base::send_buffer_size(static_cast<int>(limits.ws_send_buffer_bytes)), ignored);
-  }
-  ws_.set_option(websocket::stream_base::decorator(
-      [](websocket::response_type& response) { response.set(http::field::server, "pickcell"); }));
-}
+      slot_(std::move(slot)) {}
 
 WebsocketSession::~WebsocketSession() {
   if (joined_) hub_.leave(this);
-}
-
-void WebsocketSession::run(Request request) {
-  ws_.async_accept(request,
-                   beast::bind_front_handler(&WebsocketSession::on_accept, shared_from_this()));
 }
 
 void WebsocketSession::on_accept(beast::error_code ec) {
@@ -63,11 +40,6 @@ void WebsocketSession::on_accept(beast::error_code ec) {
                        {"topics", stream_topics()}}
             .dump());
   do_read();
-}
-
-void WebsocketSession::do_read() {
-  ws_.async_read(buffer_,
-                 beast::bind_front_handler(&WebsocketSession::on_read, shared_from_this()));
 }
 
 void WebsocketSession::on_read(beast::error_code ec, std::size_t) {
@@ -101,7 +73,7 @@ void WebsocketSession::on_read(beast::error_code ec, std::size_t) {
 }
 
 void WebsocketSession::send(const std::string& topic, std::shared_ptr<const std::string> frame) {
-  net::post(ws_.get_executor(), [self = shared_from_this(), topic, frame = std::move(frame)] {
+  net::post(executor(), [self = shared_from_this(), topic, frame = std::move(frame)] {
     self->on_send(topic, frame);
   });
 }
@@ -122,12 +94,6 @@ void WebsocketSession::on_send(const std::string& topic, std::shared_ptr<const s
   if (queue_.size() == 1) do_write();
 }
 
-void WebsocketSession::do_write() {
-  ws_.text(true);
-  ws_.async_write(net::buffer(*queue_.front()),
-                  beast::bind_front_handler(&WebsocketSession::on_write, shared_from_this()));
-}
-
 void WebsocketSession::on_write(beast::error_code ec, std::size_t) {
   if (ec) return;
   queue_.pop_front();
@@ -144,18 +110,30 @@ void WebsocketSession::on_write(beast::error_code ec, std::size_t) {
 }
 
 void WebsocketSession::close() {
-  net::dispatch(ws_.get_executor(), [self = shared_from_this()] {
-    if (self->closing_) return;
-    self->closing_ = true;
-    // A close is a write: it waits for the frame being written.
-    if (self->queue_.empty()) self->do_close();
+  net::dispatch(executor(), [self = shared_from_this()] {
+    self->begin_close(websocket::close_code::going_away);
   });
 }
 
-void WebsocketSession::do_close() {
-  if (!ws_.is_open()) return;
-  ws_.async_close(websocket::close_code::going_away,
-                  [self = shared_from_this()](beast::error_code) {});
+void WebsocketSession::close(std::string reason) {
+  net::post(executor(), [self = shared_from_this(), reason = std::move(reason)] {
+    // A close frame's payload is at most 125 bytes, two of them the code;
+    // a longer reason is cut, between UTF-8 characters.
+    std::size_t length = std::min<std::size_t>(reason.size(), 123);
+    if (length < reason.size()) {
+      while (length > 0 && (static_cast<unsigned char>(reason[length]) & 0xC0) == 0x80) --length;
+    }
+    self->begin_close(websocket::close_reason(websocket::close_code::policy_error,
+                                              std::string_view(reason).substr(0, length)));
+  });
+}
+
+void WebsocketSession::begin_close(websocket::close_reason reason) {
+  if (closing_) return;
+  closing_ = true;
+  close_reason_ = std::move(reason);
+  // A close is a write: it waits for the frame being written.
+  if (queue_.empty()) do_close();
 }
 
 }  // namespace pickcell::server

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,9 +16,19 @@ namespace pickcell::server {
 /// Limits on clients; every one is configurable.
 struct ServerLimits {
   double read_timeout_s = 10.0;  ///< a whole request (headers and body) must arrive in this
+  /// A new connection's request line and headers (after the TLS handshake,
+  /// which has the same time) must arrive in this, so that a silent socket
+  /// gives its slot back in seconds, not after the whole read timeout.
+  double first_byte_timeout_s = 2.0;
+  /// After an answer on a keep-alive connection, the next request's line and
+  /// headers must arrive in this, or the connection is closed.
+  double keep_alive_timeout_s = 5.0;
   std::size_t header_limit_bytes = 8 * 1024;
   std::size_t body_limit_bytes = 1024 * 1024;
   std::size_t max_connections = 512;
+  /// Open connections from one client address (IPv6: one /64), so that one
+  /// client cannot take every slot.
+  std::size_t max_connections_per_address = 64;
   std::size_t ws_message_limit_bytes = 64 * 1024;
   double ws_handshake_timeout_s = 5.0;
   double ws_idle_timeout_s = 30.0;    ///< pings are sent at half this; no answer closes
@@ -31,6 +42,12 @@ struct ServerLimits {
   int login_failures_per_minute = 5;  ///< per user name and per client address
 };
 
+/// HTTPS and WSS instead of HTTP and WS: a PEM certificate (chain) and its key.
+struct TlsConfig {
+  std::filesystem::path cert_file;
+  std::filesystem::path key_file;
+};
+
 struct ServerConfig {
   std::string host = "127.0.0.1";
   unsigned short port = 8080;
@@ -40,6 +57,8 @@ struct ServerConfig {
   /// Origins allowed to open the stream, besides the server's own.
   std::vector<std::string> allowed_origins;
   ServerLimits limits;
+  /// Set: every connection is TLS, and the session cookie is Secure.
+  std::optional<TlsConfig> tls;
   /// Simulated cell: speed (0 = as fast as possible) and seed.
   double speed = 1.0;
   std::uint64_t seed = 1;

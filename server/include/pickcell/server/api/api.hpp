@@ -27,6 +27,7 @@ struct ApiServices {
   RequestMetrics& metrics;
   StreamHub& hub;
   double session_ttl_s = 8 * 3600.0;
+  bool secure_cookies = false;  ///< TLS is on: the session cookie is Secure
 };
 
 void add_system_routes(Router& router, ApiServices& services);   // health, openapi, metrics
