@@ -33,7 +33,8 @@ ConnectionSlots::Admission ConnectionSlots::admit(const boost::asio::ip::address
   ++open_;
   ++from_here;
   // The deleter runs when the session (HTTP, then perhaps WebSocket) ends.
-  return {std::shared_ptr<void>(nullptr,
+  // The pointer only has to be non-null: a refusal is a null slot.
+  return {std::shared_ptr<void>(static_cast<void*>(this),
                                 [self = shared_from_this(), key](void*) { self->release(key); }),
           {}};
 }
