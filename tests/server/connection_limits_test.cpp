@@ -5,6 +5,7 @@
 // client socket bound to 127.0.0.2 is a second address.
 
 #include <arpa/inet.h>
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <poll.h>
@@ -17,6 +18,7 @@
 #include <cstdio>
 #include <thread>
 
+#include "pickcell/server/http/connection_slots.hpp"
 #include "server_fixture.hpp"
 
 namespace pickcell {
@@ -244,6 +246,40 @@ TEST_F(PerAddressCap, OneAddressGetsItsShareAndTheRestGetServiceUnavailable) {
     }
   }
   EXPECT_TRUE(served);
+}
+
+TEST(ConnectionSlotsTest, CountPerAddressIpv6PerSlash64AndGiveSlotsBack) {
+  using boost::asio::ip::make_address;
+  auto slots = std::make_shared<server::ConnectionSlots>(6, 2);
+  auto a = slots->admit(make_address("2001:db8::1"));
+  auto b = slots->admit(make_address("2001:db8::ffff:2"));
+  const auto c = slots->admit(make_address("2001:db8::3"));  // the same /64 as a and b
+  EXPECT_TRUE(a.slot && b.slot);
+  EXPECT_FALSE(c.slot);
+  EXPECT_THAT(c.refusal, ::testing::HasSubstr("2001:db8::/64"));
+  EXPECT_TRUE(slots->admit(make_address("2001:db8:0:1::1")).slot);  // freed again at once
+  // An IPv4 client is one address, whether it comes mapped into IPv6 or not.
+  auto d = slots->admit(make_address("::ffff:10.0.0.1"));
+  auto e = slots->admit(make_address("10.0.0.1"));
+  EXPECT_TRUE(d.slot && e.slot);
+  EXPECT_EQ(slots->open_from(make_address("10.0.0.1")), 2u);
+  EXPECT_FALSE(slots->admit(make_address("10.0.0.1")).slot);
+  // The global cap holds over all addresses.
+  auto f = slots->admit(make_address("10.0.0.2"));
+  auto g = slots->admit(make_address("10.0.0.3"));
+  EXPECT_TRUE(f.slot && g.slot);
+  EXPECT_EQ(slots->open(), 6u);
+  const auto full = slots->admit(make_address("10.0.0.4"));
+  EXPECT_FALSE(full.slot);
+  EXPECT_THAT(full.refusal, ::testing::HasSubstr("the cap is 6"));
+  // Dropping the last copy of a slot gives it back, to its address and overall.
+  auto copy = a.slot;
+  a.slot.reset();
+  EXPECT_EQ(slots->open(), 6u);
+  copy.reset();
+  EXPECT_EQ(slots->open(), 5u);
+  EXPECT_EQ(slots->open_from(make_address("2001:db8::42")), 1u);
+  EXPECT_TRUE(slots->admit(make_address("2001:db8::42")).slot);
 }
 
 }  // namespace
