@@ -148,21 +148,20 @@ std::optional<Origin> parse_origin(std::string_view text) {
   return origin_of(lower(text.substr(0, sep)), text.substr(sep + 3));
 }
 
-/// The scheme this server is reached by. (A TLS listener serves "https".)
-constexpr std::string_view kServedScheme = "http";
-
 }  // namespace
 
 RequestDispatcher::RequestDispatcher(Router router, Authenticator& auth, db::AccessStore& access,
                                      std::unique_ptr<StaticFiles> static_files,
                                      RequestMetrics& metrics,
-                                     std::vector<std::string> allowed_origins, int slow_threads)
+                                     std::vector<std::string> allowed_origins,
+                                     std::string served_scheme, int slow_threads)
     : router_(std::move(router)),
       auth_(auth),
       access_(access),
       static_files_(std::move(static_files)),
       metrics_(metrics),
       allowed_origins_(std::move(allowed_origins)),
+      served_scheme_(std::move(served_scheme)),
       slow_pool_(static_cast<std::size_t>(std::max(1, slow_threads))) {}
 
 RequestDispatcher::~RequestDispatcher() { slow_pool_.join(); }
@@ -301,8 +300,7 @@ bool RequestDispatcher::origin_allowed(const Request& request) const {
   // The server's own origin: scheme, host and port must all match; a page
   // served over another scheme is another origin.
   const auto host = request.find(http::field::host);
-  if (origin && host != request.end() &&
-      origin_of(std::string(kServedScheme), host->value()) == origin)
+  if (origin && host != request.end() && origin_of(served_scheme_, host->value()) == origin)
     return true;
   for (const std::string& allowed : allowed_origins_) {
     if (allowed == value) return true;

@@ -24,7 +24,8 @@ class RequestDispatcher {
  public:
   RequestDispatcher(Router router, Authenticator& auth, db::AccessStore& access,
                     std::unique_ptr<StaticFiles> static_files, RequestMetrics& metrics,
-                    std::vector<std::string> allowed_origins, int slow_threads = 2);
+                    std::vector<std::string> allowed_origins, std::string served_scheme = "http",
+                    int slow_threads = 2);
   ~RequestDispatcher();
 
   /// The whole pipeline, on the calling thread.
@@ -57,6 +58,8 @@ class RequestDispatcher {
   std::unique_ptr<StaticFiles> static_files_;
   RequestMetrics& metrics_;
   std::vector<std::string> allowed_origins_;
+  /// "http", or "https" behind the TLS listener: the server's own origin.
+  std::string served_scheme_;
   boost::asio::thread_pool slow_pool_;
 };
 
