@@ -33,13 +33,13 @@ trap cleanup EXIT
 
 port=18181
 nginx_port=18182
+# An API client's credential: a token made with the CLI (the login answer
+# holds only the CSRF token; the session's secret works only as the cookie).
+token=$("$bin" token create --name http-bench --role viewer --db "$work/bench.db" | tail -n 1)
 SPDLOG_LEVEL=${SPDLOG_LEVEL:-info} PICKCELL_ADMIN_PASSWORD=bench-password "$bin" serve --port $port --db "$work/bench.db" \
   --web web/public --speed 1 >"$work/server.out" 2>"$work/server.log" &
 server_pid=$!
 for _ in $(seq 100); do curl -sf "http://127.0.0.1:$port/api/v1/health" >/dev/null && break; sleep 0.05; done
-token=$(curl -sf -X POST -H 'Content-Type: application/json' \
-  -d '{"username":"admin","password":"bench-password"}' "http://127.0.0.1:$port/api/v1/login" |
-  sed -E 's/.*"token":"([^"]+)".*/\1/')
 
 cat >"$work/nginx.conf" <<NGINX
 worker_processes 2;

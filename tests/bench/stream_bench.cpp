@@ -55,22 +55,45 @@ double cpu_seconds(pid_t pid) {
   return static_cast<double>(utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
 }
 
-std::string request(unsigned short port, http::verb method, const std::string& target,
-                    const std::string& body, const std::string& token = "") {
+using Headers = std::vector<std::pair<std::string, std::string>>;
+
+http::response<http::string_body> exchange(unsigned short port, http::verb method,
+                                           const std::string& target, const std::string& body,
+                                           const Headers& headers) {
   net::io_context io;
   beast::tcp_stream stream(io);
   stream.connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port));
   http::request<http::string_body> req{method, target, 11};
   req.set(http::field::host, "127.0.0.1");
   req.set(http::field::content_type, "application/json");
-  if (!token.empty()) req.set(http::field::authorization, "Bearer " + token);
+  for (const auto& [name, value] : headers) req.set(name, value);
   req.body() = body;
   req.prepare_payload();
   http::write(stream, req);
   beast::flat_buffer buffer;
   http::response<http::string_body> res;
   http::read(stream, buffer, res);
-  return res.body();
+  return res;
+}
+
+std::string request(unsigned short port, http::verb method, const std::string& target,
+                    const std::string& body, const std::string& token = "") {
+  Headers headers;
+  if (!token.empty()) headers.emplace_back("Authorization", "Bearer " + token);
+  return exchange(port, method, target, body, headers).body();
+}
+
+/// An admin API token, as a script gets one: log in (the cookie and its CSRF
+/// token; the login answer holds no Bearer secret), then POST /tokens.
+std::string admin_token(unsigned short port, const std::string& password) {
+  const auto login = exchange(port, http::verb::post, "/api/v1/login",
+                              json{{"username", "admin"}, {"password", password}}.dump(), {});
+  const std::string set_cookie(login[http::field::set_cookie]);
+  const Headers session = {{"Cookie", set_cookie.substr(0, set_cookie.find(';'))},
+                           {"X-CSRF-Token", json::parse(login.body())["csrf"]}};
+  return json::parse(exchange(port, http::verb::post, "/api/v1/tokens",
+                              R"({"name":"stream-bench","role":"admin"})", session)
+                         .body())["token"];
 }
 
 /// One client: reads frames and records each frame's oldest-sample latency.
@@ -162,9 +185,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   const auto p = static_cast<unsigned short>(port);
-  const std::string token =
-      json::parse(request(p, http::verb::post, "/api/v1/login",
-                          R"({"username":"admin","password":"bench-password"})"))["token"];
+  const std::string token = admin_token(p, "bench-password");
   request(p, http::verb::post, "/api/v1/cycles", R"({"recipe":"belly-rolling","trials":10000})",
           token);
   std::this_thread::sleep_for(std::chrono::seconds(2));  // the cell is built and running

@@ -252,10 +252,13 @@ TEST_F(Api, SessionsUseACookieWithCsrfAndEndWhenTheUserIsLocked) {
   EXPECT_EQ(call(verb::post, "/api/v1/cell/stop", "", {{"Cookie", session}, {"X-CSRF-Token", csrf}})
                 .result_int(),
             200);
-  // The token from the login answer works as Bearer, without CSRF.
-  EXPECT_EQ(
-      call(verb::post, "/api/v1/cell/reset", "", bearer(json_of(login)["token"])).result_int(),
-      200);
+  // The answer does not hold the cookie's secret, and the secret works only
+  // as the cookie: as a Bearer token it would skip the CSRF check.
+  const std::string secret = session.substr(session.find('=') + 1);
+  EXPECT_FALSE(json_of(login).contains("token")) << login.body();
+  EXPECT_EQ(login.body().find(secret), std::string::npos);
+  EXPECT_EQ(call(verb::post, "/api/v1/cell/reset", "", bearer(secret)).result_int(), 401);
+  EXPECT_EQ(call(verb::get, "/api/v1/cell", "", bearer(secret)).result_int(), 401);
 
   ASSERT_EQ(as_admin(verb::put, "/api/v1/users/olga", R"({"locked": true})").result_int(), 200);
   EXPECT_EQ(call(verb::get, "/api/v1/cell", "", with_cookie).result_int(), 401);
@@ -286,13 +289,12 @@ TEST_F(Api, SessionsOutliveARestartAndEndAtLogoutOrANewPassword) {
   EXPECT_EQ(call(verb::get, "/api/v1/cell", "", with_cookie).result_int(), 401);
 
   // A new password ends the sessions opened with the old one.
-  const std::string again = json_of(call(
-      verb::post, "/api/v1/login", R"({"username": "olga", "password": "operator-pw"})"))["token"];
-  EXPECT_EQ(call(verb::get, "/api/v1/cell", "", bearer(again)).result_int(), 200);
+  const test::Headers again = {{"Cookie", log_in("olga", "operator-pw").cookie}};
+  EXPECT_EQ(call(verb::get, "/api/v1/cell", "", again).result_int(), 200);
   ASSERT_EQ(
       as_admin(verb::put, "/api/v1/users/olga", R"({"password": "a-new-password"})").result_int(),
       200);
-  EXPECT_EQ(call(verb::get, "/api/v1/cell", "", bearer(again)).result_int(), 401);
+  EXPECT_EQ(call(verb::get, "/api/v1/cell", "", again).result_int(), 401);
 }
 
 TEST_F(Api, ARevokedTokenLosesAccessAtTheNextRequest) {
@@ -313,7 +315,7 @@ TEST_F(Api, LoginAttemptsAreRateLimitedAndAudited) {
       call(verb::post, "/api/v1/login", R"({"username": "admin", "password": "guess"})");
   EXPECT_EQ(limited.result_int(), 429);
   EXPECT_FALSE(limited[test::http::field::retry_after].empty());
-  // Even the right password waits: the limit is on the name.
+  // Even the right password waits: the limit is on the name from this address.
   EXPECT_EQ(call(verb::post, "/api/v1/login",
                  json{{"username", "admin"}, {"password", test::kAdminPassword}}.dump())
                 .result_int(),

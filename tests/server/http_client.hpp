@@ -37,6 +37,24 @@ inline HttpRequest make_request(http::verb method, const std::string& target,
 
 inline Headers bearer(const std::string& token) { return {{"Authorization", "Bearer " + token}}; }
 
+/// A browser's session: the cookie from a login answer's Set-Cookie, and the
+/// CSRF token from its body. The cookie's secret is never in the body.
+struct BrowserSession {
+  std::string cookie;  ///< "pickcell_session=..."
+  std::string csrf;
+  static BrowserSession from_login(const HttpResponse& response) {
+    const std::string set_cookie(response[http::field::set_cookie]);
+    BrowserSession session{set_cookie.substr(0, set_cookie.find(';')), ""};
+    const auto body = nlohmann::json::parse(response.body(), nullptr, false);
+    if (body.is_object() && body.contains("csrf")) session.csrf = body["csrf"];
+    return session;
+  }
+  /// The cookie and the CSRF token, as the console sends them on a change.
+  Headers headers() const { return {{"Cookie", cookie}, {"X-CSRF-Token", csrf}}; }
+  /// The secret after "pickcell_session=".
+  std::string secret() const { return cookie.substr(cookie.find('=') + 1); }
+};
+
 /// One keep-alive connection.
 class HttpClient {
  public:
@@ -83,8 +101,10 @@ class StreamClient {
  public:
   /// A receive buffer of a few KiB makes a client that stops reading push back
   /// on the server within a few frames.
+  /// `token` is an API token, sent as ?token= (none if empty); `headers` go
+  /// with the upgrade request (a session's Cookie, say).
   StreamClient(unsigned short port, const std::string& token, const std::string& origin = "",
-               int receive_buffer_bytes = 0)
+               int receive_buffer_bytes = 0, const Headers& headers = {})
       : ws_(io_) {
     auto& socket = ws_.next_layer();
     socket.open(tcp::v4());
@@ -94,11 +114,25 @@ class StreamClient {
     // A read that waits more than 20 s fails the test instead of hanging it.
     const timeval timeout{20, 0};
     setsockopt(socket.native_handle(), SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
-    ws_.set_option(
-        beast::websocket::stream_base::decorator([origin](beast::websocket::request_type& request) {
+    ws_.set_option(beast::websocket::stream_base::decorator(
+        [origin, headers](beast::websocket::request_type& request) {
           if (!origin.empty()) request.set(http::field::origin, origin);
+          for (const auto& [name, value] : headers) request.set(name, value);
         }));
-    ws_.handshake("127.0.0.1:" + std::to_string(port), "/api/v1/stream?token=" + token);
+    ws_.handshake("127.0.0.1:" + std::to_string(port),
+                  token.empty() ? "/api/v1/stream" : "/api/v1/stream?token=" + token);
+  }
+  /// Reads (and drops) frames until the server closes the stream; its close
+  /// frame's code and reason. Throws if the connection ends without one.
+  beast::websocket::close_reason read_until_closed() {
+    beast::flat_buffer buffer;
+    for (;;) {
+      beast::error_code ec;
+      ws_.read(buffer, ec);
+      if (ec == beast::websocket::error::closed) return ws_.reason();
+      if (ec) throw beast::system_error(ec);
+      buffer.consume(buffer.size());
+    }
   }
   void subscribe(const std::vector<std::string>& topics) {
     ws_.write(net::buffer(nlohmann::json{{"subscribe", topics}}.dump()));

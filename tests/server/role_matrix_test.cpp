@@ -109,6 +109,32 @@ TEST_F(RoleMatrix, EveryRouteIsAllowedOrForbiddenAsTheRolesSay) {
     EXPECT_TRUE(routed.count(k)) << k << " is not routed";
 }
 
+TEST_F(RoleMatrix, ASessionIsItsCookieAndNeedsTheCsrfTokenOnEveryChange) {
+  const std::string& cookie = admin_session_.cookie;
+  for (const server::Route& route : server_->router().routes()) {
+    if (expected_rights().at(key(route)).count("public")) continue;
+    const bool mutating = route.method != test::http::verb::get;
+    // The session's secret is no Bearer token, on any route.
+    EXPECT_EQ(call(route.method, target(route.pattern), "", test::bearer(admin_session_.secret()))
+                  .result_int(),
+              401)
+        << key(route);
+    if (mutating) {
+      EXPECT_EQ(call(route.method, target(route.pattern), "", {{"Cookie", cookie}}).result_int(),
+                403)
+          << key(route) << " without X-CSRF-Token";
+      EXPECT_EQ(call(route.method, target(route.pattern), "",
+                     {{"Cookie", cookie}, {"X-CSRF-Token", "not-the-token"}})
+                    .result_int(),
+                403)
+          << key(route);
+    }
+  }
+  // Nothing of it logged the admin out.
+  EXPECT_EQ(call(test::http::verb::get, "/api/v1/users", "", {{"Cookie", cookie}}).result_int(),
+            200);
+}
+
 TEST_F(RoleMatrix, TheOpenApiDocumentListsExactlyTheRoutes) {
   const auto response = call(verb::get, "/api/v1/openapi.json");
   ASSERT_EQ(response.result_int(), 200);

@@ -55,7 +55,7 @@ TEST_F(ServeShutdown, SigtermDuringACycleLosesNoTrialAndLeavesTheDatabaseIntact)
   const auto login = client.send(verb::post, "/api/v1/login",
                                  R"({"username": "admin", "password": "shutdown-test-pw"})");
   ASSERT_EQ(login.result_int(), 200);
-  const auto auth = test::bearer(json::parse(login.body())["token"]);
+  const auto auth = test::BrowserSession::from_login(login).headers();
   ASSERT_EQ(client
                 .send(verb::post, "/api/v1/cycles",
                       R"({"recipe": "belly-rolling", "trials": 1000})", auth)

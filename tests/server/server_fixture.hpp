@@ -1,6 +1,7 @@
 #pragma once
 // Test fixture: a whole pickcell server on a fresh database and an ephemeral
-// loopback port, with a token for every role.
+// loopback port, with the admin logged in (cookie and CSRF token, as a browser
+// is) and an API token for every role (as scripts and the MES use).
 
 #include <gtest/gtest.h>
 
@@ -33,7 +34,8 @@ class ServerTest : public TempDirTest {
     adjust(config_);
     server_ = std::make_unique<server::PickcellServer>(config_);
     server_->start();
-    admin_token_ = login("admin", kAdminPassword)["token"];
+    admin_session_ = log_in("admin", kAdminPassword);
+    admin_token_ = token_for("admin");
   }
   /// Shuts the server down and starts a new one on the same database.
   void restart() {
@@ -53,18 +55,20 @@ class ServerTest : public TempDirTest {
                     const Headers& headers = {}) {
     return server_->dispatch(make_request(method, target, body, headers), "127.0.0.1");
   }
+  /// As the logged-in admin: the session cookie, and the CSRF token on changes.
   HttpResponse as_admin(http::verb method, const std::string& target,
                         const std::string& body = "") {
-    return call(method, target, body, bearer(admin_token_));
+    return call(method, target, body, admin_session_.headers());
   }
   static nlohmann::json json_of(const HttpResponse& response) {
     return nlohmann::json::parse(response.body());
   }
-  nlohmann::json login(const std::string& user, const std::string& password) {
+  /// Logs in over the pipeline; the answer's cookie and CSRF token.
+  BrowserSession log_in(const std::string& user, const std::string& password) {
     const auto response = call(http::verb::post, "/api/v1/login",
                                nlohmann::json{{"username", user}, {"password", password}}.dump());
     EXPECT_EQ(response.result_int(), 200) << response.body();
-    return json_of(response);
+    return BrowserSession::from_login(response);
   }
   /// An API token of the role (created by the admin over the API).
   std::string token_for(const std::string& role) {
@@ -80,7 +84,8 @@ class ServerTest : public TempDirTest {
 
   server::ServerConfig config_;
   std::unique_ptr<server::PickcellServer> server_;
-  std::string admin_token_;
+  BrowserSession admin_session_;
+  std::string admin_token_;  ///< an API token of the admin role ("t-admin")
   std::map<std::string, std::string> tokens_;
 };
 

@@ -58,14 +58,17 @@ void add_admin_routes(Router& router, ApiServices& s) {
            if (key != "role" && key != "locked" && key != "password")
              throw ApiError(http::status::bad_request, "unknown field \"" + key + "\"", "/" + key);
          }
-         if (!s.access.user(name)) throw NotFound("no user \"" + name + "\"");
          if (body.contains("locked") && !body["locked"].is_boolean())
            throw ApiError(http::status::bad_request, "\"locked\" must be true or false", "/locked");
-         if (body.contains("role"))
-           s.access.set_role(name, db::role_from_string(string_field(body, "role")));
-         if (body.contains("locked")) s.access.set_locked(name, body["locked"].get<bool>());
-         if (body.contains("password")) s.access.set_password(name, string_field(body, "password"));
-         return json_response(http::status::ok, user_json(*s.access.user(name)), c.request);
+         // Every field is read before anything is written, and the store
+         // writes them in one transaction: a bad password changes no role.
+         db::UserUpdate update;
+         if (body.contains("role")) update.role = db::role_from_string(string_field(body, "role"));
+         if (body.contains("locked")) update.locked = body["locked"].get<bool>();
+         if (body.contains("password")) update.password = string_field(body, "password");
+         // NotFound (404), InvalidInput (400), or StateError (409) for the last admin.
+         const db::User user = s.access.update_user(name, update);
+         return json_response(http::status::ok, user_json(user), c.request);
        },
        /*slow=*/true});
   router.add(

@@ -21,9 +21,10 @@ void add_session_routes(Router& router, ApiServices& s) {
                     "Set-Cookie",
                     std::string(kSessionCookie) + "=" + session.id +
                         "; Path=/; HttpOnly; SameSite=Strict; Max-Age=" + std::to_string(ttl));
+                // The cookie's secret stays in the cookie: script reads only the
+                // CSRF token, which is worthless without the cookie.
                 return json_response(http::status::ok,
-                                     {{"token", session.id},
-                                      {"csrf", session.csrf},
+                                     {{"csrf", session.csrf},
                                       {"user", session.user.name},
                                       {"role", std::string(db::to_string(session.user.role))},
                                       {"expires_in_s", ttl}},
@@ -31,10 +32,9 @@ void add_session_routes(Router& router, ApiServices& s) {
               },
               /*slow=*/true});
   router.add({http::verb::post, base + "/logout", Right::kRead, [&s](RequestContext& c) {
+                // Only a cookie names a session; an API token is revoked instead.
                 if (const auto cookie = Authenticator::session_cookie(c.request))
                   s.auth.logout(*cookie);
-                if (const auto secret = Authenticator::bearer_secret(c.request))
-                  s.auth.logout(*secret);
                 c.response_headers.emplace_back(
                     "Set-Cookie", std::string(kSessionCookie) +
                                       "=; Path=/; HttpOnly; SameSite=Strict; Max-Age=0");

@@ -2,6 +2,7 @@
 
 #include <sodium.h>
 
+#include <algorithm>
 #include <array>
 
 #include "pickcell/server/http/problem.hpp"
@@ -24,6 +25,11 @@ std::string random_hex_token() {
   return hex.data();
 }
 
+Authenticator::Authenticator(db::AccessStore& access, double session_ttl_s, int login_failures)
+    : access_(access),
+      ttl_(session_ttl_s),
+      limiter_(LoginLimits{login_failures, std::max(20, 4 * login_failures)}) {}
+
 NewSession Authenticator::login(const std::string& name, const std::string& password,
                                 const std::string& remote) {
   if (const auto wait = limiter_.retry_after_s(name, remote)) {
@@ -37,7 +43,7 @@ NewSession Authenticator::login(const std::string& name, const std::string& pass
     throw ApiError(http::status::unauthorized,
                    "wrong user name or password, or the user is locked");
   }
-  limiter_.record_success(name);
+  limiter_.record_success(name, remote);
   NewSession session{random_hex_token(), random_hex_token(), *user};
   const double now_s = unix_now_s();
   // Expired sessions are swept at each login, so that the table stays small.
@@ -78,22 +84,40 @@ void Authenticator::remember(const std::string& key, const std::optional<Princip
 }
 
 std::optional<Principal> Authenticator::from_session(const std::string& id) {
-  const auto session = access_.session_for_secret(id, unix_now_s());
+  const std::string hash = db::secret_hash(id);
+  const auto session = access_.session_for_hash(hash, unix_now_s());
   if (!session) return std::nullopt;
   const auto user = access_.user(session->user_id);
   if (!user || user->locked) return std::nullopt;
-  return Principal{user->name, user->role, Principal::Via::kSession, session->csrf};
+  return Principal{user->name, user->role, Principal::Via::kSession, session->csrf, hash};
+}
+
+std::optional<Principal> Authenticator::from_token(const std::string& secret) {
+  const std::string hash = db::secret_hash(secret);
+  const auto token = access_.token_for_hash(hash);
+  if (!token) return std::nullopt;
+  return Principal{token->name, token->role, Principal::Via::kToken, "", hash};
 }
 
 std::optional<Principal> Authenticator::authenticate_secret(const std::string& secret) {
+  // Only API tokens: a session's secret outside its cookie is refused.
   if (secret.empty()) return std::nullopt;
-  if (auto principal = from_session(secret)) {
-    // A session id given as a Bearer token is not a cookie: no CSRF risk.
-    principal->via = Principal::Via::kToken;
-    return principal;
+  return from_token(secret);
+}
+
+std::optional<std::string> Authenticator::why_not_valid(const Principal& principal) {
+  if (principal.credential_hash.empty()) return "no credential";
+  if (principal.via == Principal::Via::kToken) {
+    if (!access_.token_for_hash(principal.credential_hash)) return "the token was revoked";
+    return std::nullopt;
   }
-  if (const auto token = access_.token_for_secret(secret))
-    return Principal{token->name, token->role, Principal::Via::kToken, ""};
+  // Read with any expiry, so that an expired session is told apart.
+  const auto session = access_.session_for_hash(principal.credential_hash, 0.0);
+  if (!session) return "the session has ended";
+  if (session->expires_unix_s <= unix_now_s()) return "the session has expired";
+  const auto user = access_.user(session->user_id);
+  if (!user) return "the user was removed";
+  if (user->locked) return "the user is locked";
   return std::nullopt;
 }
 

@@ -18,13 +18,16 @@ enum class Right { kPublic, kRead, kRunCycles, kRecover, kEditRecipes, kAdminist
 
 bool role_has(db::Role role, Right right);
 
-/// Who made a request.
+/// Who made a request, and with which credential.
 struct Principal {
   enum class Via { kSession, kToken };
   std::string name;
   db::Role role = db::Role::kViewer;
   Via via = Via::kToken;
   std::string csrf;  ///< the session's CSRF token (sessions only)
+  /// The credential's stored hash (db::secret_hash of the cookie or token),
+  /// never the secret: what lets an open stream be checked again later.
+  std::string credential_hash;
 };
 
 }  // namespace pickcell::server
