@@ -46,12 +46,14 @@ pickcell_test(server_tests
   server/db_cli_test.cpp
   server/access_cli_test.cpp
   server/api_test.cpp
+  server/auth_hardening_test.cpp
   server/role_matrix_test.cpp
   server/router_test.cpp
   server/server_loopback_test.cpp
   server/serve_shutdown_test.cpp
   server/static_files_test.cpp
   server/stream_backpressure_test.cpp
+  server/stream_revocation_test.cpp
 )
 add_dependencies(server_tests pickcell)
 

@@ -110,6 +110,11 @@ PickcellServer::~PickcellServer() { shutdown(2.0); }
 void PickcellServer::start() {
   parts_->listener->run();
   parts_->pump.start();
+  // Open streams lose their credential within a second: locked, removed,
+  // revoked, logged out or expired, even by the CLI in another process.
+  parts_->hub.start_rechecks(
+      parts_->pool.main(), std::chrono::milliseconds(250),
+      [&auth = parts_->auth](const Principal& principal) { return auth.why_not_valid(principal); });
   parts_->pool.start();
   spdlog::info("pickcell serving http://{}:{} (simulated cell, speed {})", config_.host, port(),
                config_.speed == 0.0 ? std::string("max") : std::to_string(config_.speed));
@@ -125,6 +130,7 @@ void PickcellServer::shutdown(double grace_s) {
   parts_->listener->stop();
   parts_->cell.shutdown(grace_s);
   parts_->pump.stop();
+  parts_->hub.stop_rechecks();
   parts_->hub.close_all();
   // Give clients a moment to take their close frames, then stop the I/O.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);

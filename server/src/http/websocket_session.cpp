@@ -152,10 +152,22 @@ void WebsocketSession::close() {
   });
 }
 
+void WebsocketSession::close(std::string reason) {
+  net::post(ws_.get_executor(), [self = shared_from_this(), reason = std::move(reason)]() mutable {
+    if (self->closing_) return;
+    self->closing_ = true;
+    self->close_reason_ = {websocket::close_code::policy_error, std::move(reason)};
+    // Nothing more for a credential that no longer holds, but the frame
+    // being written (queue_.front()) must finish first.
+    if (self->queue_.size() > 1) self->queue_.erase(self->queue_.begin() + 1, self->queue_.end());
+    self->lost_ = 0;
+    if (self->queue_.empty()) self->do_close();
+  });
+}
+
 void WebsocketSession::do_close() {
   if (!ws_.is_open()) return;
-  ws_.async_close(websocket::close_code::going_away,
-                  [self = shared_from_this()](beast::error_code) {});
+  ws_.async_close(close_reason_, [self = shared_from_this()](beast::error_code) {});
 }
 
 }  // namespace pickcell::server

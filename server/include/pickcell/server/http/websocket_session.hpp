@@ -32,6 +32,11 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession> {
   void send(const std::string& topic, std::shared_ptr<const std::string> frame);
   /// Closes the connection (any thread).
   void close();
+  /// Closes it with policy_error (1008) and `reason` (at most 123 bytes): its
+  /// credential no longer holds. Queued frames are dropped (any thread).
+  void close(std::string reason);
+  /// Who opened the stream; fixed at the handshake (any thread).
+  const Principal& principal() const { return principal_; }
 
  private:
   void on_accept(boost::beast::error_code ec);
@@ -53,6 +58,8 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession> {
   std::size_t lost_ = 0;
   bool joined_ = false;
   bool closing_ = false;
+  boost::beast::websocket::close_reason close_reason_{
+      boost::beast::websocket::close_code::going_away};
   std::shared_ptr<void> slot_;
 };
 
