@@ -39,12 +39,22 @@ async function logIn(page, user, pass) {
   await page.getByRole("link", { name: "Run" }).waitFor();
 }
 
+// The admin's own session, as a browser holds one: the cookie from the login
+// answer's Set-Cookie and the CSRF token from its body (which has no secret).
+let adminSession = null;
+
 async function adminApi(method, path, body) {
-  const login = await fetch(`${base}/api/v1/login`, {
-    method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify({ username: "admin", password }),
-  }).then((r) => r.json());
+  if (!adminSession) {
+    const login = await fetch(`${base}/api/v1/login`, {
+      method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify({ username: "admin", password }),
+    });
+    const answer = await login.json();
+    assert.equal(answer.token, undefined);
+    adminSession = { cookie: login.headers.get("set-cookie").split(";")[0], csrf: answer.csrf };
+  }
   const response = await fetch(`${base}/api/v1${path}`, {
-    method, headers: { "Content-Type": "application/json", Authorization: `Bearer ${login.token}` },
+    method,
+    headers: { "Content-Type": "application/json", Cookie: adminSession.cookie, "X-CSRF-Token": adminSession.csrf },
     body: body && JSON.stringify(body),
   });
   return response.status === 204 ? null : response.json();
@@ -157,6 +167,20 @@ test("a viewer sees the commands disabled", async () => {
   assert.match(await start.getAttribute("title"), /right/);
   assert.equal(await page.getByRole("button", { name: "Reset" }).isDisabled(), true);
   await page.screenshot({ path: join(shots, "run-viewer-768.png"), fullPage: true });
+  await page.context().close();
+});
+
+test("a user locked while watching the Run page is sent back to the login, told why", async () => {
+  await adminApi("POST", "/users", { username: "lena", password: "operator-pw-1", role: "operator" });
+  const page = await newPage();
+  await logIn(page, "lena", "operator-pw-1");
+  await page.getByRole("button", { name: "Start" }).waitFor();
+  expectedStatus = 401; // the page's polling may hear of it first
+  await adminApi("PUT", "/users/lena", { locked: true });
+  // The server closes her stream (1008) within a second; the console stops reconnecting.
+  await page.getByLabel("Username").waitFor({ timeout: 5000 });
+  assert.match(await page.locator("#login-error").textContent(), /locked/);
+  expectedStatus = 0;
   await page.context().close();
 });
 

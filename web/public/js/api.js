@@ -1,5 +1,7 @@
 // The REST API under /api/v1: the session cookie goes with every call, the
 // CSRF token with every change. Errors carry the server's problem document.
+// The cookie is HttpOnly and its secret is in no answer: script only ever
+// holds the CSRF token, which is worthless without the cookie.
 
 const base = "/api/v1";
 let csrf = sessionStorage.getItem("pickcell.csrf") || "";
@@ -41,11 +43,16 @@ export async function login(username, password) {
   return session;
 }
 
+/// Drops the CSRF token (the session ended on the server, or at logout).
+export function forgetSession() {
+  csrf = "";
+  sessionStorage.removeItem("pickcell.csrf");
+}
+
 export async function logout() {
   try {
     await api("POST", "/logout");
   } finally {
-    csrf = "";
-    sessionStorage.removeItem("pickcell.csrf");
+    forgetSession();
   }
 }

@@ -1,6 +1,6 @@
 // The console's shell: login, navigation between the four pages, the banner.
 
-import { api, login, logout, useCsrf } from "./api.js";
+import { api, forgetSession, login, logout, useCsrf } from "./api.js";
 import { renderRun } from "./run_page.js";
 import { renderRecipes } from "./recipes_page.js";
 import { renderTrials } from "./trials_page.js";
@@ -82,6 +82,16 @@ $("logout").addEventListener("click", async () => {
   leave = null;
   await logout().catch(() => {});
   showLogin();
+});
+
+// A stream closed by the server because the login no longer holds.
+window.addEventListener("pickcell:session-ended", (event) => {
+  if (!session) return;
+  if (leave) leave();
+  leave = null;
+  forgetSession();
+  showLogin();
+  $("login-error").textContent = `You were logged out: ${event.detail || "the session ended"}.`;
 });
 
 window.addEventListener("hashchange", route);

@@ -1,6 +1,8 @@
 // The live stream (/api/v1/stream): subscribes, hands frames on by topic,
 // reconnects with a back-off, and tells the page when it is down or losing
-// frames.
+// frames. It authenticates with the session cookie alone (the browser sends
+// it with the upgrade); a close for policy (1008) means the login ended and
+// raises "pickcell:session-ended" on window for the shell.
 
 export class Stream {
   constructor(topics, handlers, onStatus) {
@@ -35,8 +37,15 @@ export class Stream {
       const handler = this.handlers[frame.topic];
       if (handler) handler(frame);
     };
-    this.ws.onclose = () => {
+    this.ws.onclose = (event) => {
       if (this.closed) return;
+      // 1008: the server ended the stream because its login no longer holds
+      // (locked, removed, new password, logout, expiry). Reconnecting cannot help.
+      if (event.code === 1008) {
+        this.closed = true;
+        window.dispatchEvent(new CustomEvent("pickcell:session-ended", { detail: event.reason }));
+        return;
+      }
       this.onStatus({ connected: false, lost: 0 });
       setTimeout(() => !this.closed && this.connect(), this.delay);
       this.delay = Math.min(this.delay * 2, 8000);
