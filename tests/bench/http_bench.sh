@@ -40,6 +40,9 @@ SPDLOG_LEVEL=${SPDLOG_LEVEL:-info} PICKCELL_ADMIN_PASSWORD=bench-password "$bin"
   --web web/public --speed 1 >"$work/server.out" 2>"$work/server.log" &
 server_pid=$!
 for _ in $(seq 100); do curl -sf "http://127.0.0.1:$port/api/v1/health" >/dev/null && break; sleep 0.05; done
+# wrk counts any answer: make sure these are 200s, not 401s.
+curl -sf -H "Authorization: Bearer $token" "http://127.0.0.1:$port/api/v1/cell" >/dev/null ||
+  { echo "http_bench: the server refuses the API token" >&2; exit 1; }
 
 cat >"$work/nginx.conf" <<NGINX
 worker_processes 2;

@@ -98,9 +98,10 @@ TEST(LoginLimiter, ItsMemoryIsBounded) {
   limits.max_entries = 50;
   LoginLimiter limiter(limits);
   const auto t = LoginLimiter::Clock::now();
-  for (int i = 0; i < 2000; ++i)
-    limiter.record_failure(std::string("u") + std::to_string(i),
-                           std::string("addr-") + std::to_string(i), t);
+  for (int i = 0; i < 2000; ++i) {
+    const std::string n = std::to_string(i);  // a new name from a new address each time
+    limiter.record_failure(n, n + ".addr", t);
+  }
   EXPECT_LE(limiter.entries(), 100u);
   // Quiet entries (no failure for the longest lockout) are forgotten.
   limiter.record_failure("last", "10.9.9.9", t + seconds(301));

@@ -7,6 +7,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "cli_run.hpp"
 #include "server_fixture.hpp"
 
@@ -54,6 +56,8 @@ class StreamRevocation : public test::ServerTest {
 };
 
 void expect_policy_close(const Closed& closed, const std::string& why) {
+  std::printf("stream closed %.0f ms after the change: %u \"%s\"\n", closed.after_s * 1e3,
+              static_cast<unsigned>(closed.reason.code), closed.reason.reason.c_str());
   EXPECT_EQ(closed.reason.code, websocket::close_code::policy_error);
   EXPECT_THAT(std::string(closed.reason.reason.c_str()), HasSubstr(why));
   EXPECT_LT(closed.after_s, 1.0);
