@@ -52,6 +52,7 @@ pickcell_test(server_tests
   server/access_cli_test.cpp
   server/api_test.cpp
   server/connection_limits_test.cpp
+  server/auth_hardening_test.cpp
   server/role_matrix_test.cpp
   server/router_test.cpp
   server/security_headers_test.cpp
@@ -61,6 +62,7 @@ pickcell_test(server_tests
   server/stream_backpressure_test.cpp
   server/hostile_input_test.cpp
   server/tls_test.cpp
+  server/stream_revocation_test.cpp
 )
 add_dependencies(server_tests pickcell)
 

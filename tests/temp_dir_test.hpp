@@ -1,7 +1,9 @@
 #pragma once
 // Test helper: a fixture with a fresh, empty directory per test, removed after it.
+// The process id keeps test runs side by side (two checkouts, ctest -j) apart.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <string>
@@ -13,7 +15,8 @@ class TempDirTest : public ::testing::Test {
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_ = std::filesystem::temp_directory_path() /
-           ("pickcell-" + std::string(info->test_suite_name()) + "-" + info->name());
+           ("pickcell-" + std::string(info->test_suite_name()) + "-" + info->name() + "-" +
+            std::to_string(getpid()));
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }

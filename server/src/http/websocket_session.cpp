@@ -99,12 +99,17 @@ void WebsocketSession::close() {
 
 void WebsocketSession::close(std::string reason) {
   net::post(executor(), [self = shared_from_this(), reason = std::move(reason)] {
+    if (self->closing_) return;
     // A close frame's payload is at most 125 bytes, two of them the code;
     // a longer reason is cut, between UTF-8 characters.
     std::size_t length = std::min<std::size_t>(reason.size(), 123);
     if (length < reason.size()) {
       while (length > 0 && (static_cast<unsigned char>(reason[length]) & 0xC0) == 0x80) --length;
     }
+    // Nothing more for a credential that no longer holds, but the frame
+    // being written (queue_.front()) must finish first.
+    if (self->queue_.size() > 1) self->queue_.erase(self->queue_.begin() + 1, self->queue_.end());
+    self->lost_ = 0;
     self->begin_close(websocket::close_reason(websocket::close_code::policy_error,
                                               std::string_view(reason).substr(0, length)));
   });

@@ -73,6 +73,8 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession> {
   std::size_t lost_ = 0;
   bool joined_ = false;
   bool closing_ = false;
+  boost::beast::websocket::close_reason close_reason_{
+      boost::beast::websocket::close_code::going_away};
   std::shared_ptr<void> slot_;
 };
 
