@@ -40,12 +40,15 @@ TEST(HealthReport, SaysWhatIsWrongAndHowBad) {
   h.alarms.push_back({3, "error", "db_write", "the trial database could not be written: disk I/O",
                       "2026-12-16T09:00:00.000Z"});
   h.alarms.push_back({4, "warning", "no_piece", "the camera finds no piece", "now"});
+  h.alarms.push_back({5, "error", "db_write", "the trial database could not be written: disk I/O",
+                      "2026-12-16T09:00:01.000Z"});
   report = server::health_report(h);
   EXPECT_EQ(report.status, test::http::status::ok);
   EXPECT_EQ(report.body["status"], "degraded");
   EXPECT_EQ(codes(report.body), (std::vector<std::string>{"db_write_alarm", "device_error"}));
   EXPECT_THAT(report.body.dump(), HasSubstr("the vacuum is in Error"));
-  EXPECT_THAT(report.body.dump(), HasSubstr("alarm 3"));
+  // Two alarms, one condition: one reason, from the first alarm.
+  EXPECT_THAT(report.body.dump(), HasSubstr("failed at 2026-12-16T09:00:00.000Z (2 alarms"));
   EXPECT_THAT(report.body.dump(), Not(HasSubstr("disk I/O")));  // the alarm's own text stays out
 
   h.since_poll_s = server::kSupervisionStaleS + 1.0;

@@ -82,11 +82,20 @@ HealthReport health_report(const CellHealth& h) {
                std::to_string(std::lround(*h.since_poll_s)) + " s",
            true);
   }
+  // One reason however many alarms: a monitor counts conditions, and each
+  // stream pump tick that sees new failures raises another alarm.
+  const Alarm* first_db_alarm = nullptr;
+  long db_alarms = 0;
   for (const Alarm& alarm : h.alarms) {
     if (alarm.code != "db_write") continue;
+    if (!first_db_alarm) first_db_alarm = &alarm;
+    ++db_alarms;
+  }
+  if (first_db_alarm) {
     reason("db_write_alarm",
-           "a write to the trial database failed at " + alarm.since_utc + " (alarm " +
-               std::to_string(alarm.id) + "); reset the cell to acknowledge it",
+           "a write to the trial database failed at " + first_db_alarm->since_utc + " (" +
+               std::to_string(db_alarms) + (db_alarms == 1 ? " alarm" : " alarms") +
+               " not yet reset; a reset of the cell acknowledges them)",
            false);
   }
   for (const std::string& device : h.devices_in_error)
