@@ -68,12 +68,16 @@ start_server() {
     >"$work/$name.out" 2>"$work/$name.log" &
   pids+=($!)
   for _ in $(seq 100); do
-    curl -sf "http://127.0.0.1:$port/api/v1/health" >/dev/null && return 0
+    curl -sf "http://127.0.0.1:$port/api/v1/health" >/dev/null && break
     sleep 0.05
   done
-  echo "http_bench: $binary did not start; its log:" >&2
-  cat "$work/$name.log" >&2
-  exit 1
+  # A refused token would make wrk time fast 401s.
+  if ! curl -sf -o /dev/null -H "Authorization: Bearer $(cat "$work/$name.token")" \
+    "http://127.0.0.1:$port/api/v1/cell"; then
+    echo "http_bench: $binary does not serve GET /api/v1/cell with the token; its log:" >&2
+    cat "$work/$name.log" >&2
+    exit 1
+  fi
 }
 
 names=(new)
@@ -100,7 +104,11 @@ NGINX
 /usr/sbin/nginx -c "$work/nginx.conf"
 sleep 0.3
 
-rate() { wrk -t2 -c"$connections" -d"${seconds}s" "$@" | awk '/Requests\/sec/ {print $2}'; }
+# Requests/s; "error" when any answer was not 2xx/3xx (it would not be this route's rate).
+rate() {
+  wrk -t2 -c"$connections" -d"${seconds}s" "$@" |
+    awk '/Non-2xx/ {bad = 1} /Requests\/sec/ {r = $2} END {print bad ? "error" : r}'
+}
 median() { printf '%s\n' "$@" | sort -g | awk '{v[NR] = $1} END {
   print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 size=$(stat -c %s web/public/index.html)
