@@ -9,8 +9,9 @@
 # With --baseline, an older pickcell binary runs beside this build (each on its
 # own fresh database), and every round measures the two alternately (old, new,
 # then new, old: ABBA, so that a drift of the machine's load hits both alike)
-# against the same nginx. It prints each round, the medians, and the change of
-# this build against the baseline (a fall of more than 5% is flagged).
+# against the same nginx. It prints each round with its new/old ratios, the
+# medians, and the change of this build against the baseline: the median of
+# the rounds' ratios decides (a fall of more than 5% is flagged, exit 1).
 #
 # GET /cell authenticates with an API token (`pickcell token create`), which
 # every version accepts. Installs wrk and nginx with apt-get when missing. Not
@@ -24,7 +25,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --baseline) baseline=$(realpath "$2"); shift 2 ;;
     --rounds) rounds=$2; shift 2 ;;
-    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
     *) break ;;
   esac
 done
@@ -118,6 +119,8 @@ if [ -n "$baseline" ]; then echo "baseline: $baseline; this build: $bin"; fi
 
 declare -A cells statics
 nginxs=()
+cell_ratios=()
+static_ratios=()
 for round in $(seq "$rounds"); do
   order=("${names[@]}")
   if [ $((round % 2)) -eq 0 ] && [ ${#names[@]} -eq 2 ]; then order=(new old); fi
@@ -132,6 +135,15 @@ for round in $(seq "$rounds"); do
   done
   n=$(rate "http://127.0.0.1:$nginx_port/index.html")
   nginxs+=("$n")
+  if [ ${#names[@]} -eq 2 ]; then
+    # The pair of one round ran back to back: its ratio is the least disturbed
+    # by load that changes from round to round.
+    read -r rc rs < <(awk -v a="${cells[new]##* }" -v b="${cells[old]##* }" \
+      -v c="${statics[new]##* }" -v d="${statics[old]##* }" 'BEGIN { print a / b, c / d }')
+    cell_ratios+=("$rc")
+    static_ratios+=("$rs")
+    line+=" new/old cell $rc, static $rs;"
+  fi
   echo "$line nginx static $n"
 done
 
@@ -154,7 +166,10 @@ awk -v a="$static_new" -v b="$nginx" -v c="$cell_new" 'BEGIN {
 if [ -n "$baseline" ]; then
   # shellcheck disable=SC2154
   awk -v co="$cell_old" -v cn="$cell_new" -v so="$static_old" -v sn="$static_new" 'BEGIN {
-    dc = 100 * (cn / co - 1); ds = 100 * (sn / so - 1);
-    printf "this build against the baseline: GET /cell %+.1f%%, static file %+.1f%% (limit: -5%%)\n", dc, ds;
+    printf "this build / baseline, ratio of the medians: GET /cell %+.1f%%, static file %+.1f%%\n",
+      100 * (cn / co - 1), 100 * (sn / so - 1) }'
+  awk -v rc="$(median "${cell_ratios[@]}")" -v rs="$(median "${static_ratios[@]}")" 'BEGIN {
+    dc = 100 * (rc - 1); ds = 100 * (rs - 1);
+    printf "this build / baseline, median of the rounds: GET /cell %+.1f%%, static file %+.1f%% (limit: -5%%)\n", dc, ds;
     if (dc < -5 || ds < -5) { print "FELL BY MORE THAN 5%"; exit 1 } }'
 fi
