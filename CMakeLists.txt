@@ -10,6 +10,21 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(PICKCELL_BUILD_TESTS "Build unit tests and benchmarks" ON)
 option(PICKCELL_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 
+# The libFuzzer build (clang only; see tests/fuzz/README.md): every library is
+# built with coverage and the sanitizers, and only the libraries and the fuzz
+# targets are built, no tests or benchmarks.
+option(PICKCELL_FUZZ "Build the libFuzzer targets in tests/fuzz (clang)" OFF)
+if(PICKCELL_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PICKCELL_FUZZ needs clang (CC=clang-14 CXX=clang++-14)")
+  endif()
+  set(PICKCELL_BUILD_TESTS OFF CACHE BOOL "" FORCE)
+  # A UB report must stop the run, so that libFuzzer keeps the input.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 if(PICKCELL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
@@ -41,4 +56,7 @@ add_subdirectory(server)
 if(PICKCELL_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(PICKCELL_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
