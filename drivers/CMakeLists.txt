@@ -3,6 +3,7 @@
 add_library(pickcell_drivers
   src/file/cloud_file.cpp
   src/file/pcd_header.cpp
+  src/file/ply_header.cpp
   src/sim/product_physics.cpp
   src/sim/sim_cell.cpp
   src/sim/sim_pacer.cpp

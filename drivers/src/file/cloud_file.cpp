@@ -11,6 +11,7 @@
 
 #include "pcd_header.hpp"
 #include "pickcell/core/errors.hpp"
+#include "ply_header.hpp"
 
 namespace pickcell::file {
 namespace {
@@ -37,6 +38,7 @@ Points read_cloud_file(const std::filesystem::path& path) {
     if (std::filesystem::is_directory(path)) throw IoError(path.string() + ": is a directory");
   }
   if (format == Format::kPcd) detail::check_pcd_header(path);
+  if (format == Format::kPly) detail::check_ply_file(path);
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   pcl::PointCloud<pcl::PointXYZ> cloud;
   int status = -1;

@@ -82,12 +82,17 @@ void check_pcd_header(const std::filesystem::path& path) {
       fail("SIZE " + sizes[i] + " is not 1, 2, 4 or 8");
     if (types[i] != "F" && types[i] != "I" && types[i] != "U")
       fail("TYPE " + types[i] + " is not F, I or U");
-    point_bytes += size * to_count(counts[i], "COUNT", where);
+    // Products of header numbers are checked: a hostile header overflows them.
+    long long field_bytes = 0;
+    if (__builtin_mul_overflow(size, to_count(counts[i], "COUNT", where), &field_bytes) ||
+        __builtin_add_overflow(point_bytes, field_bytes, &point_bytes))
+      fail("COUNT " + counts[i].substr(0, 20) + " is too large");
   }
   if (header["WIDTH"].size() != 1 || header["HEIGHT"].size() != 1) fail("WIDTH or HEIGHT missing");
   const long long width = to_count(header["WIDTH"][0], "WIDTH", where);
   const long long height = to_count(header["HEIGHT"][0], "HEIGHT", where);
-  long long points = width * height;
+  long long points = 0;
+  if (__builtin_mul_overflow(width, height, &points)) fail("WIDTH x HEIGHT is too large");
   if (!header["POINTS"].empty()) {
     points = to_count(header["POINTS"][0], "POINTS", where);
     if (points != width * height) fail("POINTS is not WIDTH x HEIGHT");
@@ -99,7 +104,9 @@ void check_pcd_header(const std::filesystem::path& path) {
   }
   if (data[0] == "binary") {
     const auto file_size = static_cast<long long>(std::filesystem::file_size(path));
-    if (file_size - data_offset < points * point_bytes) {
+    long long body_bytes = 0;
+    if (__builtin_mul_overflow(points, point_bytes, &body_bytes) ||
+        file_size - data_offset < body_bytes) {
       fail("the binary body is shorter than " + std::to_string(points) + " points");
     }
   }
