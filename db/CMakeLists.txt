@@ -4,9 +4,13 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 add_library(pickcell_db
   src/access_store.cpp
-  src/catalogue_queries.cpp
+  src/access_schema.cpp
+  src/recipe_catalogue.cpp
   src/sqlite_common.cpp
   src/trace_blob.cpp
+  src/trial_log.cpp
+  src/trial_queries.cpp
+  src/trial_schema.cpp
   src/trial_store.cpp
   src/trial_writer.cpp
   src/wilson.cpp

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 
+#include "access_schema.hpp"
 #include "pickcell/core/errors.hpp"
 #include "pickcell/db/trial_store.hpp"
 #include "sqlite_common.hpp"
@@ -62,7 +63,9 @@ constexpr const char* kTokenColumns =
 
 SQLite::Database open_migrated(const std::filesystem::path& path) {
   { TrialStore migrate(path); }
-  return open_database(path);
+  SQLite::Database db = open_database(path);
+  ensure_access_schema(db);
+  return db;
 }
 
 }  // namespace

@@ -1,14 +1,21 @@
 #include "pickcell/db/trial_store.hpp"
 
 #include <SQLiteCpp/Database.h>
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <linux/fs.h>
+#include <pwd.h>
+#include <sys/ioctl.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "pickcell/core/cycle/cycle_runner.hpp"
 #include "pickcell/core/errors.hpp"
+#include "pickcell/db/access_store.hpp"
 #include "pickcell/db/trace_blob.hpp"
 #include "pickcell/db/trial_writer.hpp"
 #include "pickcell/db/wilson.hpp"
@@ -51,10 +58,12 @@ TEST_F(TrialStoreTest, NewFileIsMigratedToTheCurrentSchema) {
 }
 
 // Takes a current file back to the tables of version 3 (before users and
-// deletable recipes).
+// deletable recipes). The access tables are the access store's now; a file
+// the trial store alone made has none.
 void downgrade_to_v3(SQLite::Database& raw) {
-  raw.exec("DROP TABLE sessions;");
-  raw.exec("DROP TABLE users; DROP TABLE api_tokens; DROP TABLE audit;");
+  raw.exec("DROP TABLE IF EXISTS sessions;");
+  raw.exec("DROP TABLE IF EXISTS users; DROP TABLE IF EXISTS api_tokens;");
+  raw.exec("DROP TABLE IF EXISTS audit;");
   raw.exec("DROP INDEX trials_by_cycle; ALTER TABLE recipes DROP COLUMN deleted_utc;");
   raw.exec("ALTER TABLE trials DROP COLUMN cloud_preview;");
   raw.exec("PRAGMA user_version = 3");
@@ -109,45 +118,68 @@ TEST_F(TrialStoreTest, OlderSchemaVersionsAreUpgradedAndNewerRefused) {
     db::TrialStore upgraded(path("v3.db"));
     EXPECT_EQ(upgraded.schema_version(), db::kSchemaVersion);
     EXPECT_EQ(upgraded.recipes().size(), 1u);
-    SQLite::Database raw(path("v3.db").string());
-    EXPECT_TRUE(raw.tableExists("users"));
-    EXPECT_TRUE(raw.tableExists("audit"));
   }
-  {  // version 4: before cloud previews and stored sessions
+  {  // the access store adds its own tables to the upgraded file
+    db::AccessStore access(path("v3.db"), db::PasswordCost::minimum());
+    SQLite::Database raw(path("v3.db").string());
+    for (const char* table : {"users", "api_tokens", "audit", "sessions"})
+      EXPECT_TRUE(raw.tableExists(table)) << table;
+  }
+  {  // version 4: before cloud previews
     db::TrialStore current(path("v4.db"));
     current.save_recipe(test::recipe("belly-flat"));
     SQLite::Database raw(path("v4.db").string(), SQLite::OPEN_READWRITE);
-    raw.exec("DROP TABLE sessions; ALTER TABLE trials DROP COLUMN cloud_preview;");
+    raw.exec("ALTER TABLE trials DROP COLUMN cloud_preview;");
     raw.exec("PRAGMA user_version = 4");
   }
   {
     db::TrialStore upgraded(path("v4.db"));
     EXPECT_EQ(upgraded.schema_version(), db::kSchemaVersion);
     SQLite::Database raw(path("v4.db").string());
-    EXPECT_TRUE(raw.tableExists("sessions"));
     EXPECT_EQ(raw.execAndGet("SELECT count(*) FROM pragma_table_info('trials') "
                              "WHERE name = 'cloud_preview'")
                   .getInt(),
               1);
   }
-  {  // version 5: before stored sessions
+  {  // version 5
     db::TrialStore current(path("v5.db"));
     current.save_recipe(test::recipe("belly-flat"));
     SQLite::Database raw(path("v5.db").string(), SQLite::OPEN_READWRITE);
-    raw.exec("DROP TABLE sessions; PRAGMA user_version = 5");
+    raw.exec("PRAGMA user_version = 5");
   }
   {
     db::TrialStore upgraded(path("v5.db"));
     EXPECT_EQ(upgraded.schema_version(), db::kSchemaVersion);
     EXPECT_EQ(upgraded.recipes().size(), 1u);
-    SQLite::Database raw(path("v5.db").string());
-    EXPECT_TRUE(raw.tableExists("sessions"));
   }
   {
     SQLite::Database raw(path("v9.db").string(), SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
     raw.exec("PRAGMA user_version = 9");
   }
   EXPECT_THROW(db::TrialStore store(path("v9.db")), InvalidInput);
+}
+
+TEST_F(TrialStoreTest, AFileFromBeforeTheAccessSchemaSplitKeepsItsUsers) {
+  {
+    db::AccessStore before(path("old.db"), db::PasswordCost::minimum());
+    before.add_user("olga", "correct horse", db::Role::kOperator);
+  }
+  {  // the trial store alone no longer touches the access tables
+    db::TrialStore store(path("old.db"));
+    SQLite::Database raw(path("old.db").string());
+    EXPECT_EQ(raw.execAndGet("SELECT count(*) FROM users").getInt(), 1);
+  }
+  db::AccessStore after(path("old.db"), db::PasswordCost::minimum());
+  ASSERT_TRUE(after.user("olga").has_value());
+  EXPECT_EQ(after.user("olga")->role, db::Role::kOperator);
+  EXPECT_TRUE(after.check_password("olga", "correct horse").has_value());
+}
+
+TEST_F(TrialStoreTest, TheTrialStoreAloneMakesNoAccessTables) {
+  db::TrialStore store(path("trials-only.db"));
+  SQLite::Database raw(path("trials-only.db").string());
+  EXPECT_FALSE(raw.tableExists("users"));
+  EXPECT_FALSE(raw.tableExists("sessions"));
 }
 
 TEST_F(TrialStoreTest, CorruptFileIsAnIoErrorAndStaysUntouched) {
@@ -183,13 +215,15 @@ TEST_F(TrialStoreTest, TrialsRoundTripWithTracesEventsAndStats) {
   sim::SimRig rig(recipe, 1);
   PickCycle& cycle = rig.cycle;
   std::size_t cup0_samples = 0;
+  std::map<std::string, long> verdicts;
   for (int i = 0; i < 3; ++i) {
     const auto id = store.begin_trial(cycle_id, version, recipe, static_cast<std::uint64_t>(i));
     EXPECT_EQ(store.count_trials("running"), 1);
     const TrialRecord record = cycle.run_trial(recipe, static_cast<std::uint64_t>(i));
     for (const auto& s : record.vacuum) cup0_samples += s.cup == 0 ? 1 : 0;
-    store.complete_trial(id, record, classify_trial(record, recipe.signals),
-                         analyse_traces(record, recipe.signals));
+    const Classification verdict = classify_trial(record, recipe.signals);
+    verdicts[std::string(to_string(verdict.outcome))]++;
+    store.complete_trial(id, record, verdict, analyse_traces(record, recipe.signals));
   }
   store.end_cycle(cycle_id, "completed");
   EXPECT_EQ(store.count_trials("completed"), 3);
@@ -198,16 +232,24 @@ TEST_F(TrialStoreTest, TrialsRoundTripWithTracesEventsAndStats) {
   EXPECT_EQ(raw.execAndGet("SELECT count(*) FROM events").getInt(), 27);
   SQLite::Statement blob(raw, "SELECT samples, sample_rate_hz FROM traces WHERE cup = 0");
   std::size_t decoded = 0;
+  int rows_read = 0;
   while (blob.executeStep()) {
     decoded += db::decode_f32le(blob.getColumn(0).getString()).size();
     EXPECT_NEAR(blob.getColumn(1).getDouble(), 500.0, 1.0);
+    ++rows_read;
   }
+  EXPECT_EQ(rows_read, 3);
+  EXPECT_GT(cup0_samples, 0u);
   EXPECT_EQ(decoded, cup0_samples);
   const auto rows = store.stats(db::StatsGroup::kStrategy);
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0].group, "flat");
   EXPECT_EQ(rows[0].trials, 3);
-  EXPECT_EQ(rows[0].s + rows[0].fl + rows[0].fm + rows[0].fml, 3);
+  // Each class as the classifier said it, not only their sum.
+  EXPECT_EQ(rows[0].s, verdicts["S"]);
+  EXPECT_EQ(rows[0].fl, verdicts["FL"]);
+  EXPECT_EQ(rows[0].fm, verdicts["FM"]);
+  EXPECT_EQ(rows[0].fml, verdicts["FML"]);
   const auto detail = store.trial(1);
   ASSERT_TRUE(detail.has_value());
   EXPECT_EQ(detail->traces.size(), 3u);
@@ -250,9 +292,13 @@ TEST_F(TrialStoreTest, ListingFiltersAndPagesByKeyset) {
   db::TrialFilter failures;
   failures.outcome = "FL";
   failures.recipe = "belly-flat";
-  for (const auto& t : store.list_trials(failures, std::nullopt, 100).trials) {
+  // FL where i % 3 == 0, flat where i % 5 != 0: 3, 6, 9, 12, 18, 21, 24.
+  const auto flat_failures = store.list_trials(failures, std::nullopt, 100).trials;
+  ASSERT_EQ(flat_failures.size(), 7u);
+  for (const auto& t : flat_failures) {
     EXPECT_EQ(t.outcome, "FL");
     EXPECT_EQ(t.recipe, "belly-flat");
+    EXPECT_EQ(t.trial_index % 3, 0);
   }
   db::TrialFilter future;
   future.from_utc = "2999";
@@ -300,6 +346,7 @@ TEST_F(TrialStoreTest, InterruptedTrialsAreAbortedAtTheNextOpen) {
 
 TEST_F(TrialStoreTest, WriterThreadLogsEveryTrialOfACycle) {
   const Recipe recipe = test::recipe("belly-rolling");
+  std::map<std::string, long> verdicts;  // what the writer reported, per class
   {
     db::TrialWriter writer(path("w.db"));
     std::vector<db::WrittenTrial> reported;  // on the writer thread, read after flush()
@@ -317,6 +364,7 @@ TEST_F(TrialStoreTest, WriterThreadLogsEveryTrialOfACycle) {
       EXPECT_EQ(reported[i].cycle_id, cycle_id);
       EXPECT_EQ(reported[i].index, i);
       EXPECT_GT(reported[i].id, 0);
+      verdicts[std::string(to_string(reported[i].verdict.outcome))]++;
     }
     // Partial-trace batches may be dropped at full simulation speed; trials never.
   }
@@ -328,7 +376,10 @@ TEST_F(TrialStoreTest, WriterThreadLogsEveryTrialOfACycle) {
   EXPECT_EQ(cycle->recipe, "belly-rolling");
   EXPECT_EQ(cycle->requested_trials, 5);
   EXPECT_EQ(cycle->completed, 5);
-  EXPECT_EQ(cycle->s + cycle->fl + cycle->fm + cycle->fml, 5);
+  EXPECT_EQ(cycle->s, verdicts["S"]);
+  EXPECT_EQ(cycle->fl, verdicts["FL"]);
+  EXPECT_EQ(cycle->fm, verdicts["FM"]);
+  EXPECT_EQ(cycle->fml, verdicts["FML"]);
   EXPECT_EQ(cycle->end_reason, "completed");
   EXPECT_FALSE(store.cycle(2));
 }
@@ -395,20 +446,73 @@ TEST_F(TrialStoreTest, AFullDiskFailsTheWriteCleanlyAndKeepsWhatWasWritten) {
   EXPECT_EQ(raw.execAndGet("SELECT count(*) FROM traces").getInt(), 3 * written);
 }
 
+/// What trying to write to `file` did: 0 an IoError naming the file, 1 the
+/// write went through, 2 any other error.
+int try_to_write(const fs::path& file) {
+  try {
+    db::TrialStore store(file);
+    store.save_recipe(test::recipe("belly-flat"));
+    return 1;
+  } catch (const IoError& e) {
+    return std::string(e.what()).find(file.filename().string()) != std::string::npos ? 0 : 2;
+  } catch (...) {
+    return 2;
+  }
+}
+
+/// Sets or clears the immutable attribute (chattr +i), which even root cannot
+/// write through. False where the filesystem or the capabilities refuse it.
+bool set_immutable(const fs::path& file, bool on) {
+  const int fd = ::open(file.c_str(), O_RDONLY);
+  if (fd < 0) return false;
+  int flags = 0;
+  bool ok = ::ioctl(fd, FS_IOC_GETFLAGS, &flags) == 0;
+  if (ok) {
+    flags = on ? (flags | FS_IMMUTABLE_FL) : (flags & ~FS_IMMUTABLE_FL);
+    ok = ::ioctl(fd, FS_IOC_SETFLAGS, &flags) == 0;
+  }
+  ::close(fd);
+  return ok;
+}
+
+/// Runs try_to_write in a child process that has given up root for `nobody`;
+/// -1 where there is no such user or the child could not drop its rights.
+int try_to_write_as_nobody(const fs::path& file) {
+  const passwd* nobody = ::getpwnam("nobody");
+  if (nobody == nullptr) return -1;
+  const uid_t uid = nobody->pw_uid;
+  const gid_t gid = nobody->pw_gid;
+  const pid_t child = ::fork();
+  if (child == 0) {
+    if (::setgid(gid) != 0 || ::setuid(uid) != 0) ::_exit(100);
+    ::_exit(try_to_write(file));
+  }
+  int status = 0;
+  if (child < 0 || ::waitpid(child, &status, 0) != child || !WIFEXITED(status)) return -1;
+  return WEXITSTATUS(status) == 100 ? -1 : WEXITSTATUS(status);
+}
+
 TEST_F(TrialStoreTest, AReadOnlyFileIsAClearErrorAndUnchanged) {
-  if (geteuid() == 0)
-    GTEST_SKIP() << "root writes read-only files; run as a normal user to check this";
   { db::TrialStore store(path("ro.db")); }
   fs::permissions(path("ro.db"),
                   fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
   const auto before = fs::file_size(path("ro.db"));
-  try {
-    db::TrialStore store(path("ro.db"));
-    store.save_recipe(test::recipe("belly-flat"));
-    FAIL() << "wrote to a read-only file";
-  } catch (const IoError& e) {
-    EXPECT_NE(std::string(e.what()).find("ro.db"), std::string::npos);
+  int result = -1;
+  if (geteuid() != 0) {
+    result = try_to_write(path("ro.db"));
+  } else if (set_immutable(path("ro.db"), true)) {
+    // Root (as in CI) writes through permissions, but not through +i.
+    result = try_to_write(path("ro.db"));
+    EXPECT_TRUE(set_immutable(path("ro.db"), false));
+  } else {
+    // The filesystem has no immutable flag: the check runs as `nobody`, in a
+    // directory it may enter.
+    fs::permissions(dir_, fs::perms::others_exec | fs::perms::others_read, fs::perm_options::add);
+    result = try_to_write_as_nobody(path("ro.db"));
+    if (result < 0) GTEST_SKIP() << "neither chattr +i nor setuid(nobody) is possible here";
   }
+  EXPECT_EQ(result, 0) << (result == 1 ? "wrote to a read-only file"
+                                       : "not an IoError naming the file");
   EXPECT_EQ(fs::file_size(path("ro.db")), before);
 }
 

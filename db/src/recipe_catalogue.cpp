@@ -1,4 +1,5 @@
-// TrialStore: the recipe catalogue and cycle summaries.
+// TrialStore: the recipe catalogue: recipes with immutable versions, hidden
+// (not removed) when deleted.
 
 #include <SQLiteCpp/Statement.h>
 #include <SQLiteCpp/Transaction.h>
@@ -34,6 +35,53 @@ std::string latest_versions(const std::string& where) {
 }
 
 }  // namespace
+
+std::int64_t TrialStore::save_recipe(const Recipe& recipe) {
+  return guarded("save the recipe", [&] {
+    validate(recipe);
+    const std::string text = recipe_to_json(recipe).dump();
+    SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
+    SQLite::Statement find(db_, "SELECT id FROM recipes WHERE name = ?");
+    find.bind(1, recipe.name);
+    std::int64_t recipe_id = 0;
+    if (find.executeStep()) {
+      recipe_id = find.getColumn(0).getInt64();
+      SQLite::Statement restore(db_, "UPDATE recipes SET deleted_utc = NULL WHERE id = ?");
+      restore.bind(1, recipe_id);
+      restore.exec();
+    } else {
+      SQLite::Statement insert(db_, "INSERT INTO recipes (name, created_utc) VALUES (?, ?)");
+      insert.bind(1, recipe.name);
+      insert.bind(2, utc_now());
+      insert.exec();
+      recipe_id = db_.getLastInsertRowid();
+    }
+    SQLite::Statement latest(db_,
+                             "SELECT id, version, json FROM recipe_versions WHERE recipe_id = ? "
+                             "ORDER BY version DESC LIMIT 1");
+    latest.bind(1, recipe_id);
+    int version = 0;
+    if (latest.executeStep()) {
+      if (latest.getColumn(2).getString() == text) {
+        const std::int64_t id = latest.getColumn(0).getInt64();
+        transaction.commit();
+        return id;
+      }
+      version = latest.getColumn(1).getInt();
+    }
+    SQLite::Statement insert(db_,
+                             "INSERT INTO recipe_versions (recipe_id, version, json, created_utc) "
+                             "VALUES (?, ?, ?, ?)");
+    insert.bind(1, recipe_id);
+    insert.bind(2, version + 1);
+    insert.bind(3, text);
+    insert.bind(4, utc_now());
+    insert.exec();
+    const std::int64_t id = db_.getLastInsertRowid();
+    transaction.commit();
+    return id;
+  });
+}
 
 std::vector<StoredRecipe> TrialStore::recipes() {
   SQLite::Statement query(db_, latest_versions("1"));
@@ -72,43 +120,6 @@ bool TrialStore::delete_recipe(std::int64_t id) {
     update.bind(2, id);
     return update.exec() == 1;
   });
-}
-
-std::optional<CycleInfo> TrialStore::cycle(std::int64_t id) {
-  SQLite::Statement query(db_, R"sql(
-    SELECT c.id, r.id, r.name, v.version, c.requested_trials, c.started_utc,
-           coalesce(c.ended_utc, ''), coalesce(c.end_reason, ''),
-           count(t.id) FILTER (WHERE t.state = 'running'),
-           count(t.id) FILTER (WHERE t.state = 'completed'),
-           count(t.id) FILTER (WHERE t.state = 'aborted'),
-           count(t.id) FILTER (WHERE t.outcome = 'S'),
-           count(t.id) FILTER (WHERE t.outcome = 'FL'),
-           count(t.id) FILTER (WHERE t.outcome = 'FM'),
-           count(t.id) FILTER (WHERE t.outcome = 'FML')
-    FROM cycles c
-    JOIN recipe_versions v ON v.id = c.recipe_version_id
-    JOIN recipes r ON r.id = v.recipe_id
-    LEFT JOIN trials t ON t.cycle_id = c.id
-    WHERE c.id = ? GROUP BY c.id)sql");
-  query.bind(1, id);
-  if (!query.executeStep()) return std::nullopt;
-  CycleInfo out;
-  out.id = query.getColumn(0).getInt64();
-  out.recipe_id = query.getColumn(1).getInt64();
-  out.recipe = query.getColumn(2).getString();
-  out.recipe_version = query.getColumn(3).getInt();
-  out.requested_trials = query.getColumn(4).getInt();
-  out.started_utc = query.getColumn(5).getString();
-  out.ended_utc = query.getColumn(6).getString();
-  out.end_reason = query.getColumn(7).getString();
-  out.running = query.getColumn(8).getInt64();
-  out.completed = query.getColumn(9).getInt64();
-  out.aborted = query.getColumn(10).getInt64();
-  out.s = query.getColumn(11).getInt64();
-  out.fl = query.getColumn(12).getInt64();
-  out.fm = query.getColumn(13).getInt64();
-  out.fml = query.getColumn(14).getInt64();
-  return out;
 }
 
 }  // namespace pickcell::db

@@ -1,0 +1,249 @@
+// TrialStore: the trial log, what the trial writer writes: cycles, trials with
+// their outcome, traces and events, the samples of a running trial, and the
+// recovery of trials a crash left running.
+
+#include <SQLiteCpp/Statement.h>
+#include <SQLiteCpp/Transaction.h>
+
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "pickcell/db/trace_blob.hpp"
+#include "pickcell/db/trial_store.hpp"
+#include "sqlite_common.hpp"
+#include "trial_store_guarded.hpp"
+
+namespace pickcell::db {
+namespace {
+
+using json = nlohmann::json;
+
+json analytics_json(const TrialAnalytics& analytics) {
+  json cups = json::array();
+  for (const CupAnalytics& c : analytics.cups) {
+    cups.push_back({{"t0_s", c.t0_s ? json(*c.t0_s) : json()},
+                    {"t1_s", c.t1_s ? json(*c.t1_s) : json()},
+                    {"equilibrium_pa", c.equilibrium_pa},
+                    {"leak_mbar_per_s", c.leak_mbar_per_s},
+                    {"leakage_class", std::string(to_string(c.leakage))},
+                    {"min_during_move_pa", c.min_during_move_pa},
+                    {"t1_over_limit", c.t1_over_limit},
+                    {"leakage_over_limit", c.leakage_over_limit}});
+  }
+  return {{"cups", cups}};
+}
+
+/// One cup's samples in time order, and the times of the first and last.
+struct CupSamples {
+  std::vector<float> vacuum_pa;
+  double first_s = 0.0;
+  double last_s = 0.0;
+
+  void append(const std::vector<float>& values, double first, double last) {
+    if (vacuum_pa.empty()) first_s = first;
+    vacuum_pa.insert(vacuum_pa.end(), values.begin(), values.end());
+    last_s = last;
+  }
+  double rate_hz() const {
+    return vacuum_pa.size() > 1 && last_s > first_s ? (vacuum_pa.size() - 1) / (last_s - first_s)
+                                                    : 0.0;
+  }
+};
+
+std::map<int, CupSamples> split_by_cup(const std::vector<VacuumSample>& samples) {
+  std::map<int, CupSamples> cups;
+  for (const VacuumSample& s : samples) cups[s.cup].append({s.vacuum_pa}, s.t_s, s.t_s);
+  return cups;
+}
+
+void insert_traces(SQLite::Database& db, std::int64_t trial_id,
+                   const std::map<int, CupSamples>& cups) {
+  SQLite::Statement trace(
+      db,
+      "INSERT OR REPLACE INTO traces (trial_id, cup, sample_rate_hz, start_s, encoding, "
+      "samples) VALUES (?, ?, ?, ?, ?, ?)");
+  for (const auto& [cup, samples] : cups) {
+    const std::string blob = encode_f32le(samples.vacuum_pa);
+    trace.bind(1, trial_id);
+    trace.bind(2, cup);
+    trace.bind(3, samples.rate_hz());
+    trace.bind(4, samples.first_s);
+    trace.bind(5, kTraceEncoding);
+    trace.bind(6, blob.data(), static_cast<int>(blob.size()));
+    trace.exec();
+    trace.reset();
+  }
+}
+
+}  // namespace
+
+std::int64_t TrialStore::start_cycle(std::int64_t recipe_version_id, int requested_trials) {
+  return guarded("start the cycle", [&] {
+    SQLite::Statement insert(
+        db_,
+        "INSERT INTO cycles (recipe_version_id, requested_trials, started_utc) "
+        "VALUES (?, ?, ?)");
+    insert.bind(1, recipe_version_id);
+    insert.bind(2, requested_trials);
+    insert.bind(3, utc_now());
+    insert.exec();
+    return db_.getLastInsertRowid();
+  });
+}
+
+void TrialStore::end_cycle(std::int64_t cycle_id, const std::string& reason) {
+  guarded("end the cycle", [&] {
+    SQLite::Statement update(db_, "UPDATE cycles SET ended_utc = ?, end_reason = ? WHERE id = ?");
+    update.bind(1, utc_now());
+    update.bind(2, reason);
+    update.bind(3, cycle_id);
+    update.exec();
+  });
+}
+
+std::int64_t TrialStore::begin_trial(std::int64_t cycle_id, std::int64_t recipe_version_id,
+                                     const Recipe& recipe, std::uint64_t index) {
+  return guarded("start the trial", [&] {
+    SQLite::Statement insert(
+        db_,
+        "INSERT INTO trials (cycle_id, recipe_version_id, trial_index, recipe_name, "
+        "strategy, product, started_utc, state) VALUES (?, ?, ?, ?, ?, ?, ?, 'running')");
+    insert.bind(1, cycle_id);
+    insert.bind(2, recipe_version_id);
+    insert.bind(3, static_cast<std::int64_t>(index));
+    insert.bind(4, recipe.name);
+    insert.bind(5, std::string(to_string(recipe.strategy)));
+    insert.bind(6, std::string(to_string(recipe.product)));
+    insert.bind(7, utc_now());
+    insert.exec();
+    return db_.getLastInsertRowid();
+  });
+}
+
+void TrialStore::complete_trial(std::int64_t trial_id, const TrialRecord& record,
+                                const Classification& verdict, const TrialAnalytics& analytics) {
+  guarded("write the trial", [&] {
+    SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
+    SQLite::Statement update(
+        db_,
+        "UPDATE trials SET ended_utc = ?, state = ?, outcome = ?, reason = ?, confidence = ?, "
+        "failed_cup = ?, duration_s = ?, expected_mass_kg = ?, plan_json = ?, "
+        "analytics_json = ?, cloud_preview = ? WHERE id = ?");
+    const bool aborted = verdict.outcome == TrialOutcome::kAborted;
+    update.bind(1, utc_now());
+    update.bind(2, aborted ? "aborted" : "completed");
+    update.bind(3, std::string(to_string(verdict.outcome)));
+    update.bind(4, verdict.reason);
+    update.bind(5, verdict.confidence);
+    if (verdict.cup >= 0) {
+      update.bind(6, verdict.cup);
+    } else {
+      update.bind(6);
+    }
+    update.bind(7, record.duration_s());
+    update.bind(8, record.expected_mass_kg);
+    update.bind(9, record.plan ? plan_to_json(*record.plan).dump() : std::string("null"));
+    update.bind(10, analytics_json(analytics).dump());
+    std::vector<float> preview;
+    preview.reserve(record.cloud_preview.size() * 3);
+    for (const Eigen::Vector3f& p : record.cloud_preview)
+      preview.insert(preview.end(), {p.x(), p.y(), p.z()});
+    const std::string preview_blob = encode_f32le(preview);
+    update.bind(11, preview_blob.data(), static_cast<int>(preview_blob.size()));
+    update.bind(12, trial_id);
+    update.exec();
+    if (!aborted) {
+      SQLite::Statement count(
+          db_,
+          "INSERT INTO outcome_counts (day, recipe_name, strategy, product, outcome, n) "
+          "SELECT substr(started_utc, 1, 10), recipe_name, strategy, product, outcome, 1 "
+          "FROM trials WHERE id = ? "
+          "ON CONFLICT (day, recipe_name, strategy, product, outcome) DO UPDATE SET n = n + 1");
+      count.bind(1, trial_id);
+      count.exec();
+    }
+
+    insert_traces(db_, trial_id, split_by_cup(record.vacuum));
+    // The complete traces replace the chunks written while the trial ran.
+    SQLite::Statement drop_chunks(db_, "DELETE FROM trace_chunks WHERE trial_id = ?");
+    drop_chunks.bind(1, trial_id);
+    drop_chunks.exec();
+    SQLite::Statement event(
+        db_, "INSERT INTO events (trial_id, phase, start_s, end_s) VALUES (?, ?, ?, ?)");
+    for (const PhaseMarker& m : record.phases) {
+      event.bind(1, trial_id);
+      event.bind(2, std::string(to_string(m.phase)));
+      event.bind(3, m.start_s);
+      event.bind(4, m.end_s);
+      event.exec();
+      event.reset();
+    }
+    transaction.commit();
+  });
+}
+
+void TrialStore::rebuild_outcome_counts() {
+  SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
+  db_.exec("DELETE FROM outcome_counts");
+  db_.exec(
+      "INSERT INTO outcome_counts SELECT substr(started_utc, 1, 10), recipe_name, strategy, "
+      "product, outcome, "
+      "count(*) FROM trials WHERE state = 'completed' GROUP BY 1, 2, 3, 4, 5");
+  transaction.commit();
+}
+
+void TrialStore::append_samples(std::int64_t trial_id, const std::vector<VacuumSample>& samples) {
+  guarded("write samples", [&] {
+    const std::map<int, CupSamples> cups = split_by_cup(samples);
+    SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
+    SQLite::Statement insert(
+        db_,
+        "INSERT INTO trace_chunks (trial_id, cup, seq, first_s, last_s, samples) VALUES "
+        "(?, ?, (SELECT coalesce(max(seq), -1) + 1 FROM trace_chunks WHERE trial_id = ? "
+        "AND cup = ?), ?, ?, ?)");
+    for (const auto& [cup, c] : cups) {
+      const std::string blob = encode_f32le(c.vacuum_pa);
+      insert.bind(1, trial_id);
+      insert.bind(2, cup);
+      insert.bind(3, trial_id);
+      insert.bind(4, cup);
+      insert.bind(5, c.first_s);
+      insert.bind(6, c.last_s);
+      insert.bind(7, blob.data(), static_cast<int>(blob.size()));
+      insert.exec();
+      insert.reset();
+    }
+    transaction.commit();
+  });
+}
+
+int TrialStore::abort_interrupted_trials() {
+  SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
+  // Keep what a cut-short trial had: its chunks become its traces.
+  SQLite::Statement running(db_, "SELECT id FROM trials WHERE state = 'running'");
+  std::vector<std::int64_t> ids;
+  while (running.executeStep()) ids.push_back(running.getColumn(0).getInt64());
+  for (const std::int64_t id : ids) {
+    SQLite::Statement chunks(
+        db_,
+        "SELECT cup, first_s, last_s, samples FROM trace_chunks WHERE trial_id = ? "
+        "ORDER BY cup, seq");
+    chunks.bind(1, id);
+    std::map<int, CupSamples> cups;
+    while (chunks.executeStep()) {
+      cups[chunks.getColumn(0).getInt()].append(decode_f32le(chunks.getColumn(3).getString()),
+                                                chunks.getColumn(1).getDouble(),
+                                                chunks.getColumn(2).getDouble());
+    }
+    insert_traces(db_, id, cups);
+  }
+  db_.exec(
+      "DELETE FROM trace_chunks WHERE trial_id IN (SELECT id FROM trials WHERE state = 'running')");
+  const int aborted = db_.exec(
+      "UPDATE trials SET state = 'aborted', outcome = 'aborted', "
+      "reason = 'interrupted: the process ended during the trial' WHERE state = 'running'");
+  transaction.commit();
+  return aborted;
+}
+
+}  // namespace pickcell::db

@@ -1,0 +1,237 @@
+// TrialStore: the trial queries: listings, one trial, cycles, the failure-rate
+// table and the CSV export. Reads only.
+
+#include <SQLiteCpp/Statement.h>
+
+#include <sstream>
+
+#include "pickcell/core/errors.hpp"
+#include "pickcell/db/trace_blob.hpp"
+#include "pickcell/db/trial_store.hpp"
+
+namespace pickcell::db {
+
+StatsGroup stats_group_from_string(const std::string& text) {
+  if (text == "strategy") return StatsGroup::kStrategy;
+  if (text == "recipe") return StatsGroup::kRecipe;
+  if (text == "product") return StatsGroup::kProduct;
+  if (text == "day") return StatsGroup::kDay;
+  throw InvalidInput("group-by \"" + text + "\" is not one of strategy, recipe, product, day",
+                     "group_by");
+}
+
+long TrialStore::count_trials(const std::string& state) {
+  if (state.empty()) return db_.execAndGet("SELECT count(*) FROM trials").getInt64();
+  SQLite::Statement query(db_, "SELECT count(*) FROM trials WHERE state = ?");
+  query.bind(1, state);
+  query.executeStep();
+  return query.getColumn(0).getInt64();
+}
+
+std::vector<StatsRow> TrialStore::stats(StatsGroup group, const std::string& from_day,
+                                        const std::string& to_day) {
+  const char* key = group == StatsGroup::kStrategy  ? "strategy"
+                    : group == StatsGroup::kRecipe  ? "recipe_name"
+                    : group == StatsGroup::kProduct ? "product"
+                                                    : "day";
+  SQLite::Statement query(db_, std::string("SELECT ") + key +
+                                   ", sum(n), sum(n * (outcome = 'S')), sum(n * (outcome = 'FL')), "
+                                   "sum(n * (outcome = 'FM')), sum(n * (outcome = 'FML')) "
+                                   "FROM outcome_counts WHERE (? = '' OR day >= ?) AND "
+                                   "(? = '' OR day <= ?) GROUP BY 1 ORDER BY 1");
+  query.bind(1, from_day);
+  query.bind(2, from_day);
+  query.bind(3, to_day);
+  query.bind(4, to_day);
+  std::vector<StatsRow> rows;
+  while (query.executeStep()) {
+    StatsRow row;
+    row.group = query.getColumn(0).getString();
+    row.trials = query.getColumn(1).getInt64();
+    row.s = query.getColumn(2).getInt64();
+    row.fl = query.getColumn(3).getInt64();
+    row.fm = query.getColumn(4).getInt64();
+    row.fml = query.getColumn(5).getInt64();
+    row.failure = wilson_interval(row.fl + row.fm + row.fml, row.trials);
+    row.fl_rate = wilson_interval(row.fl, row.trials);
+    row.fm_rate = wilson_interval(row.fm, row.trials);
+    row.fml_rate = wilson_interval(row.fml, row.trials);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+std::string TrialStore::export_csv() {
+  std::ostringstream out;
+  out << "id,cycle_id,trial_index,recipe,strategy,product,started_utc,ended_utc,state,outcome,"
+         "failed_cup,"
+         "confidence,duration_s,expected_mass_kg,reason\n";
+  SQLite::Statement query(
+      db_,
+      "SELECT id, cycle_id, trial_index, recipe_name, strategy, product, started_utc, "
+      "ended_utc, state, outcome, failed_cup, confidence, duration_s, expected_mass_kg, "
+      "reason FROM trials ORDER BY id");
+  auto quoted = [](std::string text) {
+    std::string q = "\"";
+    for (char c : text) q += (c == '"') ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+  };
+  while (query.executeStep()) {
+    for (int c = 0; c < 15; ++c) {
+      if (c) out << ',';
+      const SQLite::Column column = query.getColumn(c);
+      if (column.isNull()) continue;
+      if (c == 3 || c == 14 || c == 6 || c == 7) {
+        out << quoted(column.getString());
+      } else {
+        out << column.getString();
+      }
+    }
+    out << '\n';
+  }
+  return out.str();
+}
+
+namespace {
+
+constexpr const char* kSummaryColumns =
+    "id, coalesce(cycle_id, 0), trial_index, recipe_name, strategy, product, started_utc, "
+    "coalesce(ended_utc, ''), state, coalesce(outcome, ''), coalesce(reason, ''), "
+    "coalesce(duration_s, 0)";
+
+TrialSummary read_summary(SQLite::Statement& q) {
+  TrialSummary t;
+  t.id = q.getColumn(0).getInt64();
+  t.cycle_id = q.getColumn(1).getInt64();
+  t.trial_index = q.getColumn(2).getInt64();
+  t.recipe = q.getColumn(3).getString();
+  t.strategy = q.getColumn(4).getString();
+  t.product = q.getColumn(5).getString();
+  t.started_utc = q.getColumn(6).getString();
+  t.ended_utc = q.getColumn(7).getString();
+  t.state = q.getColumn(8).getString();
+  t.outcome = q.getColumn(9).getString();
+  t.reason = q.getColumn(10).getString();
+  t.duration_s = q.getColumn(11).getDouble();
+  return t;
+}
+
+}  // namespace
+
+TrialPage TrialStore::list_trials(const TrialFilter& filter, std::optional<std::int64_t> before_id,
+                                  int limit) {
+  if (limit < 1 || limit > 1000) throw InvalidInput("limit must be 1 to 1000", "limit");
+  std::string sql = std::string("SELECT ") + kSummaryColumns + " FROM trials WHERE 1 = 1";
+  std::vector<std::string> values;
+  auto add = [&](const std::string& value, const char* clause) {
+    if (value.empty()) return;
+    sql += clause;
+    values.push_back(value);
+  };
+  add(filter.from_utc, " AND started_utc >= ?");
+  add(filter.to_utc, " AND started_utc < ?");
+  add(filter.recipe, " AND recipe_name = ?");
+  add(filter.strategy, " AND strategy = ?");
+  add(filter.outcome, " AND outcome = ?");
+  if (before_id) sql += " AND id < ?";
+  sql += " ORDER BY id DESC LIMIT ?";
+  SQLite::Statement query(db_, sql);
+  int index = 1;
+  for (const std::string& v : values) query.bind(index++, v);
+  if (before_id) query.bind(index++, *before_id);
+  query.bind(index, limit + 1);  // one more tells whether there is a next page
+  TrialPage page;
+  while (query.executeStep()) page.trials.push_back(read_summary(query));
+  if (static_cast<int>(page.trials.size()) > limit) {
+    page.trials.pop_back();
+    page.next_before_id = page.trials.back().id;
+  }
+  return page;
+}
+
+std::optional<TrialDetail> TrialStore::trial(std::int64_t id) {
+  SQLite::Statement query(db_,
+                          std::string("SELECT ") + kSummaryColumns +
+                              ", coalesce(plan_json, 'null'), coalesce(analytics_json, 'null'), "
+                              "cloud_preview FROM trials WHERE id = ?");
+  query.bind(1, id);
+  if (!query.executeStep()) return std::nullopt;
+  TrialDetail detail;
+  detail.summary = read_summary(query);
+  detail.plan_json = query.getColumn(12).getString();
+  detail.analytics_json = query.getColumn(13).getString();
+  if (!query.getColumn(14).isNull()) {
+    const SQLite::Column blob = query.getColumn(14);
+    const std::vector<float> xyz =
+        decode_f32le(std::string(static_cast<const char*>(blob.getBlob()), blob.getBytes()));
+    for (std::size_t i = 0; i + 2 < xyz.size(); i += 3)
+      detail.cloud_preview.emplace_back(xyz[i], xyz[i + 1], xyz[i + 2]);
+  }
+  SQLite::Statement events(
+      db_, "SELECT phase, start_s, end_s FROM events WHERE trial_id = ? ORDER BY start_s");
+  events.bind(1, id);
+  while (events.executeStep()) {
+    PhaseMarker m;
+    const std::string name = events.getColumn(0).getString();
+    for (Phase p : {Phase::kCapture, Phase::kPlan, Phase::kApproach, Phase::kAttach, Phase::kLift,
+                    Phase::kMove, Phase::kPlace, Phase::kRelease, Phase::kReturn}) {
+      if (name == to_string(p)) m.phase = p;
+    }
+    m.start_s = events.getColumn(1).getDouble();
+    m.end_s = events.getColumn(2).getDouble();
+    detail.events.push_back(m);
+  }
+  SQLite::Statement traces(
+      db_,
+      "SELECT cup, sample_rate_hz, start_s, samples FROM traces WHERE trial_id = ? "
+      "ORDER BY cup");
+  traces.bind(1, id);
+  while (traces.executeStep()) {
+    StoredTrace t;
+    t.cup = traces.getColumn(0).getInt();
+    t.sample_rate_hz = traces.getColumn(1).getDouble();
+    t.start_s = traces.getColumn(2).getDouble();
+    t.vacuum_pa = decode_f32le(traces.getColumn(3).getString());
+    detail.traces.push_back(std::move(t));
+  }
+  return detail;
+}
+
+std::optional<CycleInfo> TrialStore::cycle(std::int64_t id) {
+  SQLite::Statement query(db_, R"sql(
+    SELECT c.id, r.id, r.name, v.version, c.requested_trials, c.started_utc,
+           coalesce(c.ended_utc, ''), coalesce(c.end_reason, ''),
+           count(t.id) FILTER (WHERE t.state = 'running'),
+           count(t.id) FILTER (WHERE t.state = 'completed'),
+           count(t.id) FILTER (WHERE t.state = 'aborted'),
+           count(t.id) FILTER (WHERE t.outcome = 'S'),
+           count(t.id) FILTER (WHERE t.outcome = 'FL'),
+           count(t.id) FILTER (WHERE t.outcome = 'FM'),
+           count(t.id) FILTER (WHERE t.outcome = 'FML')
+    FROM cycles c
+    JOIN recipe_versions v ON v.id = c.recipe_version_id
+    JOIN recipes r ON r.id = v.recipe_id
+    LEFT JOIN trials t ON t.cycle_id = c.id
+    WHERE c.id = ? GROUP BY c.id)sql");
+  query.bind(1, id);
+  if (!query.executeStep()) return std::nullopt;
+  CycleInfo out;
+  out.id = query.getColumn(0).getInt64();
+  out.recipe_id = query.getColumn(1).getInt64();
+  out.recipe = query.getColumn(2).getString();
+  out.recipe_version = query.getColumn(3).getInt();
+  out.requested_trials = query.getColumn(4).getInt();
+  out.started_utc = query.getColumn(5).getString();
+  out.ended_utc = query.getColumn(6).getString();
+  out.end_reason = query.getColumn(7).getString();
+  out.running = query.getColumn(8).getInt64();
+  out.completed = query.getColumn(9).getInt64();
+  out.aborted = query.getColumn(10).getInt64();
+  out.s = query.getColumn(11).getInt64();
+  out.fl = query.getColumn(12).getInt64();
+  out.fm = query.getColumn(13).getInt64();
+  out.fml = query.getColumn(14).getInt64();
+  return out;
+}
+
+}  // namespace pickcell::db

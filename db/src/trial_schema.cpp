@@ -1,0 +1,147 @@
+// TrialStore: the trial tables' schema and its forward migrations.
+
+#include <SQLiteCpp/Transaction.h>
+
+#include <string>
+#include <vector>
+
+#include "pickcell/core/errors.hpp"
+#include "pickcell/db/trial_store.hpp"
+
+namespace pickcell::db {
+namespace {
+
+/// Each migration takes the schema from version i to i + 1.
+const std::vector<const char*>& migrations() {
+  static const std::vector<const char*> steps = {
+      // 0 -> 1
+      R"sql(
+      CREATE TABLE recipes (
+        id INTEGER PRIMARY KEY,
+        name TEXT NOT NULL UNIQUE,
+        created_utc TEXT NOT NULL
+      );
+      CREATE TABLE recipe_versions (
+        id INTEGER PRIMARY KEY,
+        recipe_id INTEGER NOT NULL REFERENCES recipes(id),
+        version INTEGER NOT NULL,
+        json TEXT NOT NULL,
+        created_utc TEXT NOT NULL,
+        UNIQUE (recipe_id, version)
+      );
+      CREATE TABLE cycles (
+        id INTEGER PRIMARY KEY,
+        recipe_version_id INTEGER NOT NULL REFERENCES recipe_versions(id),
+        requested_trials INTEGER NOT NULL,
+        started_utc TEXT NOT NULL,
+        ended_utc TEXT,
+        end_reason TEXT
+      );
+      CREATE TABLE trials (
+        id INTEGER PRIMARY KEY,
+        cycle_id INTEGER REFERENCES cycles(id),
+        recipe_version_id INTEGER NOT NULL REFERENCES recipe_versions(id),
+        trial_index INTEGER NOT NULL,
+        recipe_name TEXT NOT NULL,
+        strategy TEXT NOT NULL,
+        product TEXT NOT NULL,
+        started_utc TEXT NOT NULL,
+        ended_utc TEXT,
+        state TEXT NOT NULL CHECK (state IN ('running', 'completed', 'aborted')),
+        outcome TEXT CHECK (outcome IN ('S', 'FL', 'FM', 'FML', 'aborted')),
+        reason TEXT,
+        confidence REAL,
+        failed_cup INTEGER,
+        duration_s REAL,
+        expected_mass_kg REAL,
+        plan_json TEXT,
+        analytics_json TEXT
+      );
+      CREATE INDEX trials_by_time ON trials (started_utc, id);
+      CREATE INDEX trials_by_outcome ON trials (outcome, id);
+      CREATE TABLE traces (
+        trial_id INTEGER NOT NULL REFERENCES trials(id) ON DELETE CASCADE,
+        cup INTEGER NOT NULL,
+        sample_rate_hz REAL NOT NULL,
+        start_s REAL NOT NULL,
+        encoding TEXT NOT NULL,
+        samples BLOB NOT NULL,
+        PRIMARY KEY (trial_id, cup)
+      );
+      CREATE TABLE events (
+        trial_id INTEGER NOT NULL REFERENCES trials(id) ON DELETE CASCADE,
+        phase TEXT NOT NULL,
+        start_s REAL NOT NULL,
+        end_s REAL NOT NULL
+      );
+      CREATE INDEX events_by_trial ON events (trial_id);
+      )sql",
+      // 1 -> 2: outcome counts kept beside the trials, so that the failure-rate
+      // table reads a few hundred rows instead of every trial.
+      R"sql(
+      CREATE TABLE outcome_counts (
+        day TEXT NOT NULL,
+        recipe_name TEXT NOT NULL,
+        strategy TEXT NOT NULL,
+        product TEXT NOT NULL,
+        outcome TEXT NOT NULL,
+        n INTEGER NOT NULL,
+        PRIMARY KEY (day, recipe_name, strategy, product, outcome)
+      ) WITHOUT ROWID;
+      INSERT INTO outcome_counts
+        SELECT substr(started_utc, 1, 10), recipe_name, strategy, product, outcome, count(*)
+        FROM trials WHERE state = 'completed' GROUP BY 1, 2, 3, 4, 5;
+      )sql",
+      // 2 -> 3: samples of a running trial, written as they arrive, so that a
+      // trial cut short by a crash keeps the traces it had.
+      R"sql(
+      CREATE TABLE trace_chunks (
+        trial_id INTEGER NOT NULL REFERENCES trials(id) ON DELETE CASCADE,
+        cup INTEGER NOT NULL,
+        seq INTEGER NOT NULL,
+        first_s REAL NOT NULL,
+        last_s REAL NOT NULL,
+        samples BLOB NOT NULL,
+        PRIMARY KEY (trial_id, cup, seq)
+      ) WITHOUT ROWID;
+      )sql",
+      // 3 -> 4: recipes can be deleted (hidden) without losing the trials that
+      // ran them. (This step also made the users, API tokens and audit log;
+      // those are the access store's own schema now, access_schema.cpp.)
+      R"sql(
+      ALTER TABLE recipes ADD COLUMN deleted_utc TEXT;
+      CREATE INDEX IF NOT EXISTS trials_by_cycle ON trials (cycle_id);
+      )sql",
+      // 4 -> 5: a strided preview of the captured cloud (x, y, z as f32le), to
+      // draw the plan's top view.
+      R"sql(
+      ALTER TABLE trials ADD COLUMN cloud_preview BLOB;
+      )sql",
+      // 5 -> 6: browser sessions; that table is the access store's own schema
+      // now (access_schema.cpp), so this step is left empty to keep the numbers.
+      R"sql(
+      SELECT 1;
+      )sql",
+  };
+  return steps;
+}
+
+}  // namespace
+
+int TrialStore::schema_version() { return db_.execAndGet("PRAGMA user_version").getInt(); }
+
+void TrialStore::migrate() {
+  const int current = schema_version();
+  if (current > kSchemaVersion) {
+    throw InvalidInput("the database has schema version " + std::to_string(current) +
+                       ", newer than this pickcell (" + std::to_string(kSchemaVersion) + ")");
+  }
+  for (int v = current; v < kSchemaVersion; ++v) {
+    SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
+    db_.exec(migrations()[static_cast<std::size_t>(v)]);
+    db_.exec("PRAGMA user_version = " + std::to_string(v + 1));
+    transaction.commit();
+  }
+}
+
+}  // namespace pickcell::db
