@@ -1,5 +1,6 @@
 # pickcell_core: pure logic. Links only Eigen, OpenCV and PCL; no sockets, files or threads.
 add_library(pickcell_core
+  src/classify/piece_mass.cpp
   src/classify/trace_analytics.cpp
   src/classify/trial_classifier.cpp
   src/cup_contact.cpp

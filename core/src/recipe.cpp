@@ -49,12 +49,13 @@ const std::vector<NumberField>& number_fields() {
     {"/place/position_m/1",         [](Recipe& r) -> double& { return r.place.position_m.y(); },        -3.0,  3.0, "m"},
     {"/place/position_m/2",         [](Recipe& r) -> double& { return r.place.position_m.z(); },        -3.0,  3.0, "m"},
     {"/signals/part_present_pa",    [](Recipe& r) -> double& { return r.signals.part_present_pa; },     0.0,   9e4, "Pa"},
-    {"/signals/hold_pa",            [](Recipe& r) -> double& { return r.signals.hold_pa; },             5e2,   9e4, "Pa"},
-    {"/signals/hold_hysteresis_pa", [](Recipe& r) -> double& { return r.signals.hold_hysteresis_pa; },  0.0,   5e4, "Pa"},
+    {"/signals/seal_pa",            [](Recipe& r) -> double& { return r.signals.seal_pa; },             5e2,   9e4, "Pa"},
+    {"/signals/seal_hysteresis_pa", [](Recipe& r) -> double& { return r.signals.seal_hysteresis_pa; },  0.0,   5e4, "Pa"},
     {"/signals/double_lift_ratio",  [](Recipe& r) -> double& { return r.signals.double_lift_ratio; },   1.05,  5.0, ""},
     {"/signals/t1_limit_s",         [](Recipe& r) -> double& { return r.signals.t1_limit_s; },          0.01,  10.0, "s"},
     {"/signals/leak_limit_mbar_per_s", [](Recipe& r) -> double& { return r.signals.leak_limit_mbar_per_s; }, 1.0, 1000.0, "mbar/s"},
     {"/place/yaw_deg",              [](Recipe& r) -> double& { return r.place.yaw_rad; },               -180.0, 180.0, "deg", kDegToRad},
+    {"/piece/density_kg_per_m3",    [](Recipe& r) -> double& { return r.piece.density_kg_per_m3; },     300.0, 2500.0, "kg/m3"},
   };
   // clang-format on
   return fields;
@@ -111,6 +112,32 @@ void validate_name(const std::string& name) {
                          "/name");
     }
   }
+}
+
+/// Older names of fields, as (old, current) JSON keys under `signals`: recipes
+/// saved before the level names were made unambiguous read as before.
+constexpr std::array<std::pair<std::string_view, std::string_view>, 2> kRenamedSignals = {{
+    {"hold_pa", "seal_pa"},
+    {"hold_hysteresis_pa", "seal_hysteresis_pa"},
+}};
+
+json with_current_key_names(const json& value) {
+  const auto signals = value.find("signals");
+  if (signals == value.end() || !signals->is_object()) return value;
+  json out = value;
+  json& s = out["signals"];
+  for (const auto& [old_key, key] : kRenamedSignals) {
+    const auto old_value = s.find(old_key);
+    if (old_value == s.end()) continue;
+    if (s.contains(key)) {
+      throw InvalidInput("signals/" + std::string(old_key) + " is the old name of signals/" +
+                             std::string(key) + "; give only one of them",
+                         "/signals/" + std::string(old_key));
+    }
+    s[std::string(key)] = *old_value;
+    s.erase(std::string(old_key));
+  }
+  return out;
 }
 
 }  // namespace
@@ -177,14 +204,14 @@ void validate(const Recipe& recipe) {
                        "/gripper/spacing_m");
   }
   const SignalThresholds& v = recipe.signals;
-  if (v.hold_hysteresis_pa >= v.hold_pa) {
-    throw InvalidInput("signals/hold_hysteresis_pa = " + format_number(v.hold_hysteresis_pa) +
-                           " Pa must be below hold_pa = " + format_number(v.hold_pa) + " Pa",
-                       "/signals/hold_hysteresis_pa");
+  if (v.seal_hysteresis_pa >= v.seal_pa) {
+    throw InvalidInput("signals/seal_hysteresis_pa = " + format_number(v.seal_hysteresis_pa) +
+                           " Pa must be below seal_pa = " + format_number(v.seal_pa) + " Pa",
+                       "/signals/seal_hysteresis_pa");
   }
-  if (v.part_present_pa > v.hold_pa) {
+  if (v.part_present_pa > v.seal_pa) {
     throw InvalidInput("signals/part_present_pa = " + format_number(v.part_present_pa) +
-                           " Pa must not exceed hold_pa = " + format_number(v.hold_pa) + " Pa",
+                           " Pa must not exceed seal_pa = " + format_number(v.seal_pa) + " Pa",
                        "/signals/part_present_pa");
   }
   const RollingParams& r = recipe.rolling;
@@ -196,8 +223,9 @@ void validate(const Recipe& recipe) {
   }
 }
 
-Recipe recipe_from_json(const json& value) {
-  if (!value.is_object()) throw InvalidInput("a recipe must be a JSON object", "");
+Recipe recipe_from_json(const json& input) {
+  if (!input.is_object()) throw InvalidInput("a recipe must be a JSON object", "");
+  const json value = with_current_key_names(input);
 
   std::set<std::string, std::less<>> known(kStringFields.begin(), kStringFields.end());
   for (const NumberField& field : number_fields()) known.emplace(field.pointer);

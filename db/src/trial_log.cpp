@@ -75,6 +75,28 @@ void insert_traces(SQLite::Database& db, std::int64_t trial_id,
   }
 }
 
+/// The payload trace, like a cup's: evenly sampled from `start_s`.
+void insert_payload(SQLite::Database& db, std::int64_t trial_id,
+                    const std::vector<PayloadSample>& payload) {
+  if (payload.empty()) return;
+  CupSamples samples;
+  for (const PayloadSample& p : payload) samples.append({p.mass_kg}, p.t_s, p.t_s);
+  const std::string blob = encode_f32le(samples.vacuum_pa);
+  SQLite::Statement insert(db,
+                           "INSERT OR REPLACE INTO payload_traces (trial_id, sample_rate_hz, "
+                           "start_s, encoding, samples) VALUES (?, ?, ?, ?, ?)");
+  insert.bind(1, trial_id);
+  insert.bind(2, samples.rate_hz());
+  insert.bind(3, samples.first_s);
+  insert.bind(4, kTraceEncoding);
+  insert.bind(5, blob.data(), static_cast<int>(blob.size()));
+  insert.exec();
+}
+
+constexpr const char* kCountOutcomes =
+    "INSERT INTO outcome_counts SELECT substr(started_utc, 1, 10), recipe_name, strategy, "
+    "product, outcome, count(*) FROM trials WHERE state = 'completed' GROUP BY 1, 2, 3, 4, 5";
+
 }  // namespace
 
 std::int64_t TrialStore::start_cycle(std::int64_t recipe_version_id, int requested_trials) {
@@ -128,7 +150,7 @@ void TrialStore::complete_trial(std::int64_t trial_id, const TrialRecord& record
         db_,
         "UPDATE trials SET ended_utc = ?, state = ?, outcome = ?, reason = ?, confidence = ?, "
         "failed_cup = ?, duration_s = ?, expected_mass_kg = ?, plan_json = ?, "
-        "analytics_json = ?, cloud_preview = ? WHERE id = ?");
+        "analytics_json = ?, cloud_preview = ?, plan_time_s = ? WHERE id = ?");
     const bool aborted = verdict.outcome == TrialOutcome::kAborted;
     update.bind(1, utc_now());
     update.bind(2, aborted ? "aborted" : "completed");
@@ -150,7 +172,12 @@ void TrialStore::complete_trial(std::int64_t trial_id, const TrialRecord& record
       preview.insert(preview.end(), {p.x(), p.y(), p.z()});
     const std::string preview_blob = encode_f32le(preview);
     update.bind(11, preview_blob.data(), static_cast<int>(preview_blob.size()));
-    update.bind(12, trial_id);
+    if (record.plan && record.plan->timing.total_ms > 0.0) {
+      update.bind(12, record.plan->timing.total_ms / 1000.0);
+    } else {
+      update.bind(12);
+    }
+    update.bind(13, trial_id);
     update.exec();
     if (!aborted) {
       SQLite::Statement count(
@@ -164,6 +191,7 @@ void TrialStore::complete_trial(std::int64_t trial_id, const TrialRecord& record
     }
 
     insert_traces(db_, trial_id, split_by_cup(record.vacuum));
+    insert_payload(db_, trial_id, record.payload);
     // The complete traces replace the chunks written while the trial ran.
     SQLite::Statement drop_chunks(db_, "DELETE FROM trace_chunks WHERE trial_id = ?");
     drop_chunks.bind(1, trial_id);
@@ -185,11 +213,34 @@ void TrialStore::complete_trial(std::int64_t trial_id, const TrialRecord& record
 void TrialStore::rebuild_outcome_counts() {
   SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
   db_.exec("DELETE FROM outcome_counts");
-  db_.exec(
-      "INSERT INTO outcome_counts SELECT substr(started_utc, 1, 10), recipe_name, strategy, "
-      "product, outcome, "
-      "count(*) FROM trials WHERE state = 'completed' GROUP BY 1, 2, 3, 4, 5");
+  db_.exec(kCountOutcomes);
   transaction.commit();
+}
+
+void TrialStore::write_reclassified(const std::vector<Reclassified>& verdicts) {
+  guarded("write the new classifications", [&] {
+    SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
+    SQLite::Statement update(db_,
+                             "UPDATE trials SET outcome = ?, reason = ?, confidence = ?, "
+                             "failed_cup = ? WHERE id = ? AND state = 'completed'");
+    for (const Reclassified& r : verdicts) {
+      update.bind(1, std::string(to_string(r.verdict.outcome)));
+      update.bind(2, r.verdict.reason);
+      update.bind(3, r.verdict.confidence);
+      if (r.verdict.cup >= 0) {
+        update.bind(4, r.verdict.cup);
+      } else {
+        update.bind(4);
+      }
+      update.bind(5, r.id);
+      update.exec();
+      update.reset();
+    }
+    // The counts follow the trials in the same transaction.
+    db_.exec("DELETE FROM outcome_counts");
+    db_.exec(kCountOutcomes);
+    transaction.commit();
+  });
 }
 
 void TrialStore::append_samples(std::int64_t trial_id, const std::vector<VacuumSample>& samples) {

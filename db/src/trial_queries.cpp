@@ -3,6 +3,8 @@
 
 #include <SQLiteCpp/Statement.h>
 
+#include <algorithm>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "pickcell/core/errors.hpp"
@@ -10,6 +12,21 @@
 #include "pickcell/db/trial_store.hpp"
 
 namespace pickcell::db {
+namespace {
+
+std::optional<StoredPayload> read_payload(SQLite::Database& db, std::int64_t trial_id) {
+  SQLite::Statement query(
+      db, "SELECT sample_rate_hz, start_s, samples FROM payload_traces WHERE trial_id = ?");
+  query.bind(1, trial_id);
+  if (!query.executeStep()) return std::nullopt;
+  StoredPayload p;
+  p.sample_rate_hz = query.getColumn(0).getDouble();
+  p.start_s = query.getColumn(1).getDouble();
+  p.mass_kg = decode_f32le(query.getColumn(2).getString());
+  return p;
+}
+
+}  // namespace
 
 StatsGroup stats_group_from_string(const std::string& text) {
   if (text == "strategy") return StatsGroup::kStrategy;
@@ -194,7 +211,78 @@ std::optional<TrialDetail> TrialStore::trial(std::int64_t id) {
     t.vacuum_pa = decode_f32le(traces.getColumn(3).getString());
     detail.traces.push_back(std::move(t));
   }
+  detail.payload = read_payload(db_, id);
+  SQLite::Statement plan_time(db_, "SELECT plan_time_s FROM trials WHERE id = ?");
+  plan_time.bind(1, id);
+  if (plan_time.executeStep() && !plan_time.getColumn(0).isNull())
+    detail.plan_time_s = plan_time.getColumn(0).getDouble();
   return detail;
+}
+
+std::vector<std::int64_t> TrialStore::completed_trial_ids(const TrialSelection& selection) {
+  SQLite::Statement query(db_,
+                          "SELECT id FROM trials WHERE state = 'completed' "
+                          "AND (?1 = '' OR substr(started_utc, 1, 10) >= ?1) "
+                          "AND (?2 = '' OR substr(started_utc, 1, 10) <= ?2) "
+                          "AND (?3 = '' OR recipe_name = ?3) ORDER BY id");
+  query.bind(1, selection.from_day);
+  query.bind(2, selection.to_day);
+  query.bind(3, selection.recipe);
+  std::vector<std::int64_t> ids;
+  while (query.executeStep()) ids.push_back(query.getColumn(0).getInt64());
+  return ids;
+}
+
+std::optional<StoredSignals> TrialStore::trial_signals(std::int64_t id) {
+  const auto detail = trial(id);
+  if (!detail) return std::nullopt;
+  StoredSignals out;
+  out.id = id;
+  out.recipe = detail->summary.recipe;
+  out.started_utc = detail->summary.started_utc;
+  out.outcome = detail->summary.outcome;
+  out.reason = detail->summary.reason;
+  SQLite::Statement row(db_,
+                        "SELECT recipe_version_id, coalesce(expected_mass_kg, 0) FROM trials "
+                        "WHERE id = ?");
+  row.bind(1, id);
+  row.executeStep();
+  out.recipe_version_id = row.getColumn(0).getInt64();
+  TrialRecord& r = out.record;
+  r.index = static_cast<std::uint64_t>(detail->summary.trial_index);
+  r.recipe_name = detail->summary.recipe;
+  r.end = detail->summary.state == "completed" ? TrialEnd::kCompleted : TrialEnd::kAborted;
+  r.expected_mass_kg = row.getColumn(1).getDouble();
+  r.phases = detail->events;
+  if (!r.phases.empty()) {
+    r.start_s = r.phases.front().start_s;
+    r.end_s = r.phases.back().end_s;
+  }
+  // The cycle's record holds the samples in time order, cups interleaved.
+  for (const StoredTrace& t : detail->traces) {
+    const double dt = t.sample_rate_hz > 0.0 ? 1.0 / t.sample_rate_hz : 0.0;
+    for (std::size_t k = 0; k < t.vacuum_pa.size(); ++k) {
+      r.vacuum.push_back({t.start_s + static_cast<double>(k) * dt, static_cast<std::uint8_t>(t.cup),
+                          t.vacuum_pa[k]});
+    }
+  }
+  std::stable_sort(r.vacuum.begin(), r.vacuum.end(),
+                   [](const VacuumSample& a, const VacuumSample& b) { return a.t_s < b.t_s; });
+  if (detail->payload) {
+    out.has_payload = true;
+    const StoredPayload& p = *detail->payload;
+    const double dt = p.sample_rate_hz > 0.0 ? 1.0 / p.sample_rate_hz : 0.0;
+    for (std::size_t k = 0; k < p.mass_kg.size(); ++k)
+      r.payload.push_back({p.start_s + static_cast<double>(k) * dt, p.mass_kg[k]});
+  }
+  return out;
+}
+
+Recipe TrialStore::recipe_version(std::int64_t version_id) {
+  SQLite::Statement query(db_, "SELECT json FROM recipe_versions WHERE id = ?");
+  query.bind(1, version_id);
+  if (!query.executeStep()) throw NotFound("no recipe version " + std::to_string(version_id));
+  return recipe_from_json(nlohmann::json::parse(query.getColumn(0).getString()));
 }
 
 std::optional<CycleInfo> TrialStore::cycle(std::int64_t id) {

@@ -122,6 +122,18 @@ const std::vector<const char*>& migrations() {
       R"sql(
       SELECT 1;
       )sql",
+      // 6 -> 7: each trial's payload trace (the load cell's reading), so that
+      // stored trials can be classified again, and its plan's time.
+      R"sql(
+      ALTER TABLE trials ADD COLUMN plan_time_s REAL;
+      CREATE TABLE payload_traces (
+        trial_id INTEGER PRIMARY KEY REFERENCES trials(id) ON DELETE CASCADE,
+        sample_rate_hz REAL NOT NULL,
+        start_s REAL NOT NULL,
+        encoding TEXT NOT NULL,
+        samples BLOB NOT NULL
+      );
+      )sql",
   };
   return steps;
 }

@@ -54,7 +54,7 @@ TrialAnalytics analyse_traces(const TrialRecord& record, const SignalThresholds&
       if (s.cup != c) continue;
       if (s.t_s >= valve_on) {
         if (!cup.t0_s && s.vacuum_pa >= thresholds.part_present_pa) cup.t0_s = s.t_s - valve_on;
-        if (!cup.t1_s && s.vacuum_pa >= thresholds.hold_pa) cup.t1_s = s.t_s - valve_on;
+        if (!cup.t1_s && s.vacuum_pa >= thresholds.seal_pa) cup.t1_s = s.t_s - valve_on;
       }
       if (s.t_s <= settle_end && s.t_s >= settle_end - 0.2) settle.push_back(s.vacuum_pa);
       if (move && s.t_s >= move->start_s && s.t_s <= move->end_s) {

@@ -63,22 +63,6 @@ double piece_area_m2(const GraspPlan& plan, const Points& cloud, const EdgeModel
 
 }  // namespace
 
-double nominal_thickness_m(ProductKind product) {
-  switch (product) {
-    case ProductKind::kBellySkin:
-      return 0.040;
-    case ProductKind::kBelly:
-      return 0.030;
-    case ProductKind::kLoin:
-      return 0.060;
-    case ProductKind::kBack:
-      return 0.050;
-    case ProductKind::kOther:
-      return 0.040;
-  }
-  return 0.04;
-}
-
 PickCycle::PickCycle(CellPorts ports, CycleSettings settings, const EdgeModel& edge_model)
     : ports_(ports), settings_(settings), edge_model_(edge_model) {}
 
@@ -129,6 +113,11 @@ TrialRecord PickCycle::run_trial(const Recipe& recipe, std::uint64_t index,
     PhaseScope phase(Phase::kCapture, record, ports_, observer);
     frame = ports_.camera.capture();
   }
+  std::optional<double> thickness_m;
+  if (frame.status == PortStatus::kOk) {
+    if (const auto surface = surface_height_m(frame.cloud_base))
+      thickness_m = stack_.observe(*surface);
+  }
   if (frame.status != PortStatus::kOk) {
     return finish(TrialEnd::kCameraFailed,
                   std::string("camera: ") + std::string(to_string(frame.status)));
@@ -142,9 +131,10 @@ TrialRecord PickCycle::run_trial(const Recipe& recipe, std::uint64_t index,
       record.cloud_preview.push_back(frame.cloud_base[i]);
     try {
       record.plan = plan_grasp(frame.cloud_base, recipe, edge_model_);
-      record.expected_mass_kg =
-          piece_area_m2(*record.plan, frame.cloud_base, edge_model_, recipe.rolling.hull_alpha_m) *
-          nominal_thickness_m(recipe.product) * settings_.density_kg_per_m3;
+      // Unknown (0) until the stack has shown how thick its pieces are.
+      record.expected_mass_kg = expected_piece_mass_kg(
+          piece_area_m2(*record.plan, frame.cloud_base, edge_model_, recipe.rolling.hull_alpha_m),
+          thickness_m.value_or(0.0), recipe.piece.density_kg_per_m3);
     } catch (const InvalidInput& e) {
       record.plan.reset();
       record.message = e.what();

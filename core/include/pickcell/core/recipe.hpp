@@ -49,13 +49,29 @@ struct RollingParams {
 
 /// Switching points of the vacuum signal, as a smart ejector has them, and the
 /// payload margin that flags a double lift.
+///
+/// Level names have one meaning each across the recipe, the classifier, the
+/// analytics and the console: *part present* is H2, *seal* is H1 (the cup has
+/// made vacuum on the part; lost below seal_pa - seal_hysteresis_pa). *Hold* is
+/// the cycle's attach level (CycleSettings::hold_threshold_pa: every cup holds
+/// firmly enough to lift), and *grip* the simulator's physical level. The JSON
+/// keys `signals/hold_pa` and `signals/hold_hysteresis_pa` of older recipes are
+/// read as `seal_pa` and `seal_hysteresis_pa`.
 struct SignalThresholds {
   double part_present_pa = 3e3;          ///< H2: the cup has met a part
-  double hold_pa = 6e3;                  ///< H1: the cup holds
-  double hold_hysteresis_pa = 2e3;       ///< h1: lost when below H1 - h1
+  double seal_pa = 6e3;                  ///< H1: the cup has sealed on the part
+  double seal_hysteresis_pa = 2e3;       ///< h1: the seal is lost below H1 - h1
   double double_lift_ratio = 1.35;       ///< FML when the payload exceeds this × the expected mass
   double t1_limit_s = 0.5;               ///< flag a cup slower than this to reach H1
   double leak_limit_mbar_per_s = 133.0;  ///< flag leakage above this (Schmalz class 3)
+};
+
+/// What the cell needs to know about the product's material.
+struct PieceParams {
+  /// Density of the product, for the expected mass of a captured piece (its
+  /// area and thickness come from the capture). Pork belly, lean and fat
+  /// layers together, is about 1.04 g/cm3.
+  double density_kg_per_m3 = 1040.0;
 };
 
 /// Where the piece is put down, in the robot base frame.
@@ -74,6 +90,7 @@ struct Recipe {
   RollingParams rolling;
   PlacePose place;
   SignalThresholds signals;
+  PieceParams piece;
 };
 
 /// Checks every field against its physical range and the cross-field rules

@@ -20,7 +20,7 @@
 namespace pickcell::db {
 
 /// The schema version this build writes; open() upgrades older files to it.
-inline constexpr int kSchemaVersion = 6;
+inline constexpr int kSchemaVersion = 7;
 
 /// One group of the failure-rate table (Table I of the meat paper).
 struct StatsRow {
@@ -62,6 +62,13 @@ struct StoredTrace {
   std::vector<float> vacuum_pa;
 };
 
+/// A trial's stored payload trace (the load cell under the tool), v7 on.
+struct StoredPayload {
+  double sample_rate_hz = 0.0;
+  double start_s = 0.0;
+  std::vector<float> mass_kg;
+};
+
 /// One trial with everything stored about it.
 struct TrialDetail {
   TrialSummary summary;
@@ -70,6 +77,32 @@ struct TrialDetail {
   Points cloud_preview;  ///< a strided sample of the captured cloud (base frame)
   std::vector<PhaseMarker> events;
   std::vector<StoredTrace> traces;
+  std::optional<StoredPayload> payload;  ///< none for trials stored before v7
+  std::optional<double> plan_time_s;     ///< wall-clock planning time, where recorded
+};
+
+/// Which stored trials are classified again: UTC days inclusive and a recipe
+/// name; empty fields do not filter.
+struct TrialSelection {
+  std::string from_day;
+  std::string to_day;
+  std::string recipe;
+};
+
+/// A stored trial's signals, rebuilt into the record the cycle made, with what
+/// its classification said when it was written.
+struct StoredSignals {
+  std::int64_t id = 0;
+  std::int64_t recipe_version_id = 0;
+  std::string recipe, started_utc, outcome, reason;
+  bool has_payload = false;  ///< trials stored before v7 have no payload trace
+  TrialRecord record;
+};
+
+/// A new verdict for a stored trial.
+struct Reclassified {
+  std::int64_t id = 0;
+  Classification verdict;
 };
 
 /// How stats are grouped.
@@ -169,6 +202,16 @@ class TrialStore {
   std::optional<TrialDetail> trial(std::int64_t id);
   /// Recounts the outcome counts from the trials (after a bulk import).
   void rebuild_outcome_counts();
+
+  /// Ids of the completed trials of a selection, oldest first.
+  std::vector<std::int64_t> completed_trial_ids(const TrialSelection& selection);
+  /// A stored trial's traces, payload, phases and expected mass as a record.
+  std::optional<StoredSignals> trial_signals(std::int64_t id);
+  /// The recipe of one version row (what a trial ran); throws NotFound.
+  Recipe recipe_version(std::int64_t version_id);
+  /// Writes new verdicts (outcome, reason, confidence, failed cup) and the
+  /// outcome counts they change, all in one transaction.
+  void write_reclassified(const std::vector<Reclassified>& verdicts);
   /// All completed trials as CSV (header first).
   std::string export_csv();
   long count_trials(const std::string& state = "");

@@ -19,7 +19,7 @@ LeakageClass leakage_class(double leak_mbar_per_s);
 /// What one cup's trace says.
 struct CupAnalytics {
   std::optional<double> t0_s;   ///< valve on → part present (H2); empty if never
-  std::optional<double> t1_s;   ///< valve on → hold (H1); empty if never
+  std::optional<double> t1_s;   ///< valve on → seal (H1); empty if never
   double equilibrium_pa = 0.0;  ///< median level over the last 0.2 s of the attach and the lift
   /// Fall of the level while the piece is carried (the move), in mbar/s (≥ 0).
   double leak_mbar_per_s = 0.0;

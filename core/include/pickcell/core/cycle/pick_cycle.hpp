@@ -6,6 +6,7 @@
 #include <atomic>
 #include <functional>
 
+#include "pickcell/core/classify/piece_mass.hpp"
 #include "pickcell/core/cycle/trial_record.hpp"
 #include "pickcell/core/edge_model.hpp"
 #include "pickcell/core/ports/camera.hpp"
@@ -35,8 +36,6 @@ struct CycleSettings {
   double place_height_m = 0.08;  ///< above the place pose, before lowering onto the belt
   /// Where the tool waits between trials (tool z up, see gripper.hpp).
   Pose X_base_home = Pose(Eigen::Translation3d(0.3, 0.0, 0.6));
-  /// Density and thickness used for the expected mass of a planned piece.
-  double density_kg_per_m3 = 1050.0;
 };
 
 /// Receives a cycle's signals as they happen. Implementations must not block:
@@ -76,9 +75,7 @@ class PickCycle {
   const EdgeModel& edge_model_;
   std::atomic<bool> abort_{false};
   std::atomic<bool> stop_{false};
+  StackThickness stack_;  ///< piece thickness from the captures' surface heights
 };
-
-/// Thickness the cycle assumes for a product when it estimates a piece's mass.
-double nominal_thickness_m(ProductKind product);
 
 }  // namespace pickcell

@@ -51,8 +51,9 @@ struct TrialRecord {
   /// Up to kCloudPreviewPoints of the captured cloud (base frame), evenly
   /// strided: what the trial record keeps to draw the plan's top view.
   Points cloud_preview;
-  /// Mass of the planned piece, from the cloud's area and the product's
-  /// thickness and density (kg); what the payload is compared with.
+  /// Mass of the planned piece (kg): the outline's area times the thickness
+  /// the captures show times the recipe's density; what the payload is
+  /// compared with. 0 while the thickness is not known yet.
   double expected_mass_kg = 0.0;
   bool attach_timed_out = false;  ///< not every cup reached the hold level in time
   /// When the cycle opened the cup valves (cell time), at the grasp pose.
