@@ -46,7 +46,7 @@ export async function renderRun(view, session) {
     params.textContent = `${r.product}, ${r.strategy}; piston spacing ${fmt(mm(g.spacing_m), 0)} mm, ` +
       `piston pressure ${fmt(g.piston_pressure_pa / 1000, 0)} kPa, cups ${fmt(mm(g.cup_major_axis_m), 0)} × ${fmt(mm(g.cup_minor_axis_m), 0)} mm`;
     chart.setThresholds(recipeThresholds(r.recipe));
-    for (const gauge of gauges) gauge.setHold(r.recipe.signals.hold_pa / 1000);
+    for (const gauge of gauges) gauge.setHold(r.recipe.signals.seal_pa / 1000);
   };
 
   // Live displays.

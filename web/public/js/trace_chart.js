@@ -146,7 +146,7 @@ export class TraceChart {
 export function recipeThresholds(recipe) {
   const s = recipe?.signals || {};
   const out = [];
-  if (s.hold_pa !== undefined) out.push({ label: "hold", kpa: s.hold_pa / 1000, colour: "#1e7b34" });
+  if (s.seal_pa !== undefined) out.push({ label: "seal", kpa: s.seal_pa / 1000, colour: "#1e7b34" });
   if (s.part_present_pa !== undefined) out.push({ label: "part present", kpa: s.part_present_pa / 1000, colour: "#b35c00" });
   return out;
 }
