@@ -26,6 +26,7 @@ add_library(pickcell_server
   src/cli/access_commands.cpp
   src/cli/db_commands.cpp
   src/cli/plan_command.cpp
+  src/cli/reclassify_command.cpp
   src/cli/serve_command.cpp
   src/cli/sim_command.cpp
   src/cli/synth_command.cpp

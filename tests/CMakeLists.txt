@@ -31,6 +31,7 @@ pickcell_test(core_tests
   core/packml_state_test.cpp
   core/bounded_queue_test.cpp
   core/trial_classifier_test.cpp
+  core/recipe_fields_test.cpp
 )
 pickcell_test(drivers_tests
   drivers/cloud_file_test.cpp
@@ -44,6 +45,7 @@ pickcell_test(db_tests
 pickcell_test(server_tests
   server/plan_cli_test.cpp
   server/db_cli_test.cpp
+  server/reclassify_cli_test.cpp
   server/access_cli_test.cpp
   server/api_test.cpp
   server/role_matrix_test.cpp

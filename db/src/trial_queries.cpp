@@ -282,7 +282,10 @@ Recipe TrialStore::recipe_version(std::int64_t version_id) {
   SQLite::Statement query(db_, "SELECT json FROM recipe_versions WHERE id = ?");
   query.bind(1, version_id);
   if (!query.executeStep()) throw NotFound("no recipe version " + std::to_string(version_id));
-  return recipe_from_json(nlohmann::json::parse(query.getColumn(0).getString()));
+  const auto json = nlohmann::json::parse(query.getColumn(0).getString(), nullptr, false);
+  if (json.is_discarded())
+    throw InvalidInput("recipe version " + std::to_string(version_id) + " is not valid JSON");
+  return recipe_from_json(json);
 }
 
 std::optional<CycleInfo> TrialStore::cycle(std::int64_t id) {

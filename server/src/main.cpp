@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   commands["serve"] = pickcell::cli::add_serve_command(app);
   commands["user"] = pickcell::cli::add_user_command(app);
   commands["token"] = pickcell::cli::add_token_command(app);
+  commands["reclassify"] = pickcell::cli::add_reclassify_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -47,8 +47,14 @@ TEST(PickCycle, RecordsEveryPhaseInOrderWithSignals) {
     ASSERT_GE(record.vacuum[i].t_s, record.vacuum[i - 3].t_s);
   }
   EXPECT_FALSE(record.payload.empty());
-  EXPECT_GT(record.expected_mass_kg, 2.0);
-  EXPECT_LT(record.expected_mass_kg, 8.0);
+  // The first capture cannot show how thick the pieces are; once one has left
+  // the stack, the expected mass is the outline's area × thickness × density.
+  EXPECT_EQ(record.expected_mass_kg, 0.0);
+  double mass_kg = 0.0;
+  for (std::uint64_t i = 8; i < 20 && mass_kg == 0.0; ++i)
+    mass_kg = f.cycle.run_trial(f.recipe, i).expected_mass_kg;
+  EXPECT_GT(mass_kg, 2.0);
+  EXPECT_LT(mass_kg, 8.0);
 }
 
 TEST(PickCycle, CameraTimeoutEndsTheTrialCleanly) {

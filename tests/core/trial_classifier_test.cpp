@@ -4,6 +4,7 @@
 
 #include <cstdio>
 
+#include "pickcell/core/classify/piece_mass.hpp"
 #include "sim_runs.hpp"
 
 namespace pickcell {
@@ -65,8 +66,8 @@ TEST(TrialClassifier, ClassesFromHandMadeSignals) {
 
 TEST(TrialClassifier, HysteresisIgnoresDipsAboveTheLossLevel) {
   SignalThresholds th;
-  th.hold_pa = 20e3;
-  th.hold_hysteresis_pa = 5e3;
+  th.seal_pa = 20e3;
+  th.seal_hysteresis_pa = 5e3;
   auto dipping = [](int c, double t) { return c == 0 && t > 2.2 && t < 2.4 ? 16e3f : rise(t); };
   EXPECT_EQ(classify_trial(synthetic_trial(dipping, 4.1), th).outcome, TrialOutcome::kS);
   auto falling = [](int c, double t) { return c == 0 && t > 2.2 ? 14e3f : rise(t); };
@@ -94,42 +95,128 @@ TEST(TraceAnalytics, RiseTimesLeakAndLeakageClass) {
   EXPECT_EQ(leakage_class(250), LeakageClass::kHigh);
 }
 
-/// Agreement with the simulator's ground truth over 1000 seeded trials.
-TEST(TrialClassifier, AgreesWithTheSimulatorOnAThousandTrials) {
-  const char* classes[] = {"S", "FL", "FM", "FML"};
-  int confusion[4][5] = {};  // truth × classified (S, FL, FM, FML, aborted)
+/// A double lift whose extra weight fails the cups early in the move: the
+/// payload over the move is mostly zero, but the lift's end had both objects.
+TEST(TrialClassifier, DoubleLiftFromTheEndOfTheLiftEvenWhenTheCupsFailEarlyInTheMove) {
+  const SignalThresholds th;
+  auto dropped_early = [](int, double t) { return t > 2.05 ? 300.0f : rise(t); };
+  TrialRecord r = synthetic_trial(dropped_early, 8.5);
+  for (PayloadSample& p : r.payload)
+    if (p.t_s > 2.04) p.mass_kg = 0.0f;  // everything fell at once
+  const Classification c = classify_trial(r, th);
+  EXPECT_EQ(c.outcome, TrialOutcome::kFML);
+  EXPECT_NEAR(c.value, 8.5, 1e-6);
+  EXPECT_EQ(c.phase, Phase::kLift);
+  EXPECT_NE(c.reason.find("together"), std::string::npos) << c.reason;
+  // The same signals with the piece's own weight are a failure in the move.
+  TrialRecord single = synthetic_trial(dropped_early, 4.1);
+  for (PayloadSample& p : single.payload)
+    if (p.t_s > 2.04) p.mass_kg = 0.0f;
+  EXPECT_EQ(classify_trial(single, th).outcome, TrialOutcome::kFM);
+}
+
+/// The pocket under the piece pulls the reading up while it has not vented;
+/// cups it tears off in the lift are FL, not a second object.
+TEST(TrialClassifier, APocketPullingBeforeTheCupsLetGoIsNotADoubleLift) {
+  const SignalThresholds th;
+  auto torn_off = [](int, double t) { return t > 1.45 ? 300.0f : rise(t); };
+  TrialRecord r = synthetic_trial(torn_off, 4.1);
+  for (PayloadSample& p : r.payload) {
+    // Climbing from nothing to 25 kg over the 100 ms before the cups let go.
+    if (p.t_s >= 1.34 && p.t_s <= 1.45) p.mass_kg = static_cast<float>((p.t_s - 1.34) * 230.0);
+    if (p.t_s > 1.45) p.mass_kg = 0.0f;
+  }
+  const Classification c = classify_trial(r, th);
+  EXPECT_EQ(c.outcome, TrialOutcome::kFL);
+  // Held steady at 9 kg before the same loss, it is a double lift.
+  for (PayloadSample& p : r.payload)
+    if (p.t_s >= 1.2 && p.t_s <= 1.45) p.mass_kg = 9.0f;
+  EXPECT_EQ(classify_trial(r, th).outcome, TrialOutcome::kFML);
+}
+
+/// A cup torn off while the others hold on: what hangs from the tool at the
+/// end of the lift still says whether a second object came along.
+TEST(TrialClassifier, OneCupLostInTheLiftLeavesTheOthersCarrying) {
+  const SignalThresholds th;
+  auto one_lost = [](int c, double t) { return c == 1 && t > 1.45 ? 300.0f : rise(t); };
+  const Classification single = classify_trial(synthetic_trial(one_lost, 4.1), th);
+  EXPECT_EQ(single.outcome, TrialOutcome::kFL);
+  EXPECT_EQ(single.cup, 1);
+  EXPECT_EQ(classify_trial(synthetic_trial(one_lost, 9.0), th).outcome, TrialOutcome::kFML);
+}
+
+TEST(TrialClassifier, WithoutAnExpectedMassNoDoubleLiftIsJudged) {
+  auto good = [](int, double t) { return rise(t); };
+  TrialRecord r = synthetic_trial(good, 8.5);
+  r.expected_mass_kg = 0.0;
+  EXPECT_EQ(classify_trial(r, SignalThresholds{}).outcome, TrialOutcome::kS);
+}
+
+TEST(StackThickness, LearnsFromDropsOfOnePieceOnly) {
+  StackThickness stack;
+  EXPECT_FALSE(stack.observe(0.180));                 // first capture: nothing to compare
+  EXPECT_FALSE(stack.observe(0.181));                 // the piece fell back: no drop
+  EXPECT_NEAR(*stack.observe(0.121), 0.060, 1e-9);    // a double lift took two
+  EXPECT_NEAR(*stack.observe(0.091), 0.030, 1e-9);    // one piece
+  EXPECT_NEAR(*stack.observe(0.240), 0.030, 1e-9);    // a new box: a rise
+  EXPECT_NEAR(*stack.observe(0.209), 0.030, 1.5e-3);  // the median of 30 and 31 mm
+  EXPECT_DOUBLE_EQ(expected_piece_mass_kg(0.15, 0.03, 1000.0), 4.5);
+  EXPECT_EQ(expected_piece_mass_kg(0.15, 0.0, 1000.0), 0.0);
+  EXPECT_NEAR(*surface_height_m({{0, 0, 0.1f}, {0, 0, 0.5f}, {0, 0, 0.12f}}), 0.12, 1e-6);
+  EXPECT_FALSE(surface_height_m({}));
+}
+
+/// Per-class recall and precision against the simulator's ground truth, per
+/// recipe, on seeds no other test uses. The simulator's verdict is read only
+/// here, to score the classifier, which sees the record's signals alone.
+TEST(TrialClassifier, RecallAndPrecisionPerClassAndRecipe) {
+  constexpr int kTrials = 300;
+  const char* classes[] = {"S", "FL", "FM", "FML", "aborted"};
+  const std::pair<const char*, std::uint64_t> runs[] = {
+      {"belly-flat", 2027}, {"belly-rolling", 3031}, {"belly-skin-rolling", 4049}};
   int agree = 0;
   int total = 0;
-  const std::pair<const char*, int> runs[] = {{"belly-flat", 300},
-                                              {"belly-rolling", 300},
-                                              {"belly-skin-rolling", 150},
-                                              {"loin-rolling", 125},
-                                              {"back-rolling", 125}};
-  for (const auto& [name, trials] : runs) {
+  for (const auto& [name, seed] : runs) {
     const Recipe recipe = test::recipe(name);
-    sim::SimRig rig(recipe, 77);
-    for (int i = 0; i < trials; ++i) {
+    sim::SimRig rig(recipe, seed);
+    int confusion[5][5] = {};  // truth (S, FL, FM, FML, none) × classified
+    for (int i = 0; i < kTrials; ++i) {
       const TrialRecord record = rig.cycle.run_trial(recipe, static_cast<std::uint64_t>(i));
       const auto truth = rig.cell.world().ground_truth().outcome;
-      const Classification verdict = classify_trial(record, recipe.signals);
-      const int t = truth == sim::GroundTruth::Outcome::kS    ? 0
-                    : truth == sim::GroundTruth::Outcome::kFL ? 1
-                    : truth == sim::GroundTruth::Outcome::kFM ? 2
-                                                              : 3;
-      const int v = static_cast<int>(verdict.outcome);
+      const int t = truth == sim::GroundTruth::Outcome::kS     ? 0
+                    : truth == sim::GroundTruth::Outcome::kFL  ? 1
+                    : truth == sim::GroundTruth::Outcome::kFM  ? 2
+                    : truth == sim::GroundTruth::Outcome::kFML ? 3
+                                                               : 4;
+      const int v = static_cast<int>(classify_trial(record, recipe.signals).outcome);
       ++confusion[t][v];
       agree += (t == v) ? 1 : 0;
       ++total;
     }
+    std::printf("%s, seed %llu, %d trials\ntruth \\ classified      S    FL    FM   FML  aborted\n",
+                name, static_cast<unsigned long long>(seed), kTrials);
+    for (int t = 0; t < 5; ++t) {
+      std::printf("%-18s %6d %5d %5d %5d %6d\n", t == 4 ? "none" : classes[t], confusion[t][0],
+                  confusion[t][1], confusion[t][2], confusion[t][3], confusion[t][4]);
+    }
+    for (int c = 0; c < 4; ++c) {
+      int cases = 0, called = 0;
+      for (int k = 0; k < 5; ++k) {
+        cases += confusion[c][k];
+        called += confusion[k][c];
+      }
+      const double recall = cases ? static_cast<double>(confusion[c][c]) / cases : 1.0;
+      const double precision = called ? static_cast<double>(confusion[c][c]) / called : 1.0;
+      std::printf("  %-4s %3d cases  recall %5.1f%%  precision %5.1f%% (%d called)\n", classes[c],
+                  cases, 100 * recall, 100 * precision, called);
+      if (cases >= 10) {
+        EXPECT_GE(recall, 0.95) << name << " " << classes[c];
+        EXPECT_GE(precision, 0.95) << name << " " << classes[c];
+      }
+    }
   }
-  std::printf("truth \\ classified:   S    FL    FM   FML  aborted\n");
-  for (int t = 0; t < 4; ++t) {
-    std::printf("%-18s %5d %5d %5d %5d %5d\n", classes[t], confusion[t][0], confusion[t][1],
-                confusion[t][2], confusion[t][3], confusion[t][4]);
-  }
-  std::printf("agreement %d of %d (%.1f%%)\n", agree, total, 100.0 * agree / total);
-  EXPECT_EQ(total, 1000);
-  EXPECT_GE(agree, 980);
+  std::printf("pooled agreement %d of %d (%.2f%%)\n", agree, total, 100.0 * agree / total);
+  EXPECT_GE(static_cast<double>(agree) / total, 0.99);
 }
 
 }  // namespace

@@ -60,7 +60,12 @@ TEST_F(TrialStoreTest, NewFileIsMigratedToTheCurrentSchema) {
 // Takes a current file back to the tables of version 3 (before users and
 // deletable recipes). The access tables are the access store's now; a file
 // the trial store alone made has none.
+void drop_v7(SQLite::Database& raw) {
+  raw.exec("DROP TABLE payload_traces; ALTER TABLE trials DROP COLUMN plan_time_s;");
+}
+
 void downgrade_to_v3(SQLite::Database& raw) {
+  drop_v7(raw);
   raw.exec("DROP TABLE IF EXISTS sessions;");
   raw.exec("DROP TABLE IF EXISTS users; DROP TABLE IF EXISTS api_tokens;");
   raw.exec("DROP TABLE IF EXISTS audit;");
@@ -129,6 +134,7 @@ TEST_F(TrialStoreTest, OlderSchemaVersionsAreUpgradedAndNewerRefused) {
     db::TrialStore current(path("v4.db"));
     current.save_recipe(test::recipe("belly-flat"));
     SQLite::Database raw(path("v4.db").string(), SQLite::OPEN_READWRITE);
+    drop_v7(raw);
     raw.exec("ALTER TABLE trials DROP COLUMN cloud_preview;");
     raw.exec("PRAGMA user_version = 4");
   }
@@ -145,12 +151,35 @@ TEST_F(TrialStoreTest, OlderSchemaVersionsAreUpgradedAndNewerRefused) {
     db::TrialStore current(path("v5.db"));
     current.save_recipe(test::recipe("belly-flat"));
     SQLite::Database raw(path("v5.db").string(), SQLite::OPEN_READWRITE);
+    drop_v7(raw);
     raw.exec("PRAGMA user_version = 5");
   }
   {
     db::TrialStore upgraded(path("v5.db"));
     EXPECT_EQ(upgraded.schema_version(), db::kSchemaVersion);
     EXPECT_EQ(upgraded.recipes().size(), 1u);
+  }
+  std::int64_t v6_trial = 0;
+  {  // version 6: before payload traces and plan times, with a completed trial
+    db::TrialStore current(path("v6.db"));
+    const Recipe recipe = test::recipe("belly-flat");
+    const auto version = current.save_recipe(recipe);
+    v6_trial = current.begin_trial(current.start_cycle(version, 1), version, recipe, 0);
+    SQLite::Database raw(path("v6.db").string(), SQLite::OPEN_READWRITE);
+    drop_v7(raw);
+    raw.exec("UPDATE trials SET state = 'completed', outcome = 'S'");
+    raw.exec("PRAGMA user_version = 6");
+  }
+  {
+    db::TrialStore upgraded(path("v6.db"));
+    EXPECT_EQ(upgraded.schema_version(), db::kSchemaVersion);
+    const auto old_trial = upgraded.trial_signals(v6_trial);
+    ASSERT_TRUE(old_trial.has_value());
+    EXPECT_FALSE(old_trial->has_payload);
+    EXPECT_FALSE(upgraded.trial(v6_trial)->plan_time_s.has_value());
+    SQLite::Database raw(path("v6.db").string());
+    EXPECT_TRUE(raw.tableExists("payload_traces"));
+    EXPECT_TRUE(raw.execAndGet("SELECT plan_time_s FROM trials").isNull());
   }
   {
     SQLite::Database raw(path("v9.db").string(), SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
@@ -258,6 +287,57 @@ TEST_F(TrialStoreTest, TrialsRoundTripWithTracesEventsAndStats) {
   EXPECT_NE(detail->plan_json.find("frames"), std::string::npos);
   const std::string csv = store.export_csv();
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);
+}
+
+TEST_F(TrialStoreTest, StoredSignalsClassifyAsTheRecordDidAndNewVerdictsKeepTheCounts) {
+  db::TrialStore store(path("s.db"));
+  const Recipe recipe = test::recipe("belly-flat");
+  const auto version = store.save_recipe(recipe);
+  const auto cycle_id = store.start_cycle(version, 4);
+  sim::SimRig rig(recipe, 9);
+  std::vector<std::pair<std::int64_t, TrialRecord>> written;
+  for (int i = 0; i < 4; ++i) {
+    const auto id = store.begin_trial(cycle_id, version, recipe, static_cast<std::uint64_t>(i));
+    const TrialRecord record = rig.cycle.run_trial(recipe, static_cast<std::uint64_t>(i));
+    store.complete_trial(id, record, classify_trial(record, recipe.signals),
+                         analyse_traces(record, recipe.signals));
+    written.emplace_back(id, record);
+  }
+  for (const auto& [id, record] : written) {
+    const auto stored = store.trial_signals(id);
+    ASSERT_TRUE(stored.has_value());
+    ASSERT_TRUE(stored->has_payload);
+    EXPECT_EQ(stored->record.payload.size(), record.payload.size());
+    EXPECT_EQ(stored->record.vacuum.size(), record.vacuum.size());
+    EXPECT_DOUBLE_EQ(stored->record.expected_mass_kg, record.expected_mass_kg);
+    ASSERT_TRUE(record.plan.has_value());
+    ASSERT_TRUE(store.trial(id)->plan_time_s.has_value());
+    EXPECT_NEAR(*store.trial(id)->plan_time_s, record.plan->timing.total_ms / 1000.0, 1e-9);
+    const Recipe ran = store.recipe_version(stored->recipe_version_id);
+    const Classification again = classify_trial(stored->record, ran.signals);
+    const Classification first = classify_trial(record, recipe.signals);
+    EXPECT_EQ(again.outcome, first.outcome) << id;
+    EXPECT_EQ(again.reason, first.reason) << id;
+    EXPECT_EQ(stored->outcome, std::string(to_string(first.outcome)));
+  }
+  EXPECT_THROW(store.recipe_version(12345), NotFound);
+
+  // Two new verdicts: the trials and the counts change together.
+  Classification fml;
+  fml.outcome = TrialOutcome::kFML;
+  fml.reason = "test";
+  store.write_reclassified({{written[0].first, fml}, {written[1].first, fml}});
+  EXPECT_EQ(store.trial(written[0].first)->summary.outcome, "FML");
+  EXPECT_EQ(store.trial(written[1].first)->summary.reason, "test");
+  SQLite::Database raw(path("s.db").string());
+  EXPECT_EQ(raw.execAndGet("SELECT coalesce(sum(n), 0) FROM outcome_counts WHERE outcome = 'FML'")
+                .getInt(),
+            raw.execAndGet("SELECT count(*) FROM trials WHERE outcome = 'FML'").getInt());
+  EXPECT_EQ(
+      raw.execAndGet("SELECT count(*) FROM trials WHERE outcome = 'FML'").getInt(),
+      2 + static_cast<int>(std::count_if(written.begin() + 2, written.end(), [&](const auto& w) {
+        return classify_trial(w.second, recipe.signals).outcome == TrialOutcome::kFML;
+      })));
 }
 
 TEST_F(TrialStoreTest, ListingFiltersAndPagesByKeyset) {

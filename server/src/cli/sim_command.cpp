@@ -1,5 +1,6 @@
 // `pickcell sim`: run trials on the simulated cell and print the sim's own
-// verdicts as the meat paper's Table I.
+// verdicts as the meat paper's Table I; with --classify, also what the
+// server's classifier makes of each trial's signals, against those verdicts.
 
 #include <array>
 #include <cstdio>
@@ -8,6 +9,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "pickcell/core/classify/trial_classifier.hpp"
 #include "pickcell/core/cycle/cycle_runner.hpp"
 #include "pickcell/core/errors.hpp"
 #include "pickcell/core/recipe_library.hpp"
@@ -26,6 +28,7 @@ struct SimOptions {
   std::string speed = "max";
   bool json = false;
   bool verbose = false;
+  bool classify = false;
 };
 
 int run_sim(const SimOptions& options) {
@@ -38,13 +41,25 @@ int run_sim(const SimOptions& options) {
     struct Tally : CycleObserver {
       sim::SimWorld& world;
       bool verbose;
+      const SignalThresholds* classify;  ///< null: no classification
       std::map<std::string, int> counts{{"S", 0}, {"FL", 0}, {"FM", 0}, {"FML", 0}, {"none", 0}};
+      std::map<std::string, int> classified{
+          {"S", 0}, {"FL", 0}, {"FM", 0}, {"FML", 0}, {"aborted", 0}};
+      std::map<std::string, std::map<std::string, int>> confusion;  // truth → classified
       double cycle_time_sum = 0.0;
       int completed = 0;
-      Tally(sim::SimWorld& w, bool v) : world(w), verbose(v) {}
+      Tally(sim::SimWorld& w, bool v, const SignalThresholds* c)
+          : world(w), verbose(v), classify(c) {}
       void on_trial(const TrialRecord& record) override {
         const sim::GroundTruth truth = world.ground_truth();
-        counts[std::string(sim::to_string(truth.outcome))]++;
+        const std::string truth_name(sim::to_string(truth.outcome));
+        counts[truth_name]++;
+        if (classify) {
+          // Exactly what the server's trial writer does with a record.
+          const std::string verdict(to_string(classify_trial(record, *classify).outcome));
+          classified[verdict]++;
+          confusion[truth_name][verdict]++;
+        }
         if (record.end == TrialEnd::kCompleted) {
           cycle_time_sum += record.duration_s();
           ++completed;
@@ -54,7 +69,7 @@ int run_sim(const SimOptions& options) {
                     << truth.reason << " (" << to_string(record.end) << ")\n";
         }
       }
-    } tally(rig.cell.world(), options.verbose);
+    } tally(rig.cell.world(), options.verbose, options.classify ? &recipe.signals : nullptr);
     CycleRunner runner(rig.cycle, rig.cell.ports().clock);
     runner.run(recipe, options.trials, 0, &tally);
     auto& counts = tally.counts;
@@ -72,6 +87,10 @@ int run_sim(const SimOptions& options) {
                               {"FML", counts["FML"]}}},
                             {"unfinished", counts["none"]},
                             {"mean_cycle_s", mean_cycle}};
+      if (options.classify) {
+        out["classified"] = tally.classified;
+        out["confusion"] = tally.confusion;
+      }
       std::cout << out.dump(2) << "\n";
       return 0;
     }
@@ -85,6 +104,16 @@ int run_sim(const SimOptions& options) {
                 100.0 * counts["FML"] / n);
     std::printf("mean cycle time %.2f s (cell time); ground truth from the simulator\n",
                 mean_cycle);
+    if (options.classify) {
+      std::printf("classified from the signals: S %d, FL %d, FM %d, FML %d, aborted %d\n",
+                  tally.classified["S"], tally.classified["FL"], tally.classified["FM"],
+                  tally.classified["FML"], tally.classified["aborted"]);
+      std::printf("%-10s %6s %6s %6s %6s %8s\n", "truth", "S", "FL", "FM", "FML", "aborted");
+      for (auto& [truth, row] : tally.confusion) {
+        std::printf("%-10s %6d %6d %6d %6d %8d\n", truth.c_str(), row["S"], row["FL"], row["FM"],
+                    row["FML"], row["aborted"]);
+      }
+    }
     return 0;
   } catch (const pickcell::Error& e) {
     std::cerr << "pickcell sim: " << e.what() << "\n";
@@ -104,6 +133,9 @@ CommandRunner add_sim_command(CLI::App& app) {
   sim->add_option("--speed", options->speed, "max, or a multiple of real time (1 = real time)");
   sim->add_flag("--json", options->json, "Print one JSON object");
   sim->add_flag("--verbose", options->verbose, "Print each trial's verdict and reason to stderr");
+  sim->add_flag("--classify", options->classify,
+                "Also classify each trial from its signals, as the server does, and give the "
+                "confusion against the simulator's verdicts");
   return [options] { return run_sim(*options); };
 }
 

@@ -25,5 +25,6 @@ CommandRunner add_export_command(CLI::App& app);
 CommandRunner add_serve_command(CLI::App& app);
 CommandRunner add_user_command(CLI::App& app);
 CommandRunner add_token_command(CLI::App& app);
+CommandRunner add_reclassify_command(CLI::App& app);
 
 }  // namespace pickcell::cli
