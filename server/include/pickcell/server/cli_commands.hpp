@@ -26,5 +26,6 @@ CommandRunner add_db_command(CLI::App& app);  ///< `db check`
 CommandRunner add_serve_command(CLI::App& app);
 CommandRunner add_user_command(CLI::App& app);
 CommandRunner add_token_command(CLI::App& app);
+CommandRunner add_reclassify_command(CLI::App& app);
 
 }  // namespace pickcell::cli
