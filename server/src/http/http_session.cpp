@@ -105,7 +105,7 @@ void HttpSession::on_read(beast::error_code ec, std::size_t) try {
     send(dispatcher_.error_response(http::status::internal_server_error, "internal error", 11));
   } catch (...) {
     beast::error_code ignored;
-    stream_.socket().close(ignored);
+    tcp().socket().close(ignored);
   }
 }
 
