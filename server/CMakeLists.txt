@@ -22,6 +22,7 @@ add_library(pickcell_server
   src/auth/login_limiter.cpp
   src/auth/rights.cpp
   src/cell/cell_runtime.cpp
+  src/cell/latency_summary.cpp
   src/cell/stream_pump.cpp
   src/cli/access_commands.cpp
   src/cli/db_commands.cpp

@@ -43,6 +43,7 @@ pickcell_test(db_tests
 )
 pickcell_test(server_tests
   server/plan_cli_test.cpp
+  server/plan_latency_metrics_test.cpp
   server/db_cli_test.cpp
   server/access_cli_test.cpp
   server/api_test.cpp

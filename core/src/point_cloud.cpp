@@ -10,19 +10,17 @@
 
 namespace pickcell {
 
-CloudReport sanitize_cloud(Points& points, const CloudLimits& limits) {
-  CloudReport report;
-  report.points_in = points.size();
-  const auto finite_end =
-      std::remove_if(points.begin(), points.end(), [](const Eigen::Vector3f& p) {
-        return !std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z());
-      });
-  report.points_dropped_nonfinite = static_cast<std::size_t>(points.end() - finite_end);
-  points.erase(finite_end, points.end());
+namespace {
 
+bool finite(const Eigen::Vector3f& p) {
+  return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z());
+}
+
+/// The checks after the non-finite points are gone; `points_in` counted them.
+void check_finite_cloud(const Points& points, std::size_t points_in, const CloudLimits& limits) {
   if (points.size() < limits.min_points) {
     throw InvalidInput("the cloud has " + std::to_string(points.size()) + " valid points (of " +
-                       std::to_string(report.points_in) + "); at least " +
+                       std::to_string(points_in) + "); at least " +
                        std::to_string(limits.min_points) + " are needed");
   }
 
@@ -41,7 +39,31 @@ CloudReport sanitize_cloud(Points& points, const CloudLimits& limits) {
     throw InvalidInput("the cloud is degenerate: the points lie along one line (spread across it " +
                        std::to_string(second_sd * 1000.0) + " mm)");
   }
+}
+
+}  // namespace
+
+CloudReport sanitize_cloud(Points& points, const CloudLimits& limits) {
+  CloudReport report;
+  report.points_in = points.size();
+  const auto finite_end = std::remove_if(points.begin(), points.end(),
+                                         [](const Eigen::Vector3f& p) { return !finite(p); });
+  report.points_dropped_nonfinite = static_cast<std::size_t>(points.end() - finite_end);
+  points.erase(finite_end, points.end());
+  check_finite_cloud(points, report.points_in, limits);
   return report;
+}
+
+std::size_t count_nonfinite(const Points& points) {
+  return static_cast<std::size_t>(std::count_if(
+      points.begin(), points.end(), [](const Eigen::Vector3f& p) { return !finite(p); }));
+}
+
+void check_cloud(const Points& points, const CloudLimits& limits) {
+  if (count_nonfinite(points) > 0) {
+    throw InvalidInput("the cloud has points with NaN or infinite coordinates");
+  }
+  check_finite_cloud(points, points.size(), limits);
 }
 
 }  // namespace pickcell

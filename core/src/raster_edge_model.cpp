@@ -1,5 +1,7 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <limits>
 #include <opencv2/imgproc.hpp>
 
@@ -17,7 +19,7 @@ struct Grid {
   int rows;
 
   /// Every point lies above and right of the origin, so truncation is floor.
-  int index_of(const Eigen::Vector3f& p) const {
+  int index_of(const Eigen::Vector2f& p) const {
     const int c = static_cast<int>((p.x() - origin.x()) / cell_m);
     const int r = static_cast<int>((p.y() - origin.y()) / cell_m);
     return r * cols + c;
@@ -26,6 +28,95 @@ struct Grid {
     return origin + Vec2((q.x + 0.5) * cell_m, (q.y + 0.5) * cell_m);
   }
 };
+
+/// Maps cloud points into the PCA plane as they are read, in the same float
+/// arithmetic as `X * p` (so the identity gives the points back exactly).
+class PlaneMap {
+ public:
+  explicit PlaneMap(const Eigen::Isometry3f& X)
+      : r00_(X.linear()(0, 0)),
+        r01_(X.linear()(0, 1)),
+        r02_(X.linear()(0, 2)),
+        r10_(X.linear()(1, 0)),
+        r11_(X.linear()(1, 1)),
+        r12_(X.linear()(1, 2)),
+        t0_(X.translation().x()),
+        t1_(X.translation().y()) {}
+  Eigen::Vector2f operator()(const Eigen::Vector3f& p) const {
+    return {r00_ * p.x() + r01_ * p.y() + r02_ * p.z() + t0_,
+            r10_ * p.x() + r11_ * p.y() + r12_ * p.z() + t1_};
+  }
+
+ private:
+  float r00_, r01_, r02_, r10_, r11_, r12_, t0_, t1_;
+};
+
+/// Buffers an outline needs, kept per thread from one plan to the next: each
+/// capture is a new cloud, and freshly allocated rasters would be first-touch
+/// memory (a page fault per 4 KiB) on every plan. A few hundred KiB per thread
+/// that plans, sized by the largest raster it has seen.
+struct OutlineScratch {
+  std::vector<unsigned char> occupied;
+  std::vector<unsigned char> dilated;
+  std::vector<unsigned char> closed;
+  std::vector<std::uint16_t> row_distance;
+  std::vector<int> slot_of_cell;
+};
+
+OutlineScratch& outline_scratch() {
+  thread_local OutlineScratch scratch;
+  return scratch;
+}
+
+/// Marks in `out` every cell within Euclidean distance `radius` (in cells,
+/// centre to centre) of a cell set in `in`: a dilation by a disc, exact. First
+/// the distance along its row from each cell to the nearest set cell (capped just
+/// past the radius), then for each row offset dy the cells whose row distance r
+/// at that offset has dy² + r² <= radius². Cells beyond the raster count as unset.
+void dilate_by_disc(const unsigned char* in, unsigned char* out, int rows, int cols, double radius,
+                    std::vector<std::uint16_t>& row_distance) {
+  const int reach = static_cast<int>(std::floor(radius));
+  if (reach + 1 > std::numeric_limits<std::uint16_t>::max()) {
+    throw InvalidInput("the edge model's alpha spans too many raster cells");
+  }
+  const auto cap = static_cast<std::uint16_t>(reach + 1);
+  const std::size_t cells = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
+  row_distance.resize(cells);
+  for (int r = 0; r < rows; ++r) {
+    const unsigned char* row = in + static_cast<std::size_t>(r) * cols;
+    std::uint16_t* d = row_distance.data() + static_cast<std::size_t>(r) * cols;
+    std::uint16_t run = cap;
+    for (int c = 0; c < cols; ++c) {
+      run = row[c] ? 0 : static_cast<std::uint16_t>(std::min<int>(run + 1, cap));
+      d[c] = run;
+    }
+    run = cap;
+    for (int c = cols - 1; c >= 0; --c) {
+      run = row[c] ? 0 : static_cast<std::uint16_t>(std::min<int>(run + 1, cap));
+      d[c] = std::min(d[c], run);
+    }
+  }
+  // The largest row distance each row offset allows, in integers: exact.
+  const double radius_sq = radius * radius;
+  std::vector<std::uint16_t> allowed(static_cast<std::size_t>(reach) + 1);
+  for (int dy = 0; dy <= reach; ++dy) {
+    int dx = static_cast<int>(std::floor(std::sqrt(std::max(0.0, radius_sq - dy * dy))));
+    while (dx > 0 && static_cast<double>(dx * dx + dy * dy) > radius_sq) --dx;
+    while (static_cast<double>((dx + 1) * (dx + 1) + dy * dy) <= radius_sq) ++dx;
+    allowed[static_cast<std::size_t>(dy)] = static_cast<std::uint16_t>(dx);
+  }
+  for (int r = 0; r < rows; ++r) {
+    unsigned char* o = out + static_cast<std::size_t>(r) * cols;
+    std::fill(o, o + cols, 0);
+    for (int dy = -reach; dy <= reach; ++dy) {
+      const int source = r + dy;
+      if (source < 0 || source >= rows) continue;
+      const std::uint16_t limit = allowed[static_cast<std::size_t>(std::abs(dy))];
+      const std::uint16_t* d = row_distance.data() + static_cast<std::size_t>(source) * cols;
+      for (int c = 0; c < cols; ++c) o[c] |= static_cast<unsigned char>(d[c] <= limit);
+    }
+  }
+}
 
 /// The largest outer contour of a binary image.
 std::vector<cv::Point> largest_contour(const cv::Mat& binary) {
@@ -80,9 +171,16 @@ std::vector<cv::Point2f> bridge_small_dents(const std::vector<cv::Point2f>& ring
 }  // namespace
 
 Polygon2 RasterEdgeModel::outline(const Points& points_pca, double alpha_m) const {
-  if (points_pca.size() < 3) throw InvalidInput("an edge model needs at least 3 points");
+  return outline_in_pca(points_pca, Eigen::Isometry3f::Identity(), alpha_m);
+}
+
+Polygon2 RasterEdgeModel::outline_in_pca(const Points& points_cloud,
+                                         const Eigen::Isometry3f& X_pca_cloud,
+                                         double alpha_m) const {
+  if (points_cloud.size() < 3) throw InvalidInput("an edge model needs at least 3 points");
+  const PlaneMap to_plane(X_pca_cloud);
   Eigen::AlignedBox2f box;
-  for (const auto& p : points_pca) box.extend(p.head<2>());
+  for (const auto& p : points_cloud) box.extend(to_plane(p));
 
   // Pad by alpha and a few cells so that the dilation never reaches the border.
   const double alpha_cells = alpha_m / cell_m_;
@@ -92,21 +190,22 @@ Polygon2 RasterEdgeModel::outline(const Points& points_pca, double alpha_m) cons
   grid.origin = box.min().cast<double>() - Vec2::Constant(pad * cell_m_);
   grid.cols = static_cast<int>(std::ceil(box.sizes().x() / cell_m_)) + 2 * pad + 1;
   grid.rows = static_cast<int>(std::ceil(box.sizes().y() / cell_m_)) + 2 * pad + 1;
+  const auto cells = static_cast<std::size_t>(grid.rows) * static_cast<std::size_t>(grid.cols);
 
-  // 0 where a point falls, 255 elsewhere: the distance transform then gives every
-  // cell its distance to the nearest point.
-  cv::Mat empty(grid.rows, grid.cols, CV_8UC1, cv::Scalar(255));
-  unsigned char* cells = empty.ptr<unsigned char>();
-  for (const auto& p : points_pca) cells[grid.index_of(p)] = 0;
-
-  // Closing by a disc of radius alpha = dilation then erosion, each one exact
-  // Euclidean distance transform and a threshold.
-  cv::Mat distance_to_point;
-  cv::distanceTransform(empty, distance_to_point, cv::DIST_L2, cv::DIST_MASK_5);
-  const cv::Mat dilated = distance_to_point <= alpha_cells;
-  cv::Mat distance_to_outside;
-  cv::distanceTransform(dilated, distance_to_outside, cv::DIST_L2, cv::DIST_MASK_5);
-  const cv::Mat closed = distance_to_outside > alpha_cells;
+  // Closing by a disc of radius alpha: dilate the occupied cells, then erode,
+  // which is dilating the outside and taking what it does not reach.
+  OutlineScratch& scratch = outline_scratch();
+  scratch.occupied.assign(cells, 0);
+  for (const auto& p : points_cloud) scratch.occupied[grid.index_of(to_plane(p))] = 1;
+  scratch.dilated.resize(cells);
+  dilate_by_disc(scratch.occupied.data(), scratch.dilated.data(), grid.rows, grid.cols, alpha_cells,
+                 scratch.row_distance);
+  for (unsigned char& cell : scratch.dilated) cell = cell ? 0 : 1;  // now: outside
+  scratch.closed.resize(cells);
+  dilate_by_disc(scratch.dilated.data(), scratch.closed.data(), grid.rows, grid.cols, alpha_cells,
+                 scratch.row_distance);
+  for (unsigned char& cell : scratch.closed) cell = cell ? 0 : 255;  // now: closed
+  const cv::Mat closed(grid.rows, grid.cols, CV_8UC1, scratch.closed.data());
 
   // The traced boundary cells, counter-clockwise, with their outward normals.
   std::vector<cv::Point> contour = largest_contour(closed);
@@ -120,7 +219,8 @@ Polygon2 RasterEdgeModel::outline(const Points& points_pca, double alpha_m) cons
   const std::size_t n = centers.size();
   constexpr std::size_t kTangentReach = 2;
   std::vector<Eigen::Vector2f> normals(n);
-  std::vector<int> slot_of_cell(static_cast<std::size_t>(grid.rows * grid.cols), -1);
+  std::vector<int>& slot_of_cell = scratch.slot_of_cell;
+  slot_of_cell.assign(cells, -1);
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2 tangent = centers[(i + kTangentReach) % n] - centers[(i + n - kTangentReach) % n];
     normals[i] = Eigen::Vector2f(static_cast<float>(tangent.y()), static_cast<float>(-tangent.x()));
@@ -133,13 +233,14 @@ Polygon2 RasterEdgeModel::outline(const Points& points_pca, double alpha_m) cons
   // out the pixel staircase and the half-cell bias of the centres.
   std::vector<Eigen::Vector2f> best(n);
   std::vector<float> best_score(n, -std::numeric_limits<float>::infinity());
-  for (const auto& p : points_pca) {
+  for (const auto& p_cloud : points_cloud) {
+    const Eigen::Vector2f p = to_plane(p_cloud);
     const int slot = slot_of_cell[static_cast<std::size_t>(grid.index_of(p))];
     if (slot < 0) continue;
-    const float score = normals[static_cast<std::size_t>(slot)].dot(p.head<2>());
+    const float score = normals[static_cast<std::size_t>(slot)].dot(p);
     if (score > best_score[static_cast<std::size_t>(slot)]) {
       best_score[static_cast<std::size_t>(slot)] = score;
-      best[static_cast<std::size_t>(slot)] = p.head<2>();
+      best[static_cast<std::size_t>(slot)] = p;
     }
   }
 
@@ -163,6 +264,14 @@ Polygon2 RasterEdgeModel::outline(const Points& points_pca, double alpha_m) cons
   if (polygon.size() < 3)
     throw InvalidInput("the cloud's outline collapsed to fewer than 3 vertices");
   return polygon;
+}
+
+Polygon2 EdgeModel::outline_in_pca(const Points& points_cloud, const Eigen::Isometry3f& X_pca_cloud,
+                                   double alpha_m) const {
+  Points points_pca;
+  points_pca.reserve(points_cloud.size());
+  for (const auto& p : points_cloud) points_pca.push_back(X_pca_cloud * p);
+  return outline(points_pca, alpha_m);
 }
 
 std::unique_ptr<EdgeModel> make_edge_model(std::string_view name) {

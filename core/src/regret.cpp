@@ -63,9 +63,11 @@ RegretEvaluator::RegretEvaluator(const GripperSpec& gripper, const Polygon2& edg
     cells.emplace_back(static_cast<int>(std::lround(c.x() - 0.5)),
                        static_cast<int>(std::lround(c.y() - 0.5)));
   }
-  cv::Mat mask(mask_rows_, mask_cols_, CV_8UC1, cv::Scalar(0));
+  // Filled in place: no second copy of a raster that is new memory every plan.
+  inside_mask_.assign(static_cast<std::size_t>(mask_rows_) * static_cast<std::size_t>(mask_cols_),
+                      0);
+  cv::Mat mask(mask_rows_, mask_cols_, CV_8UC1, inside_mask_.data());
   cv::fillPoly(mask, std::vector<std::vector<cv::Point>>{cells}, cv::Scalar(1));
-  inside_mask_.assign(mask.datastart, mask.dataend);
   const double safe = 0.5 * longest_segment + 2.0 * kMaskCell_m;
   mask_safe_distance_sq_ = static_cast<float>(safe * safe);
 }
@@ -185,13 +187,18 @@ RegretOptimum minimize_regret(const GripperSpec& gripper, const Polygon2& edge,
 
 RegretOptimum place_cups_by_regret(const GripperSpec& gripper, const Polygon2& edge,
                                    const RollingParams& params) {
+  return place_cups_by_regret(RegretEvaluator(gripper, edge, params), edge, params);
+}
+
+RegretOptimum place_cups_by_regret(const RegretEvaluator& regret_at, const Polygon2& edge,
+                                   const RollingParams& params) {
+  const GripperSpec& gripper = regret_at.gripper();
   Eigen::AlignedBox2d box;
   for (const Vec2& p : edge) box.extend(p);
   const double array_length = 2.0 * gripper.spacing_m + gripper.cup.minor_axis_m;
   const double dx = std::max(0.0, 0.25 * (box.sizes().x() - array_length));
   const double dy = std::max(0.0, 0.25 * (box.sizes().y() - gripper.cup.major_axis_m));
   const Vec2 starts[] = {Vec2::Zero(), Vec2(dx, dy), Vec2(dx, -dy), Vec2(-dx, dy), Vec2(-dx, -dy)};
-  const RegretEvaluator regret_at(gripper, edge, params);
   RegretOptimum best;
   int evaluations = 0;
   for (const Vec2& start : starts) {

@@ -39,6 +39,10 @@ std::string prometheus_text(ApiServices& s) {
          "# TYPE pickcell_cycle_time_seconds summary\n"
       << "pickcell_cycle_time_seconds_sum " << c.trial_seconds_sum << "\n"
       << "pickcell_cycle_time_seconds_count " << c.trials << "\n";
+  write_prometheus_summary(out, "pickcell_plan_seconds",
+                           "Grasp planning time per trial, wall clock; quantiles over the last "
+                           "1024 plans.",
+                           s.cell.plan_latency());
   out << "# HELP pickcell_queue_depth Items waiting in the cell's outgoing queues.\n"
          "# TYPE pickcell_queue_depth gauge\n"
       << "pickcell_queue_depth{queue=\"live_samples\"} " << s.cell.live_samples().size() << "\n"

@@ -5,6 +5,7 @@
 #include <chrono>
 
 #include "pickcell/core/errors.hpp"
+#include "pickcell/core/planner.hpp"
 #include "pickcell/core/utc_time.hpp"
 
 namespace pickcell::server {
@@ -40,6 +41,7 @@ class CellRuntime::Tee final : public CycleObserver {
   }
   void on_trial(const TrialRecord& record) override {
     runtime_.writer_.on_trial(record);
+    if (record.plan) runtime_.plan_latency_.record(record.plan->timing.total_ms * 1e-3);
     std::lock_guard lock(runtime_.mutex_);
     ++runtime_.cycle_.done;
     runtime_.cycle_.phase.clear();
@@ -222,6 +224,8 @@ void CellRuntime::poll() {
 }
 
 void CellRuntime::worker() {
+  // The planners' one-time start-up, here rather than in the first trial's plan.
+  warm_up_planners();
   for (;;) {
     Job job;
     {

@@ -22,6 +22,7 @@
 #include "pickcell/core/cycle/packml_state.hpp"
 #include "pickcell/db/trial_writer.hpp"
 #include "pickcell/drivers/sim/sim_rig.hpp"
+#include "pickcell/server/cell/latency_summary.hpp"
 
 namespace pickcell::server {
 
@@ -96,6 +97,8 @@ class CellRuntime {
   /// The running or last cycle's live progress, if it is this one.
   std::optional<nlohmann::json> cycle_progress(std::int64_t cycle_id) const;
   CellCounters counters() const;
+  /// Each trial's planning time (wall clock, the plan's timing.total_ms), for /metrics.
+  LatencySummary::Snapshot plan_latency() const { return plan_latency_.snapshot(); }
 
   /// Every vacuum sample as the sensors take it, for the live gauges.
   BoundedQueue<VacuumSample>& live_samples() { return live_samples_; }
@@ -158,6 +161,7 @@ class CellRuntime {
   std::vector<Alarm> alarms_;
   std::int64_t next_alarm_id_ = 1;
   CellCounters counters_;
+  LatencySummary plan_latency_;
   std::thread thread_;
 };
 
