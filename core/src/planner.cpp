@@ -4,8 +4,10 @@
 #include <optional>
 #include <string>
 
+#include "cloud_checks.hpp"
 #include "pickcell/core/flat_grasp.hpp"
 #include "pickcell/core/rolling_lift.hpp"
+#include "plan_frames.hpp"
 #include "plan_timer.hpp"
 
 namespace pickcell {
@@ -13,24 +15,32 @@ namespace pickcell {
 GraspPlan plan_grasp(const Points& points, const Recipe& recipe, const EdgeModel& edge_model) {
   detail::LapTimer timer;
   // A capture is 12 bytes a point; copying it would be that much new memory
-  // (page faults included) on every plan. Only a cloud with NaN/inf is copied.
-  const std::size_t nonfinite = count_nonfinite(points);
+  // (page faults included) on every plan, so a finite cloud is planned where it
+  // lies. Its moments are taken once, for the checks and the PCA frame both;
+  // they also tell whether any coordinate is NaN or infinite.
+  const CloudLimits limits;
+  std::optional<CloudMoments> moments;
+  if (points.size() >= limits.min_points) moments = compute_moments(points);
   std::optional<Points> finite_points;
-  if (nonfinite > 0) {
-    finite_points = points;
-    sanitize_cloud(*finite_points);
+  std::size_t dropped = 0;
+  if (moments && detail::moments_finite(*moments)) {
+    detail::check_cloud_moments(points.size(), *moments, limits);
   } else {
-    check_cloud(points);
+    // Too few points, or some not finite: the copy sanitize_cloud cleans.
+    finite_points = points;
+    dropped = sanitize_cloud(*finite_points, limits).points_dropped_nonfinite;
+    moments.reset();
   }
   const Points& cloud = finite_points ? *finite_points : points;
+  const CloudMoments* known = moments ? &*moments : nullptr;
   const double sanitize_ms = timer.lap_ms();
   GraspPlan plan = recipe.strategy == Strategy::kFlat
-                       ? plan_flat_grasp(cloud, recipe)
-                       : plan_rolling_lift(cloud, recipe, edge_model);
-  if (nonfinite > 0) {
+                       ? detail::plan_flat_grasp(cloud, recipe, known)
+                       : detail::plan_rolling_lift(cloud, recipe, edge_model, known);
+  if (dropped > 0) {
     plan.warnings.insert(
         plan.warnings.begin(),
-        std::to_string(nonfinite) + " points with NaN or infinite coordinates were dropped");
+        std::to_string(dropped) + " points with NaN or infinite coordinates were dropped");
   }
   plan.timing.sanitize_ms = sanitize_ms;
   plan.timing.total_ms = timer.total_ms();

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "cloud_checks.hpp"
 #include "pickcell/core/errors.hpp"
 #include "pickcell/core/pca_frame.hpp"
 
@@ -16,18 +17,18 @@ bool finite(const Eigen::Vector3f& p) {
   return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z());
 }
 
-/// The checks after the non-finite points are gone; `points_in` counted them.
-void check_finite_cloud(const Points& points, std::size_t points_in, const CloudLimits& limits) {
-  if (points.size() < limits.min_points) {
-    throw InvalidInput("the cloud has " + std::to_string(points.size()) + " valid points (of " +
+void check_count(std::size_t points, std::size_t points_in, const CloudLimits& limits) {
+  if (points < limits.min_points) {
+    throw InvalidInput("the cloud has " + std::to_string(points) + " valid points (of " +
                        std::to_string(points_in) + "); at least " +
                        std::to_string(limits.min_points) + " are needed");
   }
+}
 
+void check_spread(const CloudMoments& moments, const CloudLimits& limits) {
   // Degeneracy: the spread along the second principal axis tells a line or a
   // single spot apart from a surface patch.
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(compute_moments(points).covariance,
-                                                        Eigen::EigenvaluesOnly);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(moments.covariance, Eigen::EigenvaluesOnly);
   const Eigen::Vector3d variances = solver.eigenvalues();  // ascending
   const double largest_sd = std::sqrt(std::max(0.0, variances(2)));
   const double second_sd = std::sqrt(std::max(0.0, variances(1)));
@@ -41,7 +42,23 @@ void check_finite_cloud(const Points& points, std::size_t points_in, const Cloud
   }
 }
 
+/// The checks after the non-finite points are gone; `points_in` counted them.
+void check_finite_cloud(const Points& points, std::size_t points_in, const CloudLimits& limits) {
+  check_count(points.size(), points_in, limits);
+  check_spread(compute_moments(points), limits);
+}
+
 }  // namespace
+
+void detail::check_cloud_moments(std::size_t points, const CloudMoments& moments,
+                                 const CloudLimits& limits) {
+  check_count(points, points, limits);
+  check_spread(moments, limits);
+}
+
+bool detail::moments_finite(const CloudMoments& moments) {
+  return moments.centroid.allFinite() && moments.covariance.allFinite();
+}
 
 CloudReport sanitize_cloud(Points& points, const CloudLimits& limits) {
   CloudReport report;

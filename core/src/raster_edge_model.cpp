@@ -18,12 +18,6 @@ struct Grid {
   int cols;
   int rows;
 
-  /// Every point lies above and right of the origin, so truncation is floor.
-  int index_of(const Eigen::Vector2f& p) const {
-    const int c = static_cast<int>((p.x() - origin.x()) / cell_m);
-    const int r = static_cast<int>((p.y() - origin.y()) / cell_m);
-    return r * cols + c;
-  }
   Vec2 center(const cv::Point& q) const {
     return origin + Vec2((q.x + 0.5) * cell_m, (q.y + 0.5) * cell_m);
   }
@@ -31,25 +25,72 @@ struct Grid {
 
 /// Maps cloud points into the PCA plane as they are read, in the same float
 /// arithmetic as `X * p` (so the identity gives the points back exactly).
-class PlaneMap {
- public:
+struct PlaneMap {
   explicit PlaneMap(const Eigen::Isometry3f& X)
-      : r00_(X.linear()(0, 0)),
-        r01_(X.linear()(0, 1)),
-        r02_(X.linear()(0, 2)),
-        r10_(X.linear()(1, 0)),
-        r11_(X.linear()(1, 1)),
-        r12_(X.linear()(1, 2)),
-        t0_(X.translation().x()),
-        t1_(X.translation().y()) {}
-  Eigen::Vector2f operator()(const Eigen::Vector3f& p) const {
-    return {r00_ * p.x() + r01_ * p.y() + r02_ * p.z() + t0_,
-            r10_ * p.x() + r11_ * p.y() + r12_ * p.z() + t1_};
-  }
+      : r00(X.linear()(0, 0)),
+        r01(X.linear()(0, 1)),
+        r02(X.linear()(0, 2)),
+        r10(X.linear()(1, 0)),
+        r11(X.linear()(1, 1)),
+        r12(X.linear()(1, 2)),
+        t0(X.translation().x()),
+        t1(X.translation().y()) {}
+  float x(float px, float py, float pz) const { return r00 * px + r01 * py + r02 * pz + t0; }
+  float y(float px, float py, float pz) const { return r10 * px + r11 * py + r12 * pz + t1; }
 
- private:
-  float r00_, r01_, r02_, r10_, r11_, r12_, t0_, t1_;
+  float r00, r01, r02, r10, r11, r12, t0, t1;
 };
+
+/// The box of the mapped points, in one vectorised pass.
+Eigen::AlignedBox2f plane_box(const Points& points, const PlaneMap& to_plane) {
+  const float* xyz = points.front().data();
+  const std::size_t n = points.size();
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  float x_lo = kInf, y_lo = kInf, x_hi = -kInf, y_hi = -kInf;
+#pragma omp simd reduction(min : x_lo, y_lo) reduction(max : x_hi, y_hi)
+  for (std::size_t i = 0; i < n; ++i) {
+    const float x = to_plane.x(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+    const float y = to_plane.y(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+    x_lo = x < x_lo ? x : x_lo;
+    y_lo = y < y_lo ? y : y_lo;
+    x_hi = x > x_hi ? x : x_hi;
+    y_hi = y > y_hi ? y : y_hi;
+  }
+  return Eigen::AlignedBox2f(Eigen::Vector2f(x_lo, y_lo), Eigen::Vector2f(x_hi, y_hi));
+}
+
+/// Visits the points a block at a time: a tight loop maps each block into the
+/// plane and finds its raster cells, then `visit(x, y, cell)` runs on each point
+/// of it in order, the scatter or gather kept out of the mapping loop.
+template <typename Visit>
+void for_each_cell(const Points& points, const PlaneMap& to_plane, const Grid& grid,
+                   Visit&& visit) {
+  // Scalars, not the map's members: the stores below could alias its floats.
+  const float r00 = to_plane.r00, r01 = to_plane.r01, r02 = to_plane.r02, t0 = to_plane.t0;
+  const float r10 = to_plane.r10, r11 = to_plane.r11, r12 = to_plane.r12, t1 = to_plane.t1;
+  constexpr std::size_t kBlock = 256;
+  float xs[kBlock];
+  float ys[kBlock];
+  int cells[kBlock];
+  const float* xyz = points.front().data();
+  const double ox = grid.origin.x(), oy = grid.origin.y(), cell_m = grid.cell_m;
+  const int cols = grid.cols;
+  for (std::size_t begin = 0; begin < points.size(); begin += kBlock) {
+    const std::size_t size = std::min(kBlock, points.size() - begin);
+    const float* block = xyz + 3 * begin;
+#pragma omp simd
+    for (std::size_t i = 0; i < size; ++i) {
+      const float px = block[3 * i], py = block[3 * i + 1], pz = block[3 * i + 2];
+      const float x = r00 * px + r01 * py + r02 * pz + t0;
+      const float y = r10 * px + r11 * py + r12 * pz + t1;
+      xs[i] = x;
+      ys[i] = y;
+      // Every point lies above and right of the origin, so truncation is floor.
+      cells[i] = static_cast<int>((y - oy) / cell_m) * cols + static_cast<int>((x - ox) / cell_m);
+    }
+    for (std::size_t i = 0; i < size; ++i) visit(xs[i], ys[i], cells[i]);
+  }
+}
 
 /// Buffers an outline needs, kept per thread from one plan to the next: each
 /// capture is a new cloud, and freshly allocated rasters would be first-touch
@@ -113,6 +154,8 @@ void dilate_by_disc(const unsigned char* in, unsigned char* out, int rows, int c
       if (source < 0 || source >= rows) continue;
       const std::uint16_t limit = allowed[static_cast<std::size_t>(std::abs(dy))];
       const std::uint16_t* d = row_distance.data() + static_cast<std::size_t>(source) * cols;
+      // `o` may alias anything (unsigned char), so the vectoriser needs telling.
+#pragma omp simd
       for (int c = 0; c < cols; ++c) o[c] |= static_cast<unsigned char>(d[c] <= limit);
     }
   }
@@ -179,8 +222,7 @@ Polygon2 RasterEdgeModel::outline_in_pca(const Points& points_cloud,
                                          double alpha_m) const {
   if (points_cloud.size() < 3) throw InvalidInput("an edge model needs at least 3 points");
   const PlaneMap to_plane(X_pca_cloud);
-  Eigen::AlignedBox2f box;
-  for (const auto& p : points_cloud) box.extend(to_plane(p));
+  const Eigen::AlignedBox2f box = plane_box(points_cloud, to_plane);
 
   // Pad by alpha and a few cells so that the dilation never reaches the border.
   const double alpha_cells = alpha_m / cell_m_;
@@ -196,7 +238,9 @@ Polygon2 RasterEdgeModel::outline_in_pca(const Points& points_cloud,
   // which is dilating the outside and taking what it does not reach.
   OutlineScratch& scratch = outline_scratch();
   scratch.occupied.assign(cells, 0);
-  for (const auto& p : points_cloud) scratch.occupied[grid.index_of(to_plane(p))] = 1;
+  unsigned char* occupied = scratch.occupied.data();
+  for_each_cell(points_cloud, to_plane, grid,
+                [occupied](float, float, int cell) { occupied[cell] = 1; });
   scratch.dilated.resize(cells);
   dilate_by_disc(scratch.occupied.data(), scratch.dilated.data(), grid.rows, grid.cols, alpha_cells,
                  scratch.row_distance);
@@ -233,16 +277,16 @@ Polygon2 RasterEdgeModel::outline_in_pca(const Points& points_cloud,
   // out the pixel staircase and the half-cell bias of the centres.
   std::vector<Eigen::Vector2f> best(n);
   std::vector<float> best_score(n, -std::numeric_limits<float>::infinity());
-  for (const auto& p_cloud : points_cloud) {
-    const Eigen::Vector2f p = to_plane(p_cloud);
-    const int slot = slot_of_cell[static_cast<std::size_t>(grid.index_of(p))];
-    if (slot < 0) continue;
+  for_each_cell(points_cloud, to_plane, grid, [&](float x, float y, int cell) {
+    const int slot = slot_of_cell[static_cast<std::size_t>(cell)];
+    if (slot < 0) return;
+    const Eigen::Vector2f p(x, y);
     const float score = normals[static_cast<std::size_t>(slot)].dot(p);
     if (score > best_score[static_cast<std::size_t>(slot)]) {
       best_score[static_cast<std::size_t>(slot)] = score;
       best[static_cast<std::size_t>(slot)] = p;
     }
-  }
+  });
 
   // A Douglas-Peucker pass at a quarter cell takes out most of the zig-zag between
   // neighbouring cells' points; a whole cell would cut corners inside the hull.

@@ -28,10 +28,15 @@ constexpr double kTieTolerance_m = 0.001;
 
 GraspPlan plan_rolling_lift(const Points& points_cloud, const Recipe& recipe,
                             const EdgeModel& edge_model) {
+  return detail::plan_rolling_lift(points_cloud, recipe, edge_model, nullptr);
+}
+
+GraspPlan detail::plan_rolling_lift(const Points& points_cloud, const Recipe& recipe,
+                                    const EdgeModel& edge_model, const CloudMoments* moments) {
   detail::LapTimer timer;
   const RollingParams& params = recipe.rolling;
   GraspPlan plan;
-  detail::begin_plan(plan, Strategy::kRolling, points_cloud);
+  detail::begin_plan(plan, Strategy::kRolling, points_cloud, moments);
   // The edge model and the contact pass map each point into the PCA frame as
   // they read it, as the flat grasp's contact pass does: a mapped copy of the
   // cloud would be 12 bytes a point of new memory for every capture.

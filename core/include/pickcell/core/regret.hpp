@@ -53,7 +53,6 @@ class RegretEvaluator {
   int mask_rows_ = 0;
   float mask_safe_distance_sq_ = 0.0f;
   mutable Eigen::ArrayXf edge_nearest_sq_;
-  mutable Eigen::ArrayXf scratch_;
 };
 
 /// Regret of the cup array translated by `offset_pca` in the PCA plane.
