@@ -102,6 +102,7 @@ struct OutlineScratch {
   std::vector<unsigned char> closed;
   std::vector<std::uint16_t> row_distance;
   std::vector<int> slot_of_cell;
+  std::vector<int> cell_of_point;  ///< the mark pass's cells, for the snapping pass
 };
 
 OutlineScratch& outline_scratch() {
@@ -239,8 +240,12 @@ Polygon2 RasterEdgeModel::outline_in_pca(const Points& points_cloud,
   OutlineScratch& scratch = outline_scratch();
   scratch.occupied.assign(cells, 0);
   unsigned char* occupied = scratch.occupied.data();
-  for_each_cell(points_cloud, to_plane, grid,
-                [occupied](float, float, int cell) { occupied[cell] = 1; });
+  scratch.cell_of_point.resize(points_cloud.size());
+  int* cell_of_point = scratch.cell_of_point.data();
+  for_each_cell(points_cloud, to_plane, grid, [occupied, &cell_of_point](float, float, int cell) {
+    occupied[cell] = 1;
+    *cell_of_point++ = cell;
+  });
   scratch.dilated.resize(cells);
   dilate_by_disc(scratch.occupied.data(), scratch.dilated.data(), grid.rows, grid.cols, alpha_cells,
                  scratch.row_distance);
@@ -277,16 +282,18 @@ Polygon2 RasterEdgeModel::outline_in_pca(const Points& points_cloud,
   // out the pixel staircase and the half-cell bias of the centres.
   std::vector<Eigen::Vector2f> best(n);
   std::vector<float> best_score(n, -std::numeric_limits<float>::infinity());
-  for_each_cell(points_cloud, to_plane, grid, [&](float x, float y, int cell) {
-    const int slot = slot_of_cell[static_cast<std::size_t>(cell)];
-    if (slot < 0) return;
-    const Eigen::Vector2f p(x, y);
+  // Only the few points in boundary cells are mapped again.
+  for (std::size_t k = 0; k < points_cloud.size(); ++k) {
+    const int slot = slot_of_cell[static_cast<std::size_t>(scratch.cell_of_point[k])];
+    if (slot < 0) continue;
+    const Eigen::Vector3f& q = points_cloud[k];
+    const Eigen::Vector2f p(to_plane.x(q.x(), q.y(), q.z()), to_plane.y(q.x(), q.y(), q.z()));
     const float score = normals[static_cast<std::size_t>(slot)].dot(p);
     if (score > best_score[static_cast<std::size_t>(slot)]) {
       best_score[static_cast<std::size_t>(slot)] = score;
       best[static_cast<std::size_t>(slot)] = p;
     }
-  });
+  }
 
   // A Douglas-Peucker pass at a quarter cell takes out most of the zig-zag between
   // neighbouring cells' points; a whole cell would cut corners inside the hull.

@@ -29,8 +29,9 @@ Recipe recipe_for(sim::SyntheticShape shape) {
 //  - the outlines overlap with IoU >= 0.99 and their perimeters agree within 2%
 //    (measured: IoU 0.994-0.998, perimeters within 0.3%);
 //  - the optimised cup positions agree within 5 mm on at least 80% of the clouds.
-// The last is a rate, not a rule for every cloud: 27 of 30 agree, and the three
-// that do not are placements the regret cannot tell apart. A loin's mirror
+// The last is a rate, not a rule for every cloud: 25 of 30 agree (27 when the
+// closing used OpenCV's 5x5 chamfer distance rather than the exact disc), and
+// those that do not are placements the regret cannot tell apart. A loin's mirror
 // placement at its other end has the same R to 2 digits; a back's R changes by
 // under 0.5% over 9 mm along x; and on one belly the best placement has a rim
 // point on the edge, where the two outlines, 2 mm apart, put it inside or out.
