@@ -48,6 +48,7 @@ pickcell_test(server_tests
   server/plan_cli_test.cpp
   server/cycle_recovery_api_test.cpp
   server/db_check_test.cpp
+  server/plan_latency_metrics_test.cpp
   server/db_cli_test.cpp
   server/health_test.cpp
   server/reclassify_cli_test.cpp

@@ -6,6 +6,7 @@
 #include <chrono>
 
 #include "pickcell/core/errors.hpp"
+#include "pickcell/core/planner.hpp"
 #include "pickcell/core/utc_time.hpp"
 
 namespace pickcell::server {
@@ -41,6 +42,7 @@ class CellRuntime::Tee final : public CycleObserver {
   }
   void on_trial(const TrialRecord& record) override {
     runtime_.writer_.on_trial(record);
+    if (record.plan) runtime_.plan_latency_.record(record.plan->timing.total_ms * 1e-3);
     std::lock_guard lock(runtime_.mutex_);
     ++runtime_.cycle_.done;
     runtime_.cycle_.phase.clear();
@@ -226,6 +228,8 @@ void CellRuntime::poll() {
 void CellRuntime::worker() {
   // Named, so that `top -H` and tests can tell the control loop from the I/O threads.
   pthread_setname_np(pthread_self(), kCycleThreadName);
+  // The planners' one-time start-up, here rather than in the first trial's plan.
+  warm_up_planners();
   for (;;) {
     Job job;
     {

@@ -23,6 +23,7 @@
 #include "pickcell/core/cycle/packml_state.hpp"
 #include "pickcell/db/trial_writer.hpp"
 #include "pickcell/drivers/sim/sim_rig.hpp"
+#include "pickcell/server/cell/latency_summary.hpp"
 
 namespace pickcell::server {
 
@@ -112,6 +113,8 @@ class CellRuntime {
   std::optional<nlohmann::json> cycle_progress(std::int64_t cycle_id) const;
   CellCounters counters() const;
   CellHealth health() const;
+  /// Each trial's planning time (wall clock, the plan's timing.total_ms), for /metrics.
+  LatencySummary::Snapshot plan_latency() const { return plan_latency_.snapshot(); }
 
   /// Every vacuum sample as the sensors take it, for the live gauges.
   BoundedQueue<VacuumSample>& live_samples() { return live_samples_; }
@@ -175,6 +178,7 @@ class CellRuntime {
   std::int64_t next_alarm_id_ = 1;
   CellCounters counters_;
   std::optional<std::chrono::steady_clock::time_point> last_poll_;
+  LatencySummary plan_latency_;
   std::thread thread_;
 };
 
