@@ -84,6 +84,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     used += n;
   }
   if (!parser.is_done()) {
+    if (!parser.got_some()) return 0;  // put_eof asserts that something came
     parser.put_eof(ec);  // a body that runs to the end of the connection
     if (ec || !parser.is_done()) return 0;
   }
