@@ -112,6 +112,8 @@ void check_ply_file(const std::filesystem::path& path) {
   }
   if (!ended) fail("no end_header line");
   if (!seen_vertex) fail("no vertex element");
+  // PCL indexes the first point of an empty cloud (found by fuzz_ply).
+  if (vertices == 0) fail("no vertices");
   for (const char* axis : {"x", "y", "z"}) {
     if (std::find(properties.begin(), properties.end(), axis) == properties.end())
       fail(std::string("no ") + axis + " property");
