@@ -3,6 +3,15 @@
 add_library(pickcell_drivers
   src/file/cloud_file.cpp
   src/file/pcd_header.cpp
+  src/sim/meat/box_stack.cpp
+  src/sim/meat/camera_render.cpp
+  src/sim/meat/cup_seal.cpp
+  src/sim/meat/cup_strength.cpp
+  src/sim/meat/ejector.cpp
+  src/sim/meat/lift_loads.cpp
+  src/sim/meat/referee.cpp
+  src/sim/meat/rim_contact.cpp
+  src/sim/meat/transfer_loads.cpp
   src/sim/product_physics.cpp
   src/sim/sim_cell.cpp
   src/sim/sim_pacer.cpp

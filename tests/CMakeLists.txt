@@ -35,6 +35,14 @@ pickcell_test(core_tests
 pickcell_test(drivers_tests
   drivers/cloud_file_test.cpp
   drivers/synthetic_cloud_test.cpp
+  drivers/box_stack_test.cpp
+  drivers/camera_render_test.cpp
+  drivers/cup_seal_test.cpp
+  drivers/ejector_test.cpp
+  drivers/lift_loads_test.cpp
+  drivers/referee_test.cpp
+  drivers/rim_contact_test.cpp
+  drivers/transfer_loads_test.cpp
   drivers/sim_world_test.cpp
 )
 pickcell_test(db_tests

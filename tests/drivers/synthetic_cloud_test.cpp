@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 
 #include "pickcell/core/errors.hpp"
@@ -51,12 +52,40 @@ TEST(SyntheticCloud, PointsLieOnThePieceSurfaceInItsPose) {
   }
 }
 
+/// Least-squares fit of z = a + b·x² to a cloud in the piece frame; returns b.
+double fitted_bend(const Points& cloud) {
+  Eigen::Matrix2d normal = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
+  for (const auto& p : cloud) {
+    const Eigen::Vector2d row(1.0, static_cast<double>(p.x()) * p.x());
+    normal += row * row.transpose();
+    rhs += row * static_cast<double>(p.z());
+  }
+  return normal.ldlt().solve(rhs)(1);
+}
+
 TEST(SyntheticCloud, CurvedPieceSags) {
   SyntheticCloudOptions options;
   options.shape = SyntheticShape::kCurved;
-  const SyntheticPiece piece = make_synthetic_piece(options);
-  const double sag = piece.thickness_m - 0.5 * piece.bend_per_m * 0.275 * 0.275;
-  EXPECT_NEAR(piece.thickness_m - sag, 0.08, 1e-9);
+  options.points = 20000;
+  const Points cloud = generate_synthetic_cloud(options);
+  ASSERT_EQ(cloud.size(), 20000u);
+  // The sampled surface falls 80 mm from the middle to either end of 550 mm:
+  // z ≈ t - 0.5·k·x² with k = 2·0.08/0.275², whatever the ridges add.
+  EXPECT_NEAR(-2.0 * fitted_bend(cloud), 2.0 * 0.08 / (0.275 * 0.275), 0.15);
+  float middle = 0.0f, ends = 0.0f;
+  int n_middle = 0, n_ends = 0;
+  for (const auto& p : cloud) {
+    if (std::abs(p.x()) < 0.03f) middle += p.z(), ++n_middle;
+    if (std::abs(p.x()) > 0.24f) ends += p.z(), ++n_ends;
+  }
+  ASSERT_GT(n_middle, 500);
+  ASSERT_GT(n_ends, 500);
+  EXPECT_GT(middle / n_middle - ends / n_ends, 0.05);
+  EXPECT_LT(middle / n_middle - ends / n_ends, 0.09);
+  // A belly of the same size does not sag.
+  options.shape = SyntheticShape::kBelly;
+  EXPECT_LT(std::abs(fitted_bend(generate_synthetic_cloud(options))), 0.3);
 }
 
 TEST(SyntheticCloud, ShapeNames) {

@@ -31,46 +31,14 @@
 #include "pickcell/core/ports/robot_arm.hpp"
 #include "pickcell/core/ports/vacuum_system.hpp"
 #include "pickcell/core/recipe.hpp"
+#include "pickcell/drivers/sim/meat/box_stack.hpp"
+#include "pickcell/drivers/sim/meat/lift_loads.hpp"
+#include "pickcell/drivers/sim/meat/referee.hpp"
+#include "pickcell/drivers/sim/meat/sim_hardware.hpp"
 #include "pickcell/drivers/sim/product_physics.hpp"
 #include "pickcell/drivers/sim/synthetic_cloud.hpp"
 
 namespace pickcell::sim {
-
-/// Physical constants of the simulated hardware.
-struct SimHardware {
-  double atmosphere_pa = 101325.0;
-  double air_density_kg_per_m3 = 1.2;
-  double orifice_discharge = 0.6;
-  double ejector_max_vacuum_pa = 80e3;
-  double ejector_free_flow_m3_per_s = 1.2e-3;  ///< 72 l/min of free air per cup
-  double cup_volume_m3 = 0.5e-3;               ///< bellows and hose
-  /// With its supply air gone, a venturi ejector without a non-return valve lets
-  /// atmosphere back through its nozzle into an open cup line.
-  double ejector_backflow_m2 = 1.5e-5;
-  double micro_leak_m2 = 2e-7;  ///< a perfect seal still leaks a little
-  double open_leak_m2 = 4e-4;   ///< cup off the surface
-  double bellows_stiffness_n_per_m = 3000.0;
-  double lip_compliance_m = 0.003;        ///< ridge height the lip follows unloaded
-  double lip_compliance_per_n = 3.3e-5;   ///< more under contact force (3 mm at 92 N)
-  double lip_compliance_per_pa = 3.3e-8;  ///< and as vacuum draws the meat in (2 mm at 60 kPa)
-  double effective_area_fraction = 0.8;
-  double meat_peel_factor = 0.35;           ///< soft meat peels before it slides
-  double pocket_max_suction_pa = 5.0e3;     ///< air-tight pocket at fast separation
-  double pocket_half_speed_m_per_s = 0.05;  ///< separation speed for half of it
-  double pocket_vent_rise_m = 0.015;        ///< rise at which a strip has vented
-  double neighbour_vent_factor = 0.4;       ///< vents sooner beside a vented strip
-  double tilt_vent_rad = 0.35;              ///< tilt that vents a strip from its edge
-  double swing_factor = 20.0;               ///< dynamic peel of the swinging sheet
-  /// Peel at the cup edges from the sheet hanging beside and between the cups,
-  /// as a share of the lifted weight (times the product's floppiness).
-  double peel_share = 0.3;
-  /// How much sealing each piece that lay on a lower piece adds to its pocket.
-  double pressed_seal_gain = 1.0;
-  double sensor_noise_pa = 250.0;
-  double payload_noise_kg = 0.03;
-  double grip_vacuum_pa = 5e3;    ///< a cup at this vacuum holds the piece
-  double lift_complete_m = 0.05;  ///< hanging free this high: the lift is done
-};
 
 /// Hooks for fault tests, in cell time.
 struct FaultPlan {
@@ -96,17 +64,6 @@ struct SimConfig {
   Vec3 box_center_m = Vec3(0.0, 0.0, 0.0);
   double belt_min_x_m = 0.5;
 };
-
-/// The sim's own verdict on a pick, from the mechanisms above. Kept apart from
-/// the signals the cycle records.
-struct GroundTruth {
-  enum class Outcome { kNone, kS, kFL, kFM, kFML };
-  Outcome outcome = Outcome::kNone;
-  int cup = -1;        ///< the cup that failed first, when one did
-  double t_s = 0.0;    ///< when
-  std::string reason;  ///< e.g. "cup 2 never sealed: leak 31 mm2 over a 7 mm ridge"
-};
-std::string_view to_string(GroundTruth::Outcome outcome);
 
 /// The simulated world. Not thread-safe: one cycle drives it.
 class SimWorld {
@@ -137,21 +94,13 @@ class SimWorld {
   /// A top-down capture of the top piece; starts a new pick for the ground truth.
   CameraFrame capture();
   /// The verdict on the last pick (kNone while it is still going on).
-  GroundTruth ground_truth() const { return truth_; }
-  std::size_t pieces_left() const { return stack_.size(); }
+  GroundTruth ground_truth() const { return referee_.verdict(); }
+  std::size_t pieces_left() const { return box_.size(); }
   /// Mass of the current top piece (kg), for tests.
   double top_piece_mass_kg() const;
 
  private:
-  struct Piece {
-    SyntheticPiece shape;
-    Pose X_base_piece;
-    double mass_kg = 0.0;
-    double area_m2 = 0.0;
-    double underside_seal = 0.3;  ///< this piece's air-tight fraction at reference squeeze
-    double top_bound_z = 0.0;     ///< no point of its surface lies higher
-  };
-  enum class PieceState { kResting, kPeeling, kCarried };
+  /// One cup's state through a pick.
   struct Cup {
     bool valve = false;
     double blow_until_s = -1.0;
@@ -164,23 +113,24 @@ class SimWorld {
     bool lost = false;           ///< let go of the piece after gripping it
     double rim_z_at_grip = 0.0;  ///< tool-extended rim height when the grip began
     double compression_at_grip = 0.0;
-    double rise_m = 0.0;  ///< how far its strip of the piece has risen
-    double rise_speed_m_per_s = 0.0;
-    bool strip_vented = false;
+    LiftStrip strip;              ///< its strip of the piece during the lift
     double worst_excess_m = 0.0;  ///< tallest ridge beyond what the lip follows
     // The seal is recomputed only when the tool moved or the vacuum changed.
     Pose seal_tool_pose = Pose(Eigen::Translation3d(0.0, 0.0, 1e9));
     double seal_vacuum_pa = -1.0;
   };
+  enum class PieceState { kResting, kPeeling, kCarried };
 
-  void refill_box();
-  Piece make_piece(int index, double base_z);
-  double piece_height_at(const Piece& piece, const Vec2& xy_base, bool* on_meat) const;
   void update_contact(std::size_t i, const Vec3& rim_center);
-  void update_vacuum(std::size_t i);
-  void update_loads();
+  void update_cup(std::size_t i, const Vec3& rim_center);
+  void begin_lift_when_rising();
+  void judge_failed_attach();
+  void update_lift_loads(int holding);
+  void update_transfer_loads(int holding);
   void fail_cup(std::size_t i, const std::string& why);
   void settle_pick();
+  void take_samples();
+  int holding_cups() const;
   void record(GroundTruth::Outcome outcome, int cup, std::string reason);
 
   SimConfig config_;
@@ -188,11 +138,9 @@ class SimWorld {
   std::mt19937_64 rng_;
   std::normal_distribution<double> unit_noise_{0.0, 1.0};
   double t_s_ = 0.0;
-  double next_sample_s_ = 0.0;
   Pose X_base_tool_ = Pose::Identity();
   Vec3 acceleration_ = Vec3::Zero();
-  std::vector<Piece> stack_;  ///< bottom first; back() is the top piece
-  int pieces_made_ = 0;
+  BoxStack box_;
   PieceState state_ = PieceState::kResting;
   bool lower_piece_attached_ = false;
   double carried_rise_m_ = 0.0;
@@ -202,11 +150,9 @@ class SimWorld {
   BoundedQueue<VacuumSample>* live_tap_ = nullptr;
   std::vector<PayloadSample> payload_samples_;
   double payload_kg_ = 0.0;
-  GroundTruth truth_;
-  bool pick_open_ = false;
-  bool touched_with_vacuum_ = false;
-  bool lift_done_ = false;  ///< the piece has hung free lift_complete_m high  ///< a cup met the
-                            ///< piece with its valve open
+  Referee referee_;
+  bool touched_with_vacuum_ = false;  ///< a cup met the piece with its valve open
+  bool lift_done_ = false;            ///< the piece has hung free lift_complete_m high
 };
 
 }  // namespace pickcell::sim
