@@ -24,6 +24,7 @@ add_library(pickcell_core
   src/recipe_library.cpp
   src/regret.cpp
   src/rolling_lift.cpp
+  src/trial_outcome.cpp
 )
 target_include_directories(pickcell_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # OpenCV is public: the camera port hands out cv::Mat images.

@@ -5,7 +5,7 @@
 namespace pickcell::sim {
 namespace {
 
-using Outcome = GroundTruth::Outcome;
+using Outcome = TrialOutcome;
 
 TEST(Referee, TheFirstFailureStands) {
   Referee referee;

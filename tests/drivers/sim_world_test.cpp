@@ -127,7 +127,7 @@ TEST(SimFaults, VacuumSupplyLossMidTransferDropsThePieceAndTheTrialSaysSo) {
   PickCycle cycle(cell.ports(), CycleSettings{}, edge_model);
   SupplyCut cut(cell.world());
   const TrialRecord record = cycle.run_trial(recipe, 0, &cut);
-  EXPECT_EQ(cell.world().ground_truth().outcome, sim::GroundTruth::Outcome::kFM)
+  EXPECT_EQ(cell.world().ground_truth().outcome, TrialOutcome::kFM)
       << cell.world().ground_truth().reason;
   // The signals show it: the vacuum falls during the move.
   double move_start = 0.0, move_end = 0.0;

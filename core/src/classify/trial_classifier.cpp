@@ -23,22 +23,6 @@ double confidence_near(double value, double threshold, double band) {
 
 }  // namespace
 
-std::string_view to_string(TrialOutcome outcome) {
-  switch (outcome) {
-    case TrialOutcome::kS:
-      return "S";
-    case TrialOutcome::kFL:
-      return "FL";
-    case TrialOutcome::kFM:
-      return "FM";
-    case TrialOutcome::kFML:
-      return "FML";
-    case TrialOutcome::kAborted:
-      return "aborted";
-  }
-  return "aborted";
-}
-
 Classification classify_trial(const TrialRecord& record, const SignalThresholds& thresholds) {
   Classification result;
   const auto attach = find_phase(record, Phase::kAttach);

@@ -43,7 +43,7 @@ void SimWorld::blow_off(std::size_t cup) {
   cups_.at(cup).valve = false;
 }
 
-void SimWorld::record(GroundTruth::Outcome outcome, int cup, std::string reason) {
+void SimWorld::record(TrialOutcome outcome, int cup, std::string reason) {
   referee_.record(outcome, cup, t_s_, std::move(reason));
 }
 
@@ -101,13 +101,13 @@ void SimWorld::update_cup(std::size_t i, const Vec3& rim_center) {
 
   const bool in_contact = cup.contact_force_n > 0.0;
   if (!cup.gripping && !cup.lost && cup.valve && in_contact && state_ == PieceState::kResting &&
-      cup.vacuum_pa >= hw.grip_vacuum_pa) {
+      cup.vacuum_pa >= hw.seated_vacuum_pa) {
     cup.gripping = true;
     cup.ever_gripped = true;
     cup.rim_z_at_grip = rim_center.z();
     cup.compression_at_grip = cup.compression_m;
   }
-  if (cup.gripping && !cup.valve && cup.vacuum_pa < hw.grip_vacuum_pa) {
+  if (cup.gripping && !cup.valve && cup.vacuum_pa < hw.seated_vacuum_pa) {
     cup.gripping = false;  // released on purpose
   }
   cup.strip.gripping = cup.gripping;
@@ -132,7 +132,7 @@ void SimWorld::begin_lift_when_rising() {
     for (std::size_t i = 0; i < kCupCount; ++i) {
       grasp_squeeze_n_ += cups_[i].contact_force_n;
       if (!cups_[i].ever_gripped) {
-        record(GroundTruth::Outcome::kFL, static_cast<int>(i),
+        record(TrialOutcome::kFL, static_cast<int>(i),
                "cup " + std::to_string(i) + " never sealed: leak " +
                    std::to_string(static_cast<int>(cups_[i].leak_m2 * 1e6)) + " mm2, ridges " +
                    mm(cups_[i].worst_excess_m) + " beyond what the lip follows");
@@ -162,7 +162,7 @@ void SimWorld::judge_failed_attach() {
         worst = static_cast<int>(i);
     }
     const Cup& w = cups_[static_cast<std::size_t>(worst)];
-    record(GroundTruth::Outcome::kFL, worst,
+    record(TrialOutcome::kFL, worst,
            "no cup sealed; cup " + std::to_string(worst) + " leaked " +
                std::to_string(static_cast<int>(w.leak_m2 * 1e6)) + " mm2 over ridges " +
                mm(w.worst_excess_m) + " beyond what the lip follows");
@@ -179,7 +179,7 @@ void SimWorld::fail_cup(std::size_t i, const std::string& why) {
   cup.lost = true;
   cup.leak_m2 = config_.hardware.open_leak_m2;
   const bool lifted = lift_done_;
-  record(lifted ? GroundTruth::Outcome::kFM : GroundTruth::Outcome::kFL, static_cast<int>(i),
+  record(lifted ? TrialOutcome::kFM : TrialOutcome::kFL, static_cast<int>(i),
          "cup " + std::to_string(i) + " lost vacuum " +
              (lifted ? "during the motion" : "during the lift") + ": " + why);
 }
@@ -218,11 +218,12 @@ void SimWorld::update_lift_loads(int holding) {
     for (const Cup& cup : cups_) cups_hold = cups_hold && (!cup.ever_gripped || cup.gripping);
     if (loads.pocket_total_n > hold_down && cups_hold) {
       lower_piece_attached_ = true;
-      record(GroundTruth::Outcome::kFML, -1,
-             std::string(below == nullptr ? "the box" : "the piece below") +
-                 " came along: pocket suction " +
-                 std::to_string(static_cast<int>(loads.pocket_total_n)) + " N over " +
-                 std::to_string(static_cast<int>(hold_down)) + " N holding it down");
+      referee_.record_double_lift(below == nullptr ? FmlCause::kBox : FmlCause::kPieceBelow, t_s_,
+                                  std::string(below == nullptr ? "the box" : "the piece below") +
+                                      " came along: pocket suction " +
+                                      std::to_string(static_cast<int>(loads.pocket_total_n)) +
+                                      " N over " + std::to_string(static_cast<int>(hold_down)) +
+                                      " N holding it down");
     }
   }
   payload_kg_ = (loads.lifted_weight_n + loads.pocket_total_n) / kGravity_m_per_s2;
@@ -260,7 +261,7 @@ void SimWorld::settle_pick() {
   const bool released =
       std::none_of(cups_.begin(), cups_.end(), [](const Cup& c) { return c.valve; });
   if (over_belt && released) {
-    if (!referee_.decided()) record(GroundTruth::Outcome::kS, -1, "placed on the belt");
+    if (!referee_.decided()) record(TrialOutcome::kS, -1, "placed on the belt");
     box_.pop_top();
     if (lower_piece_attached_ && !box_.empty()) box_.pop_top();
   } else if (lift_done_ && !over_belt) {

@@ -2,20 +2,12 @@
 
 namespace pickcell::sim {
 
-std::string_view to_string(GroundTruth::Outcome outcome) {
-  switch (outcome) {
-    case GroundTruth::Outcome::kNone:
-      return "none";
-    case GroundTruth::Outcome::kS:
-      return "S";
-    case GroundTruth::Outcome::kFL:
-      return "FL";
-    case GroundTruth::Outcome::kFM:
-      return "FM";
-    case GroundTruth::Outcome::kFML:
-      return "FML";
-  }
-  return "none";
+std::string_view to_string(const std::optional<TrialOutcome>& outcome) {
+  return outcome ? pickcell::to_string(*outcome) : std::string_view("none");
+}
+
+std::string_view to_string(FmlCause cause) {
+  return cause == FmlCause::kBox ? "box" : "piece_below";
 }
 
 void Referee::open_pick() {
@@ -23,17 +15,23 @@ void Referee::open_pick() {
   open_ = true;
 }
 
-void Referee::record(GroundTruth::Outcome outcome, int cup, double t_s, std::string reason) {
+void Referee::record(TrialOutcome outcome, int cup, double t_s, std::string reason) {
   if (!open_) return;
   // FML overrides an earlier cup failure; otherwise the first failure stands.
-  const bool first = truth_.outcome == GroundTruth::Outcome::kNone;
-  if (first || outcome == GroundTruth::Outcome::kFML) {
-    if (!first && truth_.outcome == GroundTruth::Outcome::kFML) return;
+  const bool first = !truth_.outcome;
+  if (first || outcome == TrialOutcome::kFML) {
+    if (!first && truth_.outcome == TrialOutcome::kFML) return;
     truth_.outcome = outcome;
     truth_.cup = cup;
     truth_.t_s = t_s;
     truth_.reason = std::move(reason);
   }
+}
+
+void Referee::record_double_lift(FmlCause cause, double t_s, std::string reason) {
+  if (!open_ || truth_.outcome == TrialOutcome::kFML) return;
+  record(TrialOutcome::kFML, -1, t_s, std::move(reason));
+  truth_.fml_cause = cause;
 }
 
 }  // namespace pickcell::sim

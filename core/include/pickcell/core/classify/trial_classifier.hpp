@@ -13,11 +13,9 @@
 #include "pickcell/core/classify/trace_analytics.hpp"
 #include "pickcell/core/cycle/trial_record.hpp"
 #include "pickcell/core/recipe.hpp"
+#include "pickcell/core/trial_outcome.hpp"
 
 namespace pickcell {
-
-enum class TrialOutcome { kS, kFL, kFM, kFML, kAborted };
-std::string_view to_string(TrialOutcome outcome);
 
 /// The verdict with its reason.
 struct Classification {

@@ -93,7 +93,7 @@ class SimWorld {
 
   /// A top-down capture of the top piece; starts a new pick for the ground truth.
   CameraFrame capture();
-  /// The verdict on the last pick (kNone while it is still going on).
+  /// The verdict on the last pick (no outcome while it is still going on).
   GroundTruth ground_truth() const { return referee_.verdict(); }
   std::size_t pieces_left() const { return box_.size(); }
   /// Mass of the current top piece (kg), for tests.
@@ -131,7 +131,7 @@ class SimWorld {
   void settle_pick();
   void take_samples();
   int holding_cups() const;
-  void record(GroundTruth::Outcome outcome, int cup, std::string reason);
+  void record(TrialOutcome outcome, int cup, std::string reason);
 
   SimConfig config_;
   FaultPlan faults_;

@@ -38,7 +38,10 @@ struct SimHardware {
   double pressed_seal_gain = 1.0;
   double sensor_noise_pa = 250.0;
   double payload_noise_kg = 0.03;
-  double grip_vacuum_pa = 5e3;    ///< a cup at this vacuum holds the piece
+  /// A cup whose vacuum reaches this has drawn the meat onto its lip and
+  /// carries it from then on. A level of the physics only: not the cycle's
+  /// attach wait (CycleSettings::hold_threshold_pa) nor a recipe's H1.
+  double seated_vacuum_pa = 5e3;
   double lift_complete_m = 0.05;  ///< hanging free this high: the lift is done
 };
 
