@@ -27,6 +27,7 @@ add_library(pickcell_core
   src/regret.cpp
   src/rolling_lift.cpp
   src/text_input.cpp
+  src/trial_outcome.cpp
 )
 target_include_directories(pickcell_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # OpenCV is public: the camera port hands out cv::Mat images.

@@ -106,10 +106,16 @@ class HostileInput : public test::ServerTest {
 };
 
 TEST_F(HostileInput, PathsAndQueriesThatAreNotUtf8GetA400) {
-  const std::vector<std::string> targets = {
-      "/%ff",          "/%c0%af",          "/%ed%a0%80",           "/vendor/%ff",
-      "/api/v1/%ff",   "/api/v1/trials?outcome=%ff", "/api/v1/trials?%fe=1", "/\xff\xfe",
-      "/api/v1/stream?token=%ff", "/%f4%90%80%80"};
+  const std::vector<std::string> targets = {"/%ff",
+                                            "/%c0%af",
+                                            "/%ed%a0%80",
+                                            "/vendor/%ff",
+                                            "/api/v1/%ff",
+                                            "/api/v1/trials?outcome=%ff",
+                                            "/api/v1/trials?%fe=1",
+                                            "/\xff\xfe",
+                                            "/api/v1/stream?token=%ff",
+                                            "/%f4%90%80%80"};
   for (const std::string& target : targets) {
     const RawAnswer answer = send_raw(port(), raw_get(target));
     expect_refused(target, answer, 400);
@@ -167,9 +173,9 @@ TEST_F(HostileInput, BrokenFramingGetsA400OrAClose) {
   expect_refused("bad chunk size",
                  send_raw(port(), head + "Transfer-Encoding: chunked\r\n\r\nzz\r\n{}\r\n0\r\n\r\n"),
                  400);
-  expect_refused("chunk overrun",
-                 send_raw(port(), head + "Transfer-Encoding: chunked\r\n\r\n2\r\n{}xyz\r\n0\r\n\r\n"),
-                 400);
+  expect_refused(
+      "chunk overrun",
+      send_raw(port(), head + "Transfer-Encoding: chunked\r\n\r\n2\r\n{}xyz\r\n0\r\n\r\n"), 400);
   expect_refused("Content-Length not a number",
                  send_raw(port(), head + "Content-Length: 1x\r\n\r\n{}"), 400);
   expect_refused("two Content-Lengths",
@@ -194,13 +200,14 @@ TEST_F(HostileInput, NulBytesGetA400) {
                  400);
   expect_refused("encoded NUL in the path", send_raw(port(), raw_get("/api/v1/health%00")), 400);
   expect_refused("NUL in a header",
-                 send_raw(port(), "GET /api/v1/health HTTP/1.1\r\nHost: 127.0.0.1\r\n"
-                                  "X-Note: a\0b\r\n\r\n"s),
+                 send_raw(port(),
+                          "GET /api/v1/health HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+                          "X-Note: a\0b\r\n\r\n"s),
                  400);
-  expect_refused("NUL in the body",
-                 send_raw(port(), raw_post("/api/v1/login",
-                                           "{\"username\":\"a\0\",\"password\":\"b\"}"s)),
-                 400);
+  expect_refused(
+      "NUL in the body",
+      send_raw(port(), raw_post("/api/v1/login", "{\"username\":\"a\0\",\"password\":\"b\"}"s)),
+      400);
   expect_refused("NUL in a recipe",
                  send_raw(port(), raw_post("/api/v1/recipes", "{\"name\":\"x\"}\0"s, admin_token_)),
                  400);
@@ -210,10 +217,10 @@ TEST_F(HostileInput, TheStreamComparesTheOriginsSchemeHostAndPort) {
   const std::string own = "127.0.0.1:" + std::to_string(port());
   EXPECT_NO_THROW(test::StreamClient(port(), admin_token_, "http://" + own));
   EXPECT_NO_THROW(test::StreamClient(port(), admin_token_, "HTTP://" + own));
-  for (const std::string& origin : std::vector<std::string>{
-           "https://" + own, "ws://" + own, "http://127.0.0.1:1", "http://127.0.0.1",
-        "http://localhost:" + std::to_string(port()), "null", "http://" + own + "/path",
-        "http://" + own + ".evil"}) {
+  for (const std::string& origin :
+       std::vector<std::string>{"https://" + own, "ws://" + own, "http://127.0.0.1:1",
+                                "http://127.0.0.1", "http://localhost:" + std::to_string(port()),
+                                "null", "http://" + own + "/path", "http://" + own + ".evil"}) {
     EXPECT_THROW(test::StreamClient(port(), admin_token_, origin), boost::system::system_error)
         << origin;
   }
@@ -256,9 +263,10 @@ TEST_F(HostileInput, TenThousandHostileRequestsLeaveTheMemoryBounded) {
   const double before = resident_bytes();
   const int refused = run(10000);
   const double after = resident_bytes();
-  std::printf("hostile mix: 10000 requests, %d refused with 4xx; RSS %.1f MB before, %.1f MB "
-              "after, growth %.2f MB\n",
-              refused, before / 1e6, after / 1e6, (after - before) / 1e6);
+  std::printf(
+      "hostile mix: 10000 requests, %d refused with 4xx; RSS %.1f MB before, %.1f MB "
+      "after, growth %.2f MB\n",
+      refused, before / 1e6, after / 1e6, (after - before) / 1e6);
   EXPECT_EQ(refused, 10000);
   EXPECT_LT(after - before, 20e6);
   expect_alive("the hostile mix");
@@ -276,17 +284,17 @@ class ThrowingHandlers : public test::TempDirTest {
       router.add({verb::get, "/api/v1/" + name, server::Right::kPublic, std::move(handler), slow});
     };
     add("int", false, [](server::RequestContext&) -> server::Response { throw 42; });
-    add("bad-alloc", true, [](server::RequestContext&) -> server::Response {
-      throw std::bad_alloc();
-    });
+    add("bad-alloc", true,
+        [](server::RequestContext&) -> server::Response { throw std::bad_alloc(); });
     add("ok", false, [](server::RequestContext& c) {
       return server::text_response(c.request, "ok", "text/plain");
     });
     dispatcher_ = std::make_unique<server::RequestDispatcher>(
-        std::move(router), *auth_, *access_, nullptr, metrics_, std::vector<std::string>{}, 1);
+        std::move(router), *auth_, *access_, nullptr, metrics_, std::vector<std::string>{}, "http",
+        1);
     listener_ = std::make_shared<server::Listener>(
-        pool_, test::tcp::endpoint(test::net::ip::make_address("127.0.0.1"), 0), *dispatcher_,
-        hub_, limits_);
+        pool_, test::tcp::endpoint(test::net::ip::make_address("127.0.0.1"), 0), *dispatcher_, hub_,
+        limits_);
     listener_->run();
     pool_.start();
   }

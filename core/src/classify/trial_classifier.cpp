@@ -102,22 +102,6 @@ double piece_rose_s(const TrialRecord& record, const PhaseMarker& attach, const 
 
 }  // namespace
 
-std::string_view to_string(TrialOutcome outcome) {
-  switch (outcome) {
-    case TrialOutcome::kS:
-      return "S";
-    case TrialOutcome::kFL:
-      return "FL";
-    case TrialOutcome::kFM:
-      return "FM";
-    case TrialOutcome::kFML:
-      return "FML";
-    case TrialOutcome::kAborted:
-      return "aborted";
-  }
-  return "aborted";
-}
-
 LiftPayload lift_payload(const TrialRecord& record, const PhaseMarker& lift, double before_s) {
   LiftPayload out;
   out.to_s = std::min(lift.end_s, before_s);
