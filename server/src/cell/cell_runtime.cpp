@@ -228,8 +228,6 @@ void CellRuntime::poll() {
 void CellRuntime::worker() {
   // Named, so that `top -H` and tests can tell the control loop from the I/O threads.
   pthread_setname_np(pthread_self(), kCycleThreadName);
-  // The planners' one-time start-up, here rather than in the first trial's plan.
-  warm_up_planners();
   for (;;) {
     Job job;
     {
