@@ -15,8 +15,9 @@ struct CliRun {
   std::string output;
 };
 
-inline CliRun run_cli(const std::string& args) {
-  const std::string command = std::string(PICKCELL_BIN) + " " + args + " 2>&1";
+/// Runs the pickcell binary with `args`, behind `wrapper` (e.g. "timeout 60 ").
+inline CliRun run_cli(const std::string& args, const std::string& wrapper = "") {
+  const std::string command = wrapper + std::string(PICKCELL_BIN) + " " + args + " 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   std::string output;
   std::array<char, 4096> buffer;

@@ -24,16 +24,7 @@ using ::testing::Not;
 CliRun run(const std::string& args) { return test::run_cli(args); }
 
 /// run_cli under `timeout`: a serve that wrongly started would otherwise run forever.
-CliRun run_with_timeout(const std::string& args) {
-  const std::string command = "timeout 60 " + std::string(PICKCELL_BIN) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  std::array<char, 4096> buffer;
-  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe))
-    output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+CliRun run_with_timeout(const std::string& args) { return test::run_cli(args, "timeout 60 "); }
 
 class DbCheck : public test::TempDirTest {
  protected:
