@@ -39,7 +39,10 @@ struct ServerLimits {
   /// receiving seconds-old ones.
   std::size_t ws_send_buffer_bytes = 64 * 1024;
   double session_ttl_s = 8 * 3600.0;
-  int login_failures_per_minute = 5;  ///< per user name and per client address
+  /// Failures in a row per (user name, client address) before that pair is
+  /// locked out (30 s, doubling); an address also gets 4 times this a minute
+  /// over all names (at least 20).
+  int login_failures_per_minute = 5;
 };
 
 /// HTTPS and WSS instead of HTTP and WS: a PEM certificate (chain) and its key.
