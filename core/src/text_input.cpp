@@ -1,5 +1,7 @@
 #include "pickcell/core/text_input.hpp"
 
+#include <algorithm>
+
 namespace pickcell {
 namespace {
 
@@ -62,6 +64,11 @@ bool has_control_bytes(std::string_view text) {
 
 std::string printable(std::string_view text, std::size_t max_bytes) {
   static constexpr char kHex[] = "0123456789abcdef";
+  // The common case, on every request's log line: short plain ASCII, as is.
+  if (text.size() <= max_bytes && std::all_of(text.begin(), text.end(), [](char c) {
+        return c >= 0x20 && c < 0x7f && c != '\\';
+      }))
+    return std::string(text);
   std::string out;
   out.reserve(std::min(text.size(), max_bytes) + 8);
   for (std::size_t i = 0; i < text.size();) {

@@ -11,7 +11,10 @@
 # then new, old: ABBA, so that a drift of the machine's load hits both alike)
 # against the same nginx. It prints each round with its new/old ratios, the
 # medians, and the change of this build against the baseline: the median of
-# the rounds' ratios decides (a fall of more than 5% is flagged, exit 1).
+# the rounds' ratios decides (a fall of more than 5% is flagged, exit 1). Each
+# pickcell measurement also gives the server's CPU time per answer (from its
+# threads' schedstat), which a loaded machine disturbs less than requests/s;
+# on a busy machine, http_instructions.sh counts instructions instead.
 #
 # GET /cell authenticates with an API token (`pickcell token create`), which
 # every version accepts. Installs wrk and nginx with apt-get when missing. Not
@@ -25,7 +28,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --baseline) baseline=$(realpath "$2"); shift 2 ;;
     --rounds) rounds=$2; shift 2 ;;
-    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,22p' "$0"; exit 0 ;;
     *) break ;;
   esac
 done
@@ -68,6 +71,7 @@ start_server() {
     --port "$port" --db "$work/$name.db" --web web/public --speed 1 \
     >"$work/$name.out" 2>"$work/$name.log" &
   pids+=($!)
+  pid_of[$name]=$!
   for _ in $(seq 100); do
     curl -sf "http://127.0.0.1:$port/api/v1/health" >/dev/null && break
     sleep 0.05
@@ -81,6 +85,7 @@ start_server() {
   fi
 }
 
+declare -A pid_of
 names=(new)
 declare -A binary=([new]=$bin) port=([new]=18181) label=([new]="this build")
 if [ -n "$baseline" ]; then
@@ -105,10 +110,28 @@ NGINX
 /usr/sbin/nginx -c "$work/nginx.conf"
 sleep 0.3
 
-# Requests/s; "error" when any answer was not 2xx/3xx (it would not be this route's rate).
-rate() {
+# Requests/s and the request count; "error" when any answer was not 2xx/3xx
+# (it would not be this route's rate).
+rate_and_count() {
   wrk -t2 -c"$connections" -d"${seconds}s" "$@" |
-    awk '/Non-2xx/ {bad = 1} /Requests\/sec/ {r = $2} END {print bad ? "error" : r}'
+    awk '/Non-2xx/ {bad = 1} / requests in / {n = $1} /Requests\/sec/ {r = $2}
+         END {print bad ? "error 0" : r " " n}'
+}
+rate() { rate_and_count "$@" | cut -d' ' -f1; }
+# CPU time, in ns, that a process's threads have run (schedstat: per thread, ns).
+cpu_ns() { cat /proc/"$1"/task/*/schedstat 2>/dev/null | awk '{t += $1} END {printf "%.0f", t}'; }
+# measure NAME URL [wrk args...]: "req/s cpu_us_per_request" of server NAME.
+# The CPU the server spends per answer hardly depends on how busy the rest of
+# the machine is, so it compares builds fairly where req/s is noisy.
+measure() {
+  local name=$1
+  shift
+  local before after out
+  before=$(cpu_ns "${pid_of[$name]}")
+  out=$(rate_and_count "$@")
+  after=$(cpu_ns "${pid_of[$name]}")
+  awk -v o="$out" -v b="$before" -v a="$after" 'BEGIN {
+    split(o, f, " "); printf "%s %.2f\n", f[1], (f[2] > 0 ? (a - b) / 1e3 / f[2] : 0) }'
 }
 median() { printf '%s\n' "$@" | sort -g | awk '{v[NR] = $1} END {
   print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
@@ -117,7 +140,7 @@ echo "wrk -t2 -c$connections -d${seconds}s on loopback, $(nproc) cores, load $(c
   "pickcell with 2 I/O threads, nginx with 2 workers; $rounds round(s)"
 if [ -n "$baseline" ]; then echo "baseline: $baseline; this build: $bin"; fi
 
-declare -A cells statics
+declare -A cells statics cell_cpus static_cpus
 nginxs=()
 cell_ratios=()
 static_ratios=()
@@ -127,11 +150,14 @@ for round in $(seq "$rounds"); do
   line="round $round:"
   for name in "${order[@]}"; do
     p=${port[$name]}
-    c=$(rate -H "Authorization: Bearer $(cat "$work/$name.token")" "http://127.0.0.1:$p/api/v1/cell")
-    s=$(rate "http://127.0.0.1:$p/index.html")
+    read -r c cc < <(measure "$name" -H "Authorization: Bearer $(cat "$work/$name.token")" \
+      "http://127.0.0.1:$p/api/v1/cell")
+    read -r s sc < <(measure "$name" "http://127.0.0.1:$p/index.html")
     cells[$name]="${cells[$name]:-} $c"
     statics[$name]="${statics[$name]:-} $s"
-    line+=" $name cell $c, static $s;"
+    cell_cpus[$name]="${cell_cpus[$name]:-} $cc"
+    static_cpus[$name]="${static_cpus[$name]:-} $sc"
+    line+=" $name cell $c ($cc us), static $s ($sc us);"
   done
   n=$(rate "http://127.0.0.1:$nginx_port/index.html")
   nginxs+=("$n")
@@ -157,6 +183,10 @@ for name in "${names[@]}"; do
   eval "cell_$name=$cell static_$name=$static"
   printf '%-48s %12s req/s\n' "pickcell GET /api/v1/cell (token), ${label[$name]}" "$cell"
   printf '%-48s %12s req/s\n' "pickcell GET /index.html ($size B), ${label[$name]}" "$static"
+  # shellcheck disable=SC2086
+  eval "cell_cpu_$name=$(median ${cell_cpus[$name]}) static_cpu_$name=$(median ${static_cpus[$name]})"
+  printf '%-48s %12s us CPU/request\n' "  GET /api/v1/cell, ${label[$name]}" "$(eval echo "\$cell_cpu_$name")"
+  printf '%-48s %12s us CPU/request\n' "  GET /index.html, ${label[$name]}" "$(eval echo "\$static_cpu_$name")"
 done
 printf '%-48s %12s req/s\n' "nginx    GET /index.html ($size B)" "$nginx"
 # shellcheck disable=SC2154  # cell_new, static_new (and _old) are set by eval above
@@ -167,6 +197,10 @@ if [ -n "$baseline" ]; then
   # shellcheck disable=SC2154
   awk -v co="$cell_old" -v cn="$cell_new" -v so="$static_old" -v sn="$static_new" 'BEGIN {
     printf "this build / baseline, ratio of the medians: GET /cell %+.1f%%, static file %+.1f%%\n",
+      100 * (cn / co - 1), 100 * (sn / so - 1) }'
+  # shellcheck disable=SC2154
+  awk -v co="$cell_cpu_old" -v cn="$cell_cpu_new" -v so="$static_cpu_old" -v sn="$static_cpu_new" 'BEGIN {
+    printf "this build / baseline, server CPU per request (medians): GET /cell %+.1f%%, static file %+.1f%%\n",
       100 * (cn / co - 1), 100 * (sn / so - 1) }'
   awk -v rc="$(median "${cell_ratios[@]}")" -v rs="$(median "${static_ratios[@]}")" 'BEGIN {
     dc = 100 * (rc - 1); ds = 100 * (rs - 1);

@@ -31,6 +31,24 @@ TEST(Router, MatchesPatternsAndCollectsParameters) {
   EXPECT_TRUE(router.match(http::verb::get, "/api/v1/recipes/7/x").allowed.empty());
 }
 
+TEST(Router, ParametersAreNamedByTheRouteThatMatchedTheMethod) {
+  Router router;
+  auto ok = [](RequestContext&) { return Response{}; };
+  router.add({http::verb::get, "/api/v1/x/{name}", Right::kRead, ok});
+  router.add({http::verb::put, "/api/v1/x/{id}/", Right::kRead, ok});
+  router.add({http::verb::put, "/api/v1/x/{id}", Right::kRead, ok});
+  const RouteMatch m = router.match(http::verb::put, "/api/v1/x/%7Bid%7D");
+  ASSERT_TRUE(m.route);
+  EXPECT_EQ(m.route->pattern, "/api/v1/x/{id}");
+  EXPECT_EQ(m.params, (std::map<std::string, std::string>{{"id", "%7Bid%7D"}}));
+  // A literal segment is compared whole, and "{}" is a literal, not a parameter.
+  router.add({http::verb::get, "/api/v1/y/{}", Right::kRead, ok});
+  EXPECT_TRUE(router.match(http::verb::get, "/api/v1/y/{}").route);
+  EXPECT_TRUE(router.match(http::verb::get, "/api/v1/y/z").allowed.empty());
+  // An empty segment never fills a parameter.
+  EXPECT_TRUE(router.match(http::verb::get, "/api/v1/x/").allowed.empty());
+}
+
 TEST(Router, AKnownPathWithAnotherMethodListsTheAllowedOnes) {
   const RouteMatch m = table().match(http::verb::delete_, "/api/v1/recipes/7");
   EXPECT_FALSE(m.route);

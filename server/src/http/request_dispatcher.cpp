@@ -274,8 +274,12 @@ void RequestDispatcher::dispatch_async(std::shared_ptr<const Request> request, s
     std::string path;
     std::map<std::string, std::string> query;
     split_target(request->target(), path, query);
-    const RouteMatch match = router_.match(request->method(), path);
-    slow = match.route && match.route->slow;
+    // Pages and their files are never slow: no need to route them. The
+    // decoded path decides, as in dispatch(): "/%61pi/v1/login" is the login.
+    if (path.substr(0, kApiPrefix.size()) == kApiPrefix) {
+      const RouteMatch match = router_.match(request->method(), path);
+      slow = match.route && match.route->slow;
+    }
   } catch (...) {
     // A malformed target: dispatch() answers it.
   }

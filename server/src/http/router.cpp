@@ -6,31 +6,15 @@
 namespace pickcell::server {
 namespace {
 
-std::vector<std::string_view> segments(std::string_view path) {
-  std::vector<std::string_view> out;
+/// "/a/b/" -> {"a", "b", ""}: the segments after the leading slash.
+void split_segments(std::string_view path, std::vector<std::string_view>& out) {
+  out.clear();
   std::size_t start = 1;
   while (start <= path.size()) {
     const std::size_t end = std::min(path.find('/', start), path.size());
     out.push_back(path.substr(start, end - start));
     start = end + 1;
   }
-  return out;
-}
-
-bool match_pattern(std::string_view pattern, std::string_view path,
-                   std::map<std::string, std::string>& params) {
-  const auto want = segments(pattern);
-  const auto have = segments(path);
-  if (want.size() != have.size()) return false;
-  for (std::size_t i = 0; i < want.size(); ++i) {
-    if (want[i].size() > 2 && want[i].front() == '{' && want[i].back() == '}') {
-      if (have[i].empty()) return false;
-      params[std::string(want[i].substr(1, want[i].size() - 2))] = std::string(have[i]);
-    } else if (want[i] != have[i]) {
-      return false;
-    }
-  }
-  return true;
 }
 
 int hex_value(char c) {
@@ -47,15 +31,39 @@ std::string RequestContext::query_or(const std::string& name, const std::string&
   return it == query.end() ? fallback : it->second;
 }
 
+void Router::add(Route route) {
+  std::vector<std::string_view> parts;
+  split_segments(route.pattern, parts);
+  std::vector<Segment> pattern;
+  pattern.reserve(parts.size());
+  for (const std::string_view part : parts) {
+    const bool parameter = part.size() > 2 && part.front() == '{' && part.back() == '}';
+    pattern.push_back({std::string(parameter ? part.substr(1, part.size() - 2) : part), parameter});
+  }
+  routes_.push_back(std::move(route));
+  patterns_.push_back(std::move(pattern));
+}
+
 RouteMatch Router::match(http::verb method, const std::string& path) const {
   RouteMatch result;
-  for (const Route& route : routes_) {
-    std::map<std::string, std::string> params;
-    if (!match_pattern(route.pattern, path, params)) continue;
+  std::vector<std::string_view> have;
+  split_segments(path, have);
+  const auto matches = [&have](const std::vector<Segment>& want) {
+    if (want.size() != have.size()) return false;
+    for (std::size_t i = 0; i < want.size(); ++i) {
+      if (want[i].is_parameter ? have[i].empty() : want[i].text != have[i]) return false;
+    }
+    return true;
+  };
+  for (std::size_t r = 0; r < routes_.size(); ++r) {
+    const Route& route = routes_[r];
+    if (!matches(patterns_[r])) continue;
     result.allowed.push_back(route.method);
     if (route.method == method && !result.route) {
       result.route = &route;
-      result.params = std::move(params);
+      const std::vector<Segment>& want = patterns_[r];
+      for (std::size_t i = 0; i < want.size(); ++i)
+        if (want[i].is_parameter) result.params[want[i].text] = std::string(have[i]);
     }
   }
   return result;

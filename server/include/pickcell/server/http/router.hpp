@@ -54,13 +54,20 @@ struct RouteMatch {
 
 class Router {
  public:
-  void add(Route route) { routes_.push_back(std::move(route)); }
+  void add(Route route);
   /// No path matched: an empty `allowed`; a path but not the method: route null.
   RouteMatch match(http::verb method, const std::string& path) const;
   const std::vector<Route>& routes() const { return routes_; }
 
  private:
+  /// A pattern's segments, split once when its route is added: matching runs
+  /// on every request, so it splits only the request's path.
+  struct Segment {
+    std::string text;   ///< the literal, or the parameter's name
+    bool is_parameter;  ///< "{id}"
+  };
   std::vector<Route> routes_;
+  std::vector<std::vector<Segment>> patterns_;  ///< one per route, same order
 };
 
 /// Percent-decodes a URL component; throws ApiError 400 for a bad escape.
