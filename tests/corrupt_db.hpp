@@ -21,20 +21,22 @@ inline std::string file_bytes(const std::filesystem::path& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-/// Writes a sound trial database (a cycle of a few trials) at `path`, then
-/// points the first cell of the trials_by_outcome index's root page past the
-/// end of the page. quick_check and integrity_check both report the page
-/// ("Offset 65535 out of range"), while the schema page still reads, so the
-/// file opens as a database.
-inline void write_corrupt_trial_db(const std::filesystem::path& path) {
-  {
-    db::TrialStore store(path);
-    const Recipe recipe = *builtin_recipe("belly-flat");
-    const auto version = store.save_recipe(recipe);
-    const auto cycle = store.start_cycle(version, 4);
-    for (std::uint64_t i = 0; i < 4; ++i) store.begin_trial(cycle, version, recipe, i);
-    store.end_cycle(cycle, "stopped");
-  }
+/// Writes a sound trial database (a cycle of a few trials) at `path`.
+inline void write_trial_db(const std::filesystem::path& path) {
+  db::TrialStore store(path);
+  const Recipe recipe = *builtin_recipe("belly-flat");
+  const auto version = store.save_recipe(recipe);
+  const auto cycle = store.start_cycle(version, 4);
+  for (std::uint64_t i = 0; i < 4; ++i) store.begin_trial(cycle, version, recipe, i);
+  store.end_cycle(cycle, "stopped");
+}
+
+/// Damages a closed trial database in place, keeping its size: points the
+/// first cell of the trials_by_outcome index's root page past the end of the
+/// page. quick_check and integrity_check both report the page ("Offset 65535
+/// out of range"), while the schema page still reads, so the file opens as a
+/// database.
+inline void damage_trial_db(const std::filesystem::path& path) {
   // The last connection's close checkpointed the WAL into the file.
   ASSERT_FALSE(std::filesystem::exists(path.string() + "-wal"));
   std::int64_t page = 0, page_size = 0;
@@ -55,6 +57,12 @@ inline void write_corrupt_trial_db(const std::filesystem::path& path) {
   file.seekp(start + (type == 0x0a ? 8 : 12));
   file.write("\xff\xff", 2);
   ASSERT_TRUE(file.flush());
+}
+
+/// A sound trial database, then damaged (see damage_trial_db).
+inline void write_corrupt_trial_db(const std::filesystem::path& path) {
+  write_trial_db(path);
+  damage_trial_db(path);
 }
 
 }  // namespace pickcell::test

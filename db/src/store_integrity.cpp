@@ -5,9 +5,14 @@
 #include <SQLiteCpp/Database.h>
 #include <SQLiteCpp/Statement.h>
 #include <sqlite3.h>
+#include <sys/stat.h>
 
 #include <algorithm>
+#include <mutex>
+#include <optional>
+#include <set>
 #include <system_error>
+#include <tuple>
 
 #include "checked_open.hpp"
 #include "sqlite_common.hpp"
@@ -25,6 +30,43 @@ void add_problem_lines(const std::string& row, std::vector<std::string>& problem
     if (!line.empty() && line.rfind("*** in database", 0) != 0) problems.push_back(line);
     begin = end + 1;
   }
+}
+
+/// A file as it was when it passed: the same device, inode, size and change
+/// time. Any write changes the change time, and unlike the modification time
+/// no program can set it back.
+using FileState = std::tuple<dev_t, ino_t, off_t, std::int64_t>;
+
+std::optional<FileState> file_state(const std::filesystem::path& path) {
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0) return std::nullopt;
+  return FileState{
+      info.st_dev, info.st_ino, info.st_size,
+      static_cast<std::int64_t>(info.st_ctim.tv_sec) * 1000000000 + info.st_ctim.tv_nsec};
+}
+
+/// The files that passed quick_check in this process, unchanged since. The
+/// server opens one file for several stores (trials, users, sessions): its
+/// O(file size) check should run once at start-up, not once per store.
+class PassedFiles {
+ public:
+  bool contains(const FileState& state) {
+    std::lock_guard lock(mutex_);
+    return passed_.count(state) > 0;
+  }
+  void add(const FileState& state) {
+    std::lock_guard lock(mutex_);
+    passed_.insert(state);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::set<FileState> passed_;
+};
+
+PassedFiles& passed_files() {
+  static PassedFiles files;
+  return files;
 }
 
 }  // namespace
@@ -65,8 +107,13 @@ IntegrityReport check_integrity(const std::filesystem::path& path, IntegrityDept
 void refuse_corrupt_database(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec) || std::filesystem::file_size(path, ec) == 0 || ec) return;
+  const std::optional<FileState> before = file_state(path);
+  if (before && passed_files().contains(*before)) return;
   const IntegrityReport report = check_integrity(path, IntegrityDepth::kQuick, 10);
-  if (report.ok()) return;
+  if (report.ok()) {
+    if (before && file_state(path) == before) passed_files().add(*before);
+    return;
+  }
   throw CorruptDatabase(path.string() + ": the trial database is damaged (SQLite quick_check: " +
                         report.problems.front() +
                         "); it was left unchanged. Run `pickcell db check --db " + path.string() +

@@ -56,6 +56,21 @@ TEST_F(StoreIntegrity, ADamagedFileIsRefusedByEveryOpenerAndLeftUnchanged) {
   EXPECT_EQ(test::file_bytes(db), before) << "something wrote to the damaged file";
 }
 
+// The check runs once per file and process while the file is unchanged (the
+// server opens it for several stores); damage after that is still caught, even
+// when the modification time is set back.
+TEST_F(StoreIntegrity, AFileDamagedAfterItPassedIsCheckedAgain) {
+  const fs::path db = file("later.db");
+  test::write_trial_db(db);
+  { db::TrialStore reopened(db); }  // passes, and is remembered as passed
+  const auto size = fs::file_size(db);
+  const auto mtime = fs::last_write_time(db);
+  ASSERT_NO_FATAL_FAILURE(test::damage_trial_db(db));
+  fs::last_write_time(db, mtime);
+  ASSERT_EQ(fs::file_size(db), size);
+  EXPECT_THROW(db::TrialStore again(db), db::CorruptDatabase);
+}
+
 TEST_F(StoreIntegrity, TheChecksListSqlitesProblems) {
   const fs::path db = file("bad.db");
   ASSERT_NO_FATAL_FAILURE(test::write_corrupt_trial_db(db));
