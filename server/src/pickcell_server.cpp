@@ -163,6 +163,10 @@ Response PickcellServer::dispatch(const Request& request, const std::string& rem
   return parts_->dispatcher.dispatch(request, remote);
 }
 
+std::variant<Principal, Response> PickcellServer::authorize_stream(const Request& request) {
+  return parts_->dispatcher.authorize_stream(request);
+}
+
 const Router& PickcellServer::router() const { return parts_->dispatcher.router(); }
 
 unsigned short PickcellServer::port() const { return parts_->listener->port(); }

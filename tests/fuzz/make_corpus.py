@@ -88,6 +88,13 @@ def request_corpus():
                                 "/api/v1/trials?outcome=%ff", "/api/v1/health%00", "/%2e%2e/README.md"]):
         write("request", f"hostile-path-{i}", request("GET", target, token=i % 2 == 0))
     write("request", "hostile-deep", request("POST", base + "/recipes", "[" * 100 + "]" * 100))
+    # Stream handshakes: token in the query or the header, a foreign or other-scheme origin.
+    upgrade = ("Upgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Version: 13\r\n"
+               "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n")
+    write("request", "stream-query-token", request("GET", base + "/stream?token=@TOKEN@", token=False, extra=upgrade))
+    write("request", "stream-header-token", request("GET", base + "/stream", extra=upgrade))
+    write("request", "stream-bad-token", request("GET", base + "/stream?token=%ff%00", token=False, extra=upgrade))
+    write("request", "stream-origin", request("GET", base + "/stream", extra=upgrade + "Origin: https://127.0.0.1\r\n"))
 
 
 def json_corpora():

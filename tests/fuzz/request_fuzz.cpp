@@ -3,12 +3,15 @@
 // server whose listener never runs. "@TOKEN@" in an input becomes an
 // engineer's API token, so the corpus reaches the handlers behind the login
 // (an engineer may do nearly everything, but not revoke its own token).
-// A 500 is an exception that no handler maps: it aborts, and libFuzzer keeps
-// the input.
+// A stream handshake (GET /api/v1/stream with Upgrade) goes through the
+// stream's own check instead. A 500 is an exception that no handler maps: it
+// aborts, and libFuzzer keeps the input; so does a handshake refusal that is
+// not a 4xx.
 
 #include <unistd.h>
 
 #include <boost/beast/http.hpp>
+#include <boost/beast/websocket/rfc6455.hpp>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -16,6 +19,7 @@
 #include <string>
 
 #include "pickcell/db/access_store.hpp"
+#include "pickcell/server/http/request_dispatcher.hpp"
 #include "pickcell/server/pickcell_server.hpp"
 
 namespace {
@@ -87,6 +91,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (!parser.got_some()) return 0;  // put_eof asserts that something came
     parser.put_eof(ec);  // a body that runs to the end of the connection
     if (ec || !parser.is_done()) return 0;
+  }
+  // A stream handshake goes to the stream's own check, as HttpSession sends it.
+  if (boost::beast::websocket::is_upgrade(parser.get()) &&
+      pickcell::server::RequestDispatcher::is_stream_target(parser.get())) {
+    auto verdict = server->authorize_stream(parser.get());
+    const auto* refusal = std::get_if<pickcell::server::Response>(&verdict);
+    if (refusal && (refusal->result_int() < 400 || refusal->result_int() >= 500)) {
+      std::fprintf(stderr, "%u for this handshake: %s\n", refusal->result_int(),
+                   refusal->body().c_str());
+      std::abort();
+    }
+    return 0;
   }
   const auto response = server->dispatch(parser.get(), "fuzz");
   if (response.result_int() == 500) {

@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <variant>
 
 #include "pickcell/server/http/http_types.hpp"
 #include "pickcell/server/http/router.hpp"
@@ -34,6 +35,9 @@ class PickcellServer {
   /// A request through the whole pipeline without a socket (for tests and
   /// tools): route, auth, handler, audit, log.
   Response dispatch(const Request& request, const std::string& remote = "local");
+  /// The stream's handshake check without a socket (origin, login or token):
+  /// whom the stream would serve, or the refusal to send instead.
+  std::variant<Principal, Response> authorize_stream(const Request& request);
 
   /// The REST route table.
   const Router& router() const;
