@@ -11,6 +11,11 @@ add_library(pickcell_core
   src/cycle/pick_cycle.cpp
   src/cycle/trial_record.cpp
   src/ports/lifecycle.cpp
+  src/pcb/belt_tracker.cpp
+  src/pcb/chamber_direction.cpp
+  src/pcb/grasp_point.cpp
+  src/pcb/regrasp_sequencer.cpp
+  src/pcb/smart_cup_params.cpp
   src/flat_grasp.cpp
   src/json_input.cpp
   src/geometry.cpp

@@ -13,6 +13,11 @@ add_library(pickcell_drivers
   src/sim/meat/referee.cpp
   src/sim/meat/rim_contact.cpp
   src/sim/meat/transfer_loads.cpp
+  src/sim/pcb/belt_drag.cpp
+  src/sim/pcb/chamber_seal.cpp
+  src/sim/pcb/pcb_board.cpp
+  src/sim/pcb/pcb_trials.cpp
+  src/sim/pcb/pcb_world.cpp
   src/sim/product_physics.cpp
   src/sim/sim_cell.cpp
   src/sim/sim_pacer.cpp

@@ -1,0 +1,57 @@
+#include "pickcell/core/pcb/grasp_point.hpp"
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "pickcell/core/errors.hpp"
+
+namespace pickcell::pcb {
+
+cv::Mat segment_board(const cv::Mat& bgr, const cv::Scalar& background_bgr, double threshold) {
+  if (bgr.empty() || bgr.type() != CV_8UC3) throw InvalidInput("the board image must be 8-bit BGR");
+  cv::Mat diff;
+  cv::absdiff(bgr, background_bgr, diff);
+  diff.convertTo(diff, CV_32FC3);
+  cv::Mat sq;
+  cv::multiply(diff, diff, sq);
+  std::vector<cv::Mat> ch;
+  cv::split(sq, ch);
+  cv::Mat dist2 = ch[0] + ch[1] + ch[2];
+  cv::Mat mask;
+  cv::compare(dist2, threshold * threshold, mask, cv::CMP_GT);
+  // Opening removes speckle that would start contours of its own.
+  cv::morphologyEx(mask, mask, cv::MORPH_OPEN,
+                   cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
+  return mask;
+}
+
+std::optional<Vec2> contour_mean_px(const cv::Mat& mask) {
+  if (mask.empty()) return std::nullopt;
+  if (mask.type() != CV_8UC1)
+    throw InvalidInput("the segmentation mask must be 8-bit, one channel");
+  std::vector<std::vector<cv::Point>> contours;
+  cv::Mat work = mask.clone();  // findContours may modify its input on older OpenCV
+  cv::findContours(work, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  const std::vector<cv::Point>* best = nullptr;
+  double best_area = -1.0;
+  for (const auto& c : contours) {
+    const double a = cv::contourArea(c);
+    if (a > best_area) {
+      best_area = a;
+      best = &c;
+    }
+  }
+  if (best == nullptr || best->empty()) return std::nullopt;
+  Vec2 sum = Vec2::Zero();
+  for (const cv::Point& p : *best) sum += Vec2(p.x, p.y);
+  return sum / static_cast<double>(best->size());
+}
+
+Vec2 pixel_to_base(const PlaneCalibration& c, const Vec2& uv) {
+  const cv::Matx23d& a = c.pixel_to_base_m;
+  return Vec2(a(0, 0) * uv.x() + a(0, 1) * uv.y() + a(0, 2),
+              a(1, 0) * uv.x() + a(1, 1) * uv.y() + a(1, 2));
+}
+
+}  // namespace pickcell::pcb

@@ -1,0 +1,63 @@
+#pragma once
+// The calibration harness: seeded pick trials of the smart cup on simulated
+// PCBs, the regrasp sequencer (core) driving the simulated station. It plays
+// the cell's part (camera, segmentation, robot moves and timing); the physics
+// stays in PcbWorld.
+
+#include <cstdint>
+#include <vector>
+
+#include "pickcell/core/pcb/smart_cup_params.hpp"
+#include "pickcell/core/trial_outcome.hpp"
+#include "pickcell/drivers/sim/pcb/pcb_board.hpp"
+#include "pickcell/drivers/sim/pcb/pcb_world.hpp"
+
+namespace pickcell::sim::pcb {
+
+/// How long the robot takes for the regrasp's moves.
+struct RobotTiming {
+  double move_overhead_s = 0.15;        ///< settle and accelerate, every move
+  double vertical_speed_m_per_s = 0.1;  ///< approach and lift
+  double lateral_speed_m_per_s = 0.1;   ///< a jump
+};
+
+/// One trial's result.
+struct PcbTrial {
+  TrialOutcome outcome = TrialOutcome::kFL;
+  int attempts = 0;
+  int jumps = 0;  ///< jumps made before the hold (or before giving up)
+  bool first_attempt_success = false;
+};
+
+/// A batch's counts.
+struct PcbTrialStats {
+  int trials = 0;
+  int successes = 0;
+  int first_attempt_successes = 0;
+  int dropped = 0;                      ///< FM
+  std::vector<int> successes_by_jumps;  ///< successful trials by the jump that held
+  double success_rate() const { return trials ? double(successes) / trials : 0.0; }
+  double first_attempt_rate() const {
+    return trials ? double(first_attempt_successes) / trials : 0.0;
+  }
+  /// Success within `jumps` jumps, as a fraction of all trials (Fig. 9e-f).
+  double success_within(int jumps) const;
+};
+
+/// The scene a station has: a still table with its wrist camera, or the belt
+/// at 94 mm/s with the input-end camera (noisier sensors, a coarser calibration).
+PcbSceneConfig scene_for(pickcell::pcb::Station station);
+
+/// Runs one trial on the board drawn from `seed`.
+PcbTrial run_pcb_trial(const pickcell::pcb::SmartCupParams& params, BoardLevel level,
+                       std::uint64_t seed, const PcbSceneConfig& scene,
+                       const RobotTiming& timing = {});
+
+/// Runs `n` trials at seeds seed, seed+1, ...
+PcbTrialStats run_pcb_trials(const pickcell::pcb::SmartCupParams& params, BoardLevel level, int n,
+                             std::uint64_t seed);
+PcbTrialStats run_pcb_trials(const pickcell::pcb::SmartCupParams& params, BoardLevel level, int n,
+                             std::uint64_t seed, const PcbSceneConfig& scene,
+                             const RobotTiming& timing = {});
+
+}  // namespace pickcell::sim::pcb

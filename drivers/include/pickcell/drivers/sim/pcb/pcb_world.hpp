@@ -1,0 +1,80 @@
+#pragma once
+// The simulated PCB station: one board on a table or a belt, the smart cup,
+// its chamber sensors, the belt's encoder and a top-down colour camera. It
+// knows tool poses, time and the belt, never strategies or recipes.
+
+#include <array>
+#include <cstdint>
+#include <opencv2/core/mat.hpp>
+#include <random>
+
+#include "pickcell/core/ports/color_camera.hpp"
+#include "pickcell/drivers/sim/pcb/belt_drag.hpp"
+#include "pickcell/drivers/sim/pcb/chamber_seal.hpp"
+#include "pickcell/drivers/sim/pcb/pcb_board.hpp"
+
+namespace pickcell::sim::pcb {
+
+/// The station and its devices.
+struct PcbSceneConfig {
+  Vec2 belt_velocity = Vec2::Zero();  ///< base frame; zero for a table
+  double sensor_noise_pa = 3.0;       ///< per sample, Gaussian
+  double sensor_rate_hz = 100.0;
+  std::int32_t encoder_pulses_per_rev = 2000;
+  double encoder_roller_diameter_m = 0.05;
+  double camera_m_per_px = 0.0005;
+  Vec2 camera_centre_m = Vec2(0.5, 0.0);  ///< base-frame point at the image centre
+  double camera_error_m = 0.0015;         ///< hand-eye calibration error (1 sigma per axis)
+  double transport_acceleration_m_per_s2 = 6.0;
+  double peel_factor = 0.25;  ///< extra hold for an off-centre board's moment
+  SmartCupModel cup;
+  DragModel drag;
+};
+
+class PcbWorld {
+ public:
+  PcbWorld(const PcbSceneConfig& config, PcbBoard board, const BoardPose& pose, std::uint64_t seed);
+
+  double now_s() const { return t_s_; }
+  /// Lets time pass with the cup off the board: the belt carries the board.
+  void advance(double dt_s);
+  std::int64_t encoder_count() const;
+
+  /// Presses the cup (tool x axis at `cup_yaw_rad`, base frame) at `cup_xy_m`
+  /// with its lip at `lip_height_m` for `duration_s`, the cup moving at
+  /// `cup_velocity` meanwhile; returns each chamber's mean reading over the
+  /// pause (noise included). Afterwards the cup stays down where it ended.
+  std::array<double, 4> press(const Vec2& cup_xy_m, double cup_yaw_rad, double lip_height_m,
+                              double duration_s, const Vec2& cup_velocity);
+  /// Lifts the cup by `dh_m` over `duration_s`; the board comes up if the
+  /// suction beats its weight. Returns the reading at the top.
+  std::array<double, 4> lift(double duration_s);
+  /// Carries a lifted board to the bin; false if it drops on the way.
+  bool transport();
+  /// Puts the board back down on its station where it is (after a failed lift).
+  bool board_lifted() const { return lifted_; }
+
+  /// A top view of the station as the camera sees it, with the calibration
+  /// the cell was given (which differs from the truth by the hand-eye error).
+  cv::Mat render(PlaneCalibration& calibration) const;
+
+  const PcbBoard& board() const { return board_; }
+  const BoardPose& board_pose() const { return pose_; }
+  const PcbSceneConfig& config() const { return config_; }
+
+ private:
+  std::array<double, 4> noisy(const std::array<double, 4>& p);
+
+  PcbSceneConfig config_;
+  PcbBoard board_;
+  BoardPose pose_;
+  std::mt19937_64 rng_;
+  Vec2 camera_offset_m_;
+  double t_s_ = 0.0;
+  double belt_travel_m_ = 0.0;
+  ChamberSeal last_seal_;
+  Vec2 cup_board_xy_ = Vec2::Zero();
+  bool lifted_ = false;
+};
+
+}  // namespace pickcell::sim::pcb

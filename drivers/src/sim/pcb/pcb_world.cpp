@@ -1,0 +1,117 @@
+#include "pickcell/drivers/sim/pcb/pcb_world.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <opencv2/imgproc.hpp>
+
+namespace pickcell::sim::pcb {
+
+namespace {
+constexpr double kGravity = 9.81;
+constexpr int kImageWidth = 640;
+constexpr int kImageHeight = 480;
+}  // namespace
+
+PcbWorld::PcbWorld(const PcbSceneConfig& config, PcbBoard board, const BoardPose& pose,
+                   std::uint64_t seed)
+    : config_(config), board_(std::move(board)), pose_(pose), rng_(seed) {
+  std::normal_distribution<double> n(0.0, config_.camera_error_m);
+  camera_offset_m_ = Vec2(n(rng_), n(rng_));
+}
+
+void PcbWorld::advance(double dt_s) {
+  t_s_ += dt_s;
+  belt_travel_m_ += config_.belt_velocity.norm() * dt_s;
+  if (!lifted_) pose_.xy_m += config_.belt_velocity * dt_s;
+}
+
+std::int64_t PcbWorld::encoder_count() const {
+  const double per_pulse =
+      std::numbers::pi * config_.encoder_roller_diameter_m / config_.encoder_pulses_per_rev;
+  return static_cast<std::int64_t>(std::floor(belt_travel_m_ / per_pulse));
+}
+
+std::array<double, 4> PcbWorld::noisy(const std::array<double, 4>& p) {
+  std::normal_distribution<double> n(0.0, config_.sensor_noise_pa);
+  return {p[0] + n(rng_), p[1] + n(rng_), p[2] + n(rng_), p[3] + n(rng_)};
+}
+
+std::array<double, 4> PcbWorld::press(const Vec2& cup_xy_m, double cup_yaw_rad, double lip_height_m,
+                                      double duration_s, const Vec2& cup_velocity) {
+  lifted_ = false;
+  const int samples =
+      std::max(1, static_cast<int>(std::lround(duration_s * config_.sensor_rate_hz)));
+  const double dt = duration_s / samples;
+  const bool still = (config_.belt_velocity - cup_velocity).norm() < 1e-9;
+  Vec2 cup = cup_xy_m;
+  std::array<double, 4> sum{};
+  ChamberSeal seal;
+  for (int k = 0; k < samples; ++k) {
+    cup_board_xy_ = pose_.to_board(cup);
+    // Nothing moves relative to the cup: one evaluation serves the pause.
+    if (k == 0 || !still)
+      seal = seal_chambers(board_, cup_board_xy_, cup_yaw_rad - pose_.yaw_rad, lip_height_m,
+                           config_.cup);
+    const std::array<double, 4> r = noisy(seal.vacuum_pa);
+    for (int i = 0; i < 4; ++i) sum[i] += r[i] / samples;
+    pose_ = drag_step(pose_, board_, seal, cup, cup_velocity, config_.belt_velocity, dt,
+                      config_.drag, config_.cup);
+    cup += cup_velocity * dt;
+    t_s_ += dt;
+    belt_travel_m_ += config_.belt_velocity.norm() * dt;
+  }
+  cup_board_xy_ = pose_.to_board(cup);
+  last_seal_ = seal;
+  return sum;
+}
+
+std::array<double, 4> PcbWorld::lift(double duration_s) {
+  const double hold = suction_force_n(last_seal_.vacuum_pa, config_.cup);
+  const double lever = (board_.centroid_m() - cup_board_xy_).norm();
+  const double need =
+      board_.mass_kg * kGravity * (1.0 + config_.peel_factor * lever / config_.cup.lip_radius_m);
+  lifted_ = last_seal_.touching && hold > need;
+  // The cup rides with the board while it lifts (the robot tracks the belt),
+  // so a board left behind moves on under it.
+  t_s_ += duration_s;
+  belt_travel_m_ += config_.belt_velocity.norm() * duration_s;
+  if (!lifted_) pose_.xy_m += config_.belt_velocity * duration_s;
+  return noisy(lifted_ ? last_seal_.vacuum_pa : open_cup_vacuum(config_.cup));
+}
+
+bool PcbWorld::transport() {
+  if (!lifted_) return false;
+  const double hold = suction_force_n(last_seal_.vacuum_pa, config_.cup);
+  const double lever = (board_.centroid_m() - cup_board_xy_).norm();
+  const double need = board_.mass_kg * (kGravity + config_.transport_acceleration_m_per_s2) *
+                      (1.0 + config_.peel_factor * lever / config_.cup.lip_radius_m);
+  return hold > need;
+}
+
+cv::Mat PcbWorld::render(PlaneCalibration& calibration) const {
+  cv::Mat img(kImageHeight, kImageWidth, CV_8UC3, cv::Scalar(70, 70, 70));
+  const double s = config_.camera_m_per_px;
+  // The true camera sits off its calibrated place by the hand-eye error.
+  const Vec2 true_centre = config_.camera_centre_m + camera_offset_m_;
+  auto px = [&](const Vec2& base) {
+    const Vec2 d = (base - true_centre) / s;
+    return cv::Point(static_cast<int>(std::lround(d.x() + 0.5 * kImageWidth)),
+                     static_cast<int>(std::lround(d.y() + 0.5 * kImageHeight)));
+  };
+  std::vector<cv::Point> outline;
+  for (const Vec2& v : board_.outline_m) outline.push_back(px(pose_.to_base(v)));
+  cv::fillPoly(img, std::vector<std::vector<cv::Point>>{outline}, cv::Scalar(40, 130, 30));
+  for (const BoardPart& p : board_.parts) {
+    std::vector<cv::Point> box;
+    for (const Vec2& c : {Vec2(-1, -1), Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1)})
+      box.push_back(px(pose_.to_base(p.centre_m + 0.5 * c.cwiseProduct(p.size_m))));
+    cv::fillConvexPoly(img, box, p.flat_top ? cv::Scalar(30, 30, 30) : cv::Scalar(120, 110, 100));
+  }
+  const Vec2 c = config_.camera_centre_m;
+  calibration.pixel_to_base_m =
+      cv::Matx23d(s, 0, c.x() - 0.5 * kImageWidth * s, 0, s, c.y() - 0.5 * kImageHeight * s);
+  calibration.plane_z_m = 0.0;
+  return img;
+}
+
+}  // namespace pickcell::sim::pcb
