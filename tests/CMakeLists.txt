@@ -85,3 +85,20 @@ set_tests_properties(browser_console PROPERTIES
   TIMEOUT 300)
 
 add_subdirectory(bench)
+
+# The PCB cell's core and sim (core/pcb, drivers/sim/pcb): they link only core
+# and drivers, so they build without the server.
+function(pickcell_pcb_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE pickcell_drivers pickcell_warnings GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/drivers/pcb)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+pickcell_pcb_test(pcb_core_tests
+  core/pcb/chamber_direction_test.cpp
+)
+pickcell_pcb_test(pcb_drivers_tests
+  drivers/pcb/pcb_board_test.cpp
+)
+add_executable(pcb_calibration drivers/pcb/pcb_calibration_main.cpp)
+target_link_libraries(pcb_calibration PRIVATE pickcell_drivers pickcell_warnings)

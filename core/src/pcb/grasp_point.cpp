@@ -10,16 +10,13 @@ namespace pickcell::pcb {
 
 cv::Mat segment_board(const cv::Mat& bgr, const cv::Scalar& background_bgr, double threshold) {
   if (bgr.empty() || bgr.type() != CV_8UC3) throw InvalidInput("the board image must be 8-bit BGR");
-  cv::Mat diff;
+  // City-block colour distance: one pass in 8 bits, and as good as Euclidean
+  // for a board against a plain table or belt.
+  cv::Mat diff, dist;
   cv::absdiff(bgr, background_bgr, diff);
-  diff.convertTo(diff, CV_32FC3);
-  cv::Mat sq;
-  cv::multiply(diff, diff, sq);
-  std::vector<cv::Mat> ch;
-  cv::split(sq, ch);
-  cv::Mat dist2 = ch[0] + ch[1] + ch[2];
+  cv::transform(diff, dist, cv::Matx13f(1.0f, 1.0f, 1.0f));
   cv::Mat mask;
-  cv::compare(dist2, threshold * threshold, mask, cv::CMP_GT);
+  cv::compare(dist, threshold, mask, cv::CMP_GT);
   // Opening removes speckle that would start contours of its own.
   cv::morphologyEx(mask, mask, cv::MORPH_OPEN,
                    cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));

@@ -31,6 +31,18 @@ const Ring& ring() {
   return r;
 }
 
+/// A slit under `width_m` of lip: laminar (gap cubed) while narrow, an
+/// orifice (gap, at the reference pressure drop) once wide; in series, so the
+/// narrower law wins.
+double gap_conductance(double gap_m, double width_m, const SmartCupModel& cup) {
+  if (gap_m <= 0.0) return 0.0;
+  const double slit =
+      width_m * gap_m * gap_m * gap_m / (12.0 * cup.air_viscosity_pa_s * cup.lip_band_m);
+  const double orifice = cup.discharge_coefficient * width_m * gap_m *
+                         std::sqrt(2.0 / (cup.air_density_kg_per_m3 * cup.reference_drop_pa));
+  return slit * orifice / (slit + orifice);
+}
+
 int chamber_of(double x, double y) {
   if (x >= 0) return y >= 0 ? 3 : 0;
   return y >= 0 ? 2 : 1;
@@ -68,16 +80,15 @@ std::array<double, 4> solve_chambers(const std::array<double, 4>& leak,
 
 std::array<double, 4> open_cup_vacuum(const SmartCupModel& cup) {
   const double ds = kTwoPi * cup.lip_radius_m / kLipSamples;
-  const double slit =
-      ds * std::pow(cup.max_gap_m, 3) / (12.0 * cup.air_viscosity_pa_s * cup.lip_band_m);
-  const double per_chamber = slit * kLipSamples / 4.0;
+  // Lifted off: the whole mouth is open, a gap of half the radius all round.
+  const double per_chamber = gap_conductance(0.5 * cup.lip_radius_m, ds, cup) * kLipSamples / 4.0;
   const std::array<double, 4> leak{per_chamber, per_chamber, per_chamber, per_chamber};
   const double w = cup.wall_base_conductance * 100.0;
   return solve_chambers(leak, {w, w, w, w}, cup);
 }
 
 ChamberSeal seal_chambers(const PcbBoard& board, const Vec2& cup_xy_m, double cup_yaw_rad,
-                          double lip_height_m, const SmartCupModel& cup) {
+                          double lip_height_m, const SmartCupModel& cup, double max_tilt_rad) {
   const Ring& rg = ring();
   const double cy = std::cos(cup_yaw_rad), sy = std::sin(cup_yaw_rad);
   auto to_board = [&](double x, double y) {
@@ -96,7 +107,7 @@ ChamberSeal seal_chambers(const PcbBoard& board, const Vec2& cup_xy_m, double cu
     top = std::max(top, h[i]);
   }
   Vec2 slope(2.0 * gx / (kLipSamples * r), 2.0 * gy / (kLipSamples * r));
-  const double max_slope = std::tan(cup.max_tilt_rad);
+  const double max_slope = std::tan(max_tilt_rad < 0.0 ? cup.max_tilt_rad : max_tilt_rad);
   if (slope.norm() > max_slope) slope *= max_slope / slope.norm();
 
   // Parts inside the cup taller than its clearance push it up too.
@@ -117,6 +128,7 @@ ChamberSeal seal_chambers(const PcbBoard& board, const Vec2& cup_xy_m, double cu
       std::max({lip_height_m, highest - cup.lip_compliance_m, inside - cup.interior_clearance_m});
   ChamberSeal out;
   out.rise_m = z_free - lip_height_m;
+  out.highest_m = highest;
   out.touching = highest >= z_free && top > 0.0;
 
   // The lip drapes from each high point at most at its slope (two passes round
@@ -133,11 +145,8 @@ ChamberSeal seal_chambers(const PcbBoard& board, const Vec2& cup_xy_m, double cu
     const int i = pass % kLipSamples, next = (i + 1) % kLipSamples;
     lip[i] = std::max(lip[i], lip[next] - drop);
   }
-  const double slit = ds / (12.0 * cup.air_viscosity_pa_s * cup.lip_band_m);
-  for (int i = 0; i < kLipSamples; ++i) {
-    const double gap = std::min(lip[i] - hr[i], cup.max_gap_m);
-    out.leak[rg.chamber[i]] += slit * gap * gap * gap;
-  }
+  for (int i = 0; i < kLipSamples; ++i)
+    out.leak[rg.chamber[i]] += gap_conductance(std::min(lip[i] - hr[i], cup.max_gap_m), ds, cup);
 
   // Holes through the board inside the cup.
   const Vec2 centre = cup_xy_m;
@@ -157,7 +166,6 @@ ChamberSeal seal_chambers(const PcbBoard& board, const Vec2& cup_xy_m, double cu
   // separates the chambers it lies between.
   std::array<double, 4> wall{};
   const double wall_z = z_free + cup.wall_recess_m;
-  const double wall_slit = 1.0 / (12.0 * cup.air_viscosity_pa_s * cup.wall_thickness_m);
   const double wds = r / 8.0;
   // Directions of the walls in the tool frame and the pair each separates,
   // in solve_chambers' order: 1-2 (-y), 2-3 (-x), 3-4 (+y), 4-1 (+x).
@@ -169,10 +177,9 @@ ChamberSeal seal_chambers(const PcbBoard& board, const Vec2& cup_xy_m, double cu
       const Vec2 p = dirs[k] * t;
       const double hs =
           board.height_at(to_board(p.x(), p.y())) - (slope.x() * p.x() + slope.y() * p.y());
-      const double gap = std::clamp(wall_z - hs, 0.0, cup.max_gap_m);
-      sum += gap * gap * gap;
+      sum += gap_conductance(std::clamp(wall_z - hs, 0.0, cup.max_gap_m), wds, cup);
     }
-    wall[k] = cup.wall_base_conductance + wall_slit * wds * sum;
+    wall[k] = cup.wall_base_conductance + sum;
   }
   out.vacuum_pa = solve_chambers(out.leak, wall, cup);
   return out;

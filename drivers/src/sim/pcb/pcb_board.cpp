@@ -80,9 +80,13 @@ class Builder {
     cv::max(roi, h, roi);
   }
   void disc(const Vec2& centre, double radius, double h) {
-    cv::Mat layer = cv::Mat::zeros(parts_.size(), CV_32F);
-    cv::circle(layer, px(centre), std::max(1, static_cast<int>(radius / b_.cell_m)), h, cv::FILLED);
-    cv::max(parts_, layer, parts_);
+    const cv::Rect r = rect(centre, Vec2::Constant(2 * radius));
+    for (int row = r.y; row < r.y + r.height; ++row)
+      for (int col = r.x; col < r.x + r.width; ++col)
+        if ((at(col, row) - centre).norm() <= radius) {
+          float& v = parts_.at<float>(row, col);
+          v = std::max(v, static_cast<float>(h));
+        }
   }
   /// A solder dome: h (1 - (d/r)^2).
   void dome(const Vec2& centre, double radius, double h) {
@@ -118,8 +122,9 @@ class Builder {
   void finish(const Warp& warp) {
     b_.height_m = cv::Mat::zeros(mask_.size(), CV_32F);
     double lowest = 1e9;
-    for (int row = 0; row < mask_.rows; ++row)
-      for (int col = 0; col < mask_.cols; ++col)
+    // The board rests on its lowest point (a coarse grid finds it closely enough).
+    for (int row = 0; row < mask_.rows; row += 8)
+      for (int col = 0; col < mask_.cols; col += 8)
         if (mask_.at<std::uint8_t>(row, col)) lowest = std::min(lowest, warp(at(col, row)));
     for (int row = 0; row < mask_.rows; ++row) {
       const std::uint8_t* m = mask_.ptr<std::uint8_t>(row);
@@ -206,10 +211,10 @@ void raw_board(Draw& d, Builder& b, double w, double h, const BoardGenConfig& c)
     }
   };
   // ICs: a flat top, and rows of gull-wing leads on two or four sides.
-  const int ics = d.integer(1, 4);
+  const int ics = d.integer(2, 5);
   for (int i = 0; i < ics; ++i) {
-    const double sx = d.uniform(0.008, 0.03);
-    const double sy = d.chance(0.6) ? sx : d.uniform(0.006, 0.03);
+    const double sx = d.uniform(0.01, 0.035);
+    const double sy = d.chance(0.6) ? sx : d.uniform(0.008, 0.035);
     const double hh = d.uniform(0.0009, 0.0025);
     const bool four_sides = d.chance(0.6);
     place(Vec2(sx + 0.002, sy + 0.002), 0.001, [&](Vec2 centre, Vec2 size) {

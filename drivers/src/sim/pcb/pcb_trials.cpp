@@ -18,7 +18,7 @@ using pickcell::pcb::SmartCupParams;
 using pickcell::pcb::Station;
 
 const cv::Scalar kBackground(70, 70, 70);
-constexpr double kSegmentThreshold = 40.0;
+constexpr double kSegmentThreshold = 60.0;
 constexpr double kCameraPeriodS = 0.2;  // the belt camera's 5 Hz
 
 }  // namespace
@@ -78,11 +78,16 @@ PcbTrial run_pcb_trial(const SmartCupParams& params, BoardLevel level, std::uint
   const Vec2 cup_velocity = params.track_belt_during_pause ? scene.belt_velocity : Vec2::Zero();
   for (;;) {
     world.advance(vertical_s);  // down ΔH, following the belt
-    if (seq.beyond_workspace(world.encoder_count())) return trial;
+    if (seq.beyond_workspace(world.encoder_count())) {
+      trial.jumps = seq.jumps();
+      return trial;
+    }
     const Vec2 at = seq.approach(world.encoder_count());
     ++trial.attempts;
     pickcell::pcb::AttemptReading reading;
     const auto grasp = world.press(at, 0.0, params.grasp_height_m, params.pause_s, cup_velocity);
+    trial.cup_on_board_m.push_back(world.board_pose().to_board(at));
+    trial.grasp_pa.push_back(grasp);
     const auto lifted = world.lift(vertical_s);
     reading.t_s = world.now_s();
     reading.grasp_pa = grasp;

@@ -10,6 +10,7 @@ namespace {
 constexpr double kGravity = 9.81;
 constexpr int kImageWidth = 640;
 constexpr int kImageHeight = 480;
+constexpr double kHangingTiltRad = 0.3;
 }  // namespace
 
 PcbWorld::PcbWorld(const PcbSceneConfig& config, PcbBoard board, const BoardPose& pose,
@@ -38,6 +39,9 @@ std::array<double, 4> PcbWorld::noisy(const std::array<double, 4>& p) {
 
 std::array<double, 4> PcbWorld::press(const Vec2& cup_xy_m, double cup_yaw_rad, double lip_height_m,
                                       double duration_s, const Vec2& cup_velocity) {
+  // A board still hanging from the cup (it held, but not enough for the cell)
+  // came along with it, and is put down where the cup now comes down.
+  if (lifted_) pose_.xy_m += cup_xy_m - last_cup_xy_m_;
   lifted_ = false;
   const int samples =
       std::max(1, static_cast<int>(std::lround(duration_s * config_.sensor_rate_hz)));
@@ -61,31 +65,55 @@ std::array<double, 4> PcbWorld::press(const Vec2& cup_xy_m, double cup_yaw_rad, 
     belt_travel_m_ += config_.belt_velocity.norm() * dt;
   }
   cup_board_xy_ = pose_.to_board(cup);
+  last_cup_xy_m_ = cup;
+  last_yaw_board_rad_ = cup_yaw_rad - pose_.yaw_rad;
   last_seal_ = seal;
   return sum;
 }
 
 std::array<double, 4> PcbWorld::lift(double duration_s) {
+  // Off the station the cup's push is gone: the board hangs free to tilt
+  // onto the lip, and the lip keeps the compression the suction alone gives.
+  // A good seal pulls the board tight; a partial one opens up further.
+  if (last_seal_.touching) {
+    const double pull = suction_force_n(last_seal_.vacuum_pa, config_.cup);
+    const double kept =
+        config_.cup.lip_compliance_m * std::min(1.0, pull / config_.cup.lip_full_compression_n);
+    const ChamberSeal free_tilt = seal_chambers(board_, cup_board_xy_, last_yaw_board_rad_, -1.0,
+                                                config_.cup, kHangingTiltRad);
+    last_seal_ = seal_chambers(board_, cup_board_xy_, last_yaw_board_rad_,
+                               free_tilt.highest_m - kept, config_.cup, kHangingTiltRad);
+  }
   const double hold = suction_force_n(last_seal_.vacuum_pa, config_.cup);
   const double lever = (board_.centroid_m() - cup_board_xy_).norm();
-  const double need =
-      board_.mass_kg * kGravity * (1.0 + config_.peel_factor * lever / config_.cup.lip_radius_m);
+  const double need = board_.mass_kg * (kGravity + config_.lift_acceleration_m_per_s2) *
+                      (1.0 + config_.peel_factor * lever / config_.cup.lip_radius_m);
   lifted_ = last_seal_.touching && hold > need;
+  // The robot follows the belt while lifting: the cup's place moves with it.
+  last_cup_xy_m_ += config_.belt_velocity * duration_s;
   // The cup rides with the board while it lifts (the robot tracks the belt),
   // so a board left behind moves on under it.
   t_s_ += duration_s;
   belt_travel_m_ += config_.belt_velocity.norm() * duration_s;
   if (!lifted_) pose_.xy_m += config_.belt_velocity * duration_s;
-  return noisy(lifted_ ? last_seal_.vacuum_pa : open_cup_vacuum(config_.cup));
+  const std::array<double, 4> reading =
+      noisy(lifted_ ? last_seal_.vacuum_pa : open_cup_vacuum(config_.cup));
+  // A hold that only just lifted the board does not survive the jerk of the
+  // arm's next move: the board drops back where it was.
+  if (lifted_ && !transport_holds(config_.jump_acceleration_m_per_s2)) lifted_ = false;
+  return reading;
+}
+
+bool PcbWorld::transport_holds(double acceleration_m_per_s2) const {
+  const double hold = suction_force_n(last_seal_.vacuum_pa, config_.cup);
+  const double lever = (board_.centroid_m() - cup_board_xy_).norm();
+  const double need = board_.mass_kg * (kGravity + acceleration_m_per_s2) *
+                      (1.0 + config_.peel_factor * lever / config_.cup.lip_radius_m);
+  return hold > need;
 }
 
 bool PcbWorld::transport() {
-  if (!lifted_) return false;
-  const double hold = suction_force_n(last_seal_.vacuum_pa, config_.cup);
-  const double lever = (board_.centroid_m() - cup_board_xy_).norm();
-  const double need = board_.mass_kg * (kGravity + config_.transport_acceleration_m_per_s2) *
-                      (1.0 + config_.peel_factor * lever / config_.cup.lip_radius_m);
-  return hold > need;
+  return lifted_ && transport_holds(config_.transport_acceleration_m_per_s2);
 }
 
 cv::Mat PcbWorld::render(PlaneCalibration& calibration) const {

@@ -13,7 +13,7 @@
 namespace pickcell::pcb {
 
 /// Pixels whose colour differs from `background_bgr` by more than
-/// `threshold` (Euclidean, 0-441) belong to the board. CV_8U, 255 on the board.
+/// `threshold` (summed over the channels, 0-765) belong to the board. CV_8U, 255 on the board.
 /// Throws InvalidInput on an image that is not CV_8UC3.
 cv::Mat segment_board(const cv::Mat& bgr, const cv::Scalar& background_bgr, double threshold);
 

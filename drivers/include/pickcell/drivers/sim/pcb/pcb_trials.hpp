@@ -27,6 +27,10 @@ struct PcbTrial {
   int attempts = 0;
   int jumps = 0;  ///< jumps made before the hold (or before giving up)
   bool first_attempt_success = false;
+  /// Per attempt: where the cup came down on the board (board frame: the
+  /// truth, which the cell does not see) and the chamber vacuum it read.
+  std::vector<Vec2> cup_on_board_m;
+  std::vector<std::array<double, 4>> grasp_pa;
 };
 
 /// A batch's counts.

@@ -23,10 +23,12 @@ struct PcbSceneConfig {
   std::int32_t encoder_pulses_per_rev = 2000;
   double encoder_roller_diameter_m = 0.05;
   double camera_m_per_px = 0.0005;
-  Vec2 camera_centre_m = Vec2(0.5, 0.0);  ///< base-frame point at the image centre
-  double camera_error_m = 0.0015;         ///< hand-eye calibration error (1 sigma per axis)
-  double transport_acceleration_m_per_s2 = 6.0;
-  double peel_factor = 0.25;  ///< extra hold for an off-centre board's moment
+  Vec2 camera_centre_m = Vec2(0.5, 0.0);         ///< base-frame point at the image centre
+  double camera_error_m = 0.0015;                ///< hand-eye calibration error (1 sigma per axis)
+  double lift_acceleration_m_per_s2 = 5.0;       ///< the ΔH lift's start
+  double jump_acceleration_m_per_s2 = 8.0;       ///< a jump's start
+  double transport_acceleration_m_per_s2 = 8.0;  ///< the swing to the bin
+  double peel_factor = 0.25;                     ///< extra hold for an off-centre board's moment
   SmartCupModel cup;
   DragModel drag;
 };
@@ -51,7 +53,7 @@ class PcbWorld {
   std::array<double, 4> lift(double duration_s);
   /// Carries a lifted board to the bin; false if it drops on the way.
   bool transport();
-  /// Puts the board back down on its station where it is (after a failed lift).
+  /// Whether the board hangs from the cup (it goes where the cup goes next).
   bool board_lifted() const { return lifted_; }
 
   /// A top view of the station as the camera sees it, with the calibration
@@ -64,6 +66,7 @@ class PcbWorld {
 
  private:
   std::array<double, 4> noisy(const std::array<double, 4>& p);
+  bool transport_holds(double acceleration_m_per_s2) const;
 
   PcbSceneConfig config_;
   PcbBoard board_;
@@ -74,6 +77,9 @@ class PcbWorld {
   double belt_travel_m_ = 0.0;
   ChamberSeal last_seal_;
   Vec2 cup_board_xy_ = Vec2::Zero();
+  Vec2 last_cup_xy_m_ = Vec2::Zero();
+  double last_yaw_board_rad_ = 0.0;
+  double last_lip_height_m_ = 0.0;  ///< where the cup last came down, base frame
   bool lifted_ = false;
 };
 
