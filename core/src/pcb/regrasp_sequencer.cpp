@@ -53,7 +53,14 @@ Vec2 RegraspSequencer::random_unit() {
   return Vec2(std::cos(a), std::sin(a));
 }
 
-void RegraspSequencer::adapt(const Vec2& from_belt, Vec2& direction, double& step_m) {
+void RegraspSequencer::adapt(const Vec2& from_belt, double mean_grasp_pa, Vec2& direction,
+                             double& step_m) {
+  if (mean_grasp_pa < params_.hover_vacuum_pa) {
+    // Every chamber open: the lip is held off the board, a long step leaves
+    // whatever holds it up.
+    step_m *= params_.hover_step_scale;
+    step_.adapted = true;
+  }
   const double r = params_.oscillation_radius_m;
   const std::size_t n = visited_belt_.size();
   const Vec2 next_belt = from_belt + step_m * direction;
@@ -107,7 +114,8 @@ const RegraspStep& RegraspSequencer::on_attempt(const AttemptReading& reading) {
   }
   double step_m = params_.step_m;
   if (params_.adaptive_step)
-    adapt(visited_belt_.empty() ? Vec2::Zero() : visited_belt_.back(), direction, step_m);
+    adapt(visited_belt_.empty() ? Vec2::Zero() : visited_belt_.back(),
+          mean_vacuum_pa(reading.grasp_pa), direction, step_m);
 
   pending_xy_m_ = current_xy_m_ + step_m * direction;  // eq. 2
   pending_count_ = current_count_;

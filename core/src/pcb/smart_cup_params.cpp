@@ -36,6 +36,8 @@ void validate(const SmartCupParams& p) {
   check(p.grasp_height_m, -0.01, 0.05, "/grasp_height_m");
   check(p.oscillation_radius_m, 0.0, 0.02, "/oscillation_radius_m");
   check(p.adaptive_step_scale, 0.1, 1.0, "/adaptive_step_scale");
+  check(p.hover_vacuum_pa, 0.0, 2000.0, "/hover_vacuum_pa");
+  check(p.hover_step_scale, 1.0, 5.0, "/hover_step_scale");
   check(static_cast<double>(p.encoder_pulses_per_rev), 1.0, 1e6, "/encoder_pulses_per_rev");
   check(p.encoder_roller_diameter_m, 0.005, 1.0, "/encoder_roller_diameter_m");
   check(p.workspace_start_m, -5.0, 5.0, "/workspace_start_m");

@@ -210,11 +210,12 @@ void raw_board(Draw& d, Builder& b, double w, double h, const BoardGenConfig& c)
       return;
     }
   };
-  // ICs: a flat top, and rows of gull-wing leads on two or four sides.
+  // ICs and shield cans: a flat top, and rows of gull-wing leads on two or
+  // four sides.
   const int ics = d.integer(2, 5);
   for (int i = 0; i < ics; ++i) {
-    const double sx = d.uniform(0.01, 0.035);
-    const double sy = d.chance(0.6) ? sx : d.uniform(0.008, 0.035);
+    const double sx = d.uniform(0.014, 0.04);
+    const double sy = d.chance(0.6) ? sx : d.uniform(0.012, 0.04);
     const double hh = d.uniform(0.0009, 0.0025);
     const bool four_sides = d.chance(0.6);
     place(Vec2(sx + 0.002, sy + 0.002), 0.001, [&](Vec2 centre, Vec2 size) {
@@ -236,7 +237,7 @@ void raw_board(Draw& d, Builder& b, double w, double h, const BoardGenConfig& c)
     });
   }
   // Connectors: tall shrouds, wider than a pin header, narrower than the cup.
-  const int connectors = d.integer(0, 3);
+  const int connectors = d.integer(0, 2);
   for (int i = 0; i < connectors; ++i) {
     const Vec2 size(d.uniform(0.01, 0.045), d.uniform(0.006, 0.014));
     const double hh = d.uniform(0.005, 0.013);
@@ -246,7 +247,7 @@ void raw_board(Draw& d, Builder& b, double w, double h, const BoardGenConfig& c)
     });
   }
   // Electrolytic capacitors: cylinders narrower than the cup.
-  const int caps = d.integer(0, 6);
+  const int caps = d.integer(0, 4);
   for (int i = 0; i < caps; ++i) {
     const double r = d.uniform(0.0025, 0.006);
     const double hh = d.uniform(0.005, 0.012);
@@ -256,7 +257,7 @@ void raw_board(Draw& d, Builder& b, double w, double h, const BoardGenConfig& c)
     });
   }
   // Pin headers: a plastic strip with tall square pins.
-  const int headers = d.integer(0, 3);
+  const int headers = d.integer(0, 2);
   for (int i = 0; i < headers; ++i) {
     const int pins = d.integer(3, 20);
     const int lines = d.integer(1, 2);

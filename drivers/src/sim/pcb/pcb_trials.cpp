@@ -41,6 +41,12 @@ PcbSceneConfig scene_for(Station station) {
   return scene;
 }
 
+RobotTiming timing_for(Station station) {
+  RobotTiming timing;
+  if (station == Station::kBelt) timing.move_overhead_s = 0.3;
+  return timing;
+}
+
 PcbTrial run_pcb_trial(const SmartCupParams& params, BoardLevel level, std::uint64_t seed,
                        const PcbSceneConfig& scene, const RobotTiming& timing) {
   PcbTrial trial;
@@ -130,7 +136,8 @@ PcbTrialStats run_pcb_trials(const SmartCupParams& params, BoardLevel level, int
 
 PcbTrialStats run_pcb_trials(const SmartCupParams& params, BoardLevel level, int n,
                              std::uint64_t seed) {
-  return run_pcb_trials(params, level, n, seed, scene_for(params.station));
+  return run_pcb_trials(params, level, n, seed, scene_for(params.station),
+                        timing_for(params.station));
 }
 
 }  // namespace pickcell::sim::pcb

@@ -85,9 +85,11 @@ class RegraspSequencer {
 
  private:
   Vec2 random_unit();
-  /// The adaptive step: detects the cup coming back to where it was two
-  /// attempts ago (A-B-A) or not moving (A-A), and changes ΔL or v̂.
-  void adapt(const Vec2& from_belt, Vec2& direction, double& step_m);
+  /// The adaptive step (the paper's future work): ΔL from the reading (long
+  /// when every chamber is open: the lip hovers on a tall part), and on haptic
+  /// oscillation (back to the spot of two attempts ago, A-B-A, or not moving,
+  /// A-A) a shorter step, then a turn.
+  void adapt(const Vec2& from_belt, double mean_grasp_pa, Vec2& direction, double& step_m);
 
   SmartCupParams params_;
   BeltTracker belt_;

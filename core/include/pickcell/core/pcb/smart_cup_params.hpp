@@ -46,6 +46,11 @@ struct SmartCupParams {
   double oscillation_radius_m = 0.0015;
   /// The step is multiplied by this at the first oscillation [0.1, 1].
   double adaptive_step_scale = 0.5;
+  /// Hovering (the cup held off the board by a tall part): mean vacuum at
+  /// grasp below this [0, 2000].
+  double hover_vacuum_pa = 200.0;
+  /// The step is multiplied by this when hovering, to get off the part [1, 5].
+  double hover_step_scale = 3.0;
 
   // --- Belt (section III.D).
   std::int32_t encoder_pulses_per_rev = 2000;  ///< [1, 1 000 000]

@@ -16,7 +16,7 @@ namespace pickcell::sim::pcb {
 
 /// How long the robot takes for the regrasp's moves.
 struct RobotTiming {
-  double move_overhead_s = 0.15;        ///< settle and accelerate, every move
+  double move_overhead_s = 0.2;         ///< settle and accelerate, every move
   double vertical_speed_m_per_s = 0.1;  ///< approach and lift
   double lateral_speed_m_per_s = 0.1;   ///< a jump
 };
@@ -51,6 +51,9 @@ struct PcbTrialStats {
 /// The scene a station has: a still table with its wrist camera, or the belt
 /// at 94 mm/s with the input-end camera (noisier sensors, a coarser calibration).
 PcbSceneConfig scene_for(pickcell::pcb::Station station);
+/// The robot a station has: the table's UR-10, or the belt's MZ-04, slower
+/// per attempt as every move also follows the belt.
+RobotTiming timing_for(pickcell::pcb::Station station);
 
 /// Runs one trial on the board drawn from `seed`.
 PcbTrial run_pcb_trial(const pickcell::pcb::SmartCupParams& params, BoardLevel level,
