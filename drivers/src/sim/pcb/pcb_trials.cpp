@@ -37,6 +37,7 @@ PcbSceneConfig scene_for(Station station) {
     scene.sensor_noise_pa = 6.0;  // the belt's motor and vibration: the paper's 18 Pa floor
     scene.camera_centre_m = Vec2(0.5, -0.35);
     scene.camera_error_m = 0.003;
+    scene.surface_height_error_m = 0.0008;
   }
   return scene;
 }

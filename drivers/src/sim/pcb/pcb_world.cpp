@@ -16,8 +16,14 @@ constexpr double kHangingTiltRad = 0.3;
 PcbWorld::PcbWorld(const PcbSceneConfig& config, PcbBoard board, const BoardPose& pose,
                    std::uint64_t seed)
     : config_(config), board_(std::move(board)), pose_(pose), rng_(seed) {
-  std::normal_distribution<double> n(0.0, config_.camera_error_m);
-  camera_offset_m_ = Vec2(n(rng_), n(rng_));
+  if (config_.camera_error_m > 0.0) {
+    std::normal_distribution<double> n(0.0, config_.camera_error_m);
+    camera_offset_m_ = Vec2(n(rng_), n(rng_));
+  } else {
+    camera_offset_m_ = Vec2::Zero();
+  }
+  if (config_.surface_height_error_m > 0.0)
+    surface_drop_m_ = std::normal_distribution<double>(0.0, config_.surface_height_error_m)(rng_);
 }
 
 void PcbWorld::advance(double dt_s) {
@@ -33,6 +39,7 @@ std::int64_t PcbWorld::encoder_count() const {
 }
 
 std::array<double, 4> PcbWorld::noisy(const std::array<double, 4>& p) {
+  if (!(config_.sensor_noise_pa > 0.0)) return p;
   std::normal_distribution<double> n(0.0, config_.sensor_noise_pa);
   return {p[0] + n(rng_), p[1] + n(rng_), p[2] + n(rng_), p[3] + n(rng_)};
 }
@@ -54,8 +61,8 @@ std::array<double, 4> PcbWorld::press(const Vec2& cup_xy_m, double cup_yaw_rad, 
     cup_board_xy_ = pose_.to_board(cup);
     // Nothing moves relative to the cup: one evaluation serves the pause.
     if (k == 0 || !still)
-      seal = seal_chambers(board_, cup_board_xy_, cup_yaw_rad - pose_.yaw_rad, lip_height_m,
-                           config_.cup);
+      seal = seal_chambers(board_, cup_board_xy_, cup_yaw_rad - pose_.yaw_rad,
+                           lip_height_m + surface_drop_m_, config_.cup);
     const std::array<double, 4> r = noisy(seal.vacuum_pa);
     for (int i = 0; i < 4; ++i) sum[i] += r[i] / samples;
     pose_ = drag_step(pose_, board_, seal, cup, cup_velocity, config_.belt_velocity, dt,

@@ -60,11 +60,11 @@ struct PcbBoard {
 struct BoardGenConfig {
   double cell_m = 0.00025;
   // Level 1
-  double l1_via_density_per_m2 = 1500.0;    ///< scattered small vias
-  int l1_pin_rows_max = 6;                  ///< rows of emptied through-holes
-  double l1_open_pin_fraction = 0.5;        ///< pin holes left open (the rest hold solder)
-  double l1_solder_density_per_m2 = 500.0;  ///< residual solder bumps
-  double l1_crease_probability = 0.5;
+  double l1_via_density_per_m2 = 6000.0;     ///< scattered small vias
+  int l1_pin_rows_max = 3;                   ///< rows of emptied through-holes
+  double l1_open_pin_fraction = 0.5;         ///< pin holes left open (the rest hold solder)
+  double l1_solder_density_per_m2 = 1500.0;  ///< residual solder bumps
+  double l1_crease_probability = 0.35;
   double l1_max_crease_rad = 0.12;
   double l1_max_bow_m = 0.004;
   // Level 2

@@ -23,8 +23,11 @@ struct PcbSceneConfig {
   std::int32_t encoder_pulses_per_rev = 2000;
   double encoder_roller_diameter_m = 0.05;
   double camera_m_per_px = 0.0005;
-  Vec2 camera_centre_m = Vec2(0.5, 0.0);         ///< base-frame point at the image centre
-  double camera_error_m = 0.0015;                ///< hand-eye calibration error (1 sigma per axis)
+  Vec2 camera_centre_m = Vec2(0.5, 0.0);  ///< base-frame point at the image centre
+  double camera_error_m = 0.0015;         ///< hand-eye calibration error (1 sigma per axis)
+  /// How far the surface under the board lies from its calibrated height
+  /// (1 sigma, per trial): a belt sags and varies in thickness, a table does not.
+  double surface_height_error_m = 0.0;
   double lift_acceleration_m_per_s2 = 5.0;       ///< the ΔH lift's start
   double jump_acceleration_m_per_s2 = 8.0;       ///< a jump's start
   double transport_acceleration_m_per_s2 = 8.0;  ///< the swing to the bin
@@ -73,6 +76,7 @@ class PcbWorld {
   BoardPose pose_;
   std::mt19937_64 rng_;
   Vec2 camera_offset_m_;
+  double surface_drop_m_ = 0.0;  ///< the surface this much below its calibrated height
   double t_s_ = 0.0;
   double belt_travel_m_ = 0.0;
   ChamberSeal last_seal_;
