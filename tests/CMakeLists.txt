@@ -95,7 +95,11 @@ function(pickcell_pcb_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 pickcell_pcb_test(pcb_core_tests
+  core/pcb/belt_tracker_test.cpp
   core/pcb/chamber_direction_test.cpp
+  core/pcb/grasp_point_test.cpp
+  core/pcb/regrasp_sequencer_test.cpp
+  core/pcb/smart_cup_params_test.cpp
 )
 pickcell_pcb_test(pcb_drivers_tests
   drivers/pcb/pcb_board_test.cpp
