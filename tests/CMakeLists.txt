@@ -109,3 +109,5 @@ pickcell_pcb_test(pcb_drivers_tests
 )
 add_executable(pcb_calibration drivers/pcb/pcb_calibration_main.cpp)
 target_link_libraries(pcb_calibration PRIVATE pickcell_drivers pickcell_warnings)
+# Figs. 9-10 over 400 seeded trials per configuration (about 2 s each).
+pickcell_pcb_test(pcb_calibration_tests drivers/pcb/pcb_calibration_test.cpp)
