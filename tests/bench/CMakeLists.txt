@@ -21,3 +21,11 @@ target_link_libraries(stream_bench PRIVATE Boost::system nlohmann_json::nlohmann
 target_compile_definitions(stream_bench PRIVATE PICKCELL_BIN="$<TARGET_FILE:pickcell>")
 add_dependencies(stream_bench pickcell)
 add_test(NAME bench_smoke_stream COMMAND stream_bench --clients 3 --seconds 1)
+
+# The smart cup's haptic step (target 20 us) and 400 simulated PCB trials (target 10 s).
+add_executable(haptic_bench haptic_bench.cpp)
+target_link_libraries(haptic_bench PRIVATE pickcell_core pickcell_drivers pickcell_warnings
+                                           benchmark::benchmark)
+add_test(NAME bench_smoke_haptic
+         COMMAND haptic_bench "--benchmark_filter=BM_HapticStep$|BM_Eq1Direction|BM_PcbTrials/20"
+                 --benchmark_min_time=0.01)
