@@ -18,6 +18,7 @@ add_library(pickcell_drivers
   src/sim/pcb/pcb_board.cpp
   src/sim/pcb/pcb_trials.cpp
   src/sim/pcb/pcb_world.cpp
+  src/sim/pcb/sim_pcb_devices.cpp
   src/sim/product_physics.cpp
   src/sim/sim_cell.cpp
   src/sim/sim_pacer.cpp

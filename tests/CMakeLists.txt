@@ -106,6 +106,7 @@ pickcell_pcb_test(pcb_drivers_tests
   drivers/pcb/chamber_seal_test.cpp
   drivers/pcb/pcb_board_test.cpp
   drivers/pcb/pcb_world_test.cpp
+  drivers/pcb/sim_pcb_devices_test.cpp
 )
 add_executable(pcb_calibration drivers/pcb/pcb_calibration_main.cpp)
 target_link_libraries(pcb_calibration PRIVATE pickcell_drivers pickcell_warnings)

@@ -6,6 +6,7 @@
 #include "pickcell/core/pcb/belt_tracker.hpp"
 #include "pickcell/core/pcb/grasp_point.hpp"
 #include "pickcell/core/pcb/regrasp_sequencer.hpp"
+#include "pickcell/drivers/sim/pcb/sim_pcb_devices.hpp"
 
 namespace pickcell::sim::pcb {
 
@@ -64,20 +65,27 @@ PcbTrial run_pcb_trial(const SmartCupParams& params, BoardLevel level, std::uint
 
   // Eq. 3 from the camera's image; on the belt the first detection is kept and
   // later ones of the same board skipped (one board at a time here).
-  PlaneCalibration calibration;
-  const cv::Mat image = world.render(calibration);
-  const cv::Mat mask = pickcell::pcb::segment_board(image, kBackground, kSegmentThreshold);
+  SimColorCamera camera(world);
+  SimConveyor conveyor(world);
+  for (Component* c : {static_cast<Component*>(&camera), static_cast<Component*>(&conveyor)}) {
+    c->configure();
+    c->activate();
+  }
+  auto count_now = [&] { return conveyor.read().encoder_count; };
+  const ColorFrame frame = camera.capture();
+  if (frame.status != PortStatus::kOk) return trial;
+  const cv::Mat mask = pickcell::pcb::segment_board(frame.bgr, kBackground, kSegmentThreshold);
   const auto uv = pickcell::pcb::contour_mean_px(mask);
   if (!uv) return trial;
-  const Vec2 xy0 = pickcell::pcb::pixel_to_base(calibration, *uv);
-  const std::int64_t count0 = world.encoder_count();
+  const Vec2 xy0 = pickcell::pcb::pixel_to_base(camera.calibration(), *uv);
+  const std::int64_t count0 = count_now();
 
   RegraspSequencer seq(params, 0.0, seed);
   const BeltTracker tracker(params);
   const double vertical_s = timing.move_overhead_s + params.lift_m / timing.vertical_speed_m_per_s;
   if (belt) {
     // Wait above the start line for the grasp point to come under the cup.
-    while (tracker.carried(xy0, count0, world.encoder_count()).dot(BeltTracker::axis()) <
+    while (tracker.carried(xy0, count0, count_now()).dot(BeltTracker::axis()) <
            params.workspace_start_m)
       world.advance(0.01);
   }
@@ -85,11 +93,11 @@ PcbTrial run_pcb_trial(const SmartCupParams& params, BoardLevel level, std::uint
   const Vec2 cup_velocity = params.track_belt_during_pause ? scene.belt_velocity : Vec2::Zero();
   for (;;) {
     world.advance(vertical_s);  // down ΔH, following the belt
-    if (seq.beyond_workspace(world.encoder_count())) {
+    if (seq.beyond_workspace(count_now())) {
       trial.jumps = seq.jumps();
       return trial;
     }
-    const Vec2 at = seq.approach(world.encoder_count());
+    const Vec2 at = seq.approach(count_now());
     ++trial.attempts;
     pickcell::pcb::AttemptReading reading;
     const auto grasp = world.press(at, 0.0, params.grasp_height_m, params.pause_s, cup_velocity);

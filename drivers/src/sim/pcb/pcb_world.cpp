@@ -72,6 +72,7 @@ std::array<double, 4> PcbWorld::press(const Vec2& cup_xy_m, double cup_yaw_rad, 
     belt_travel_m_ += config_.belt_velocity.norm() * dt;
   }
   cup_board_xy_ = pose_.to_board(cup);
+  cup_down_ = true;
   last_cup_xy_m_ = cup;
   last_yaw_board_rad_ = cup_yaw_rad - pose_.yaw_rad;
   last_seal_ = seal;
@@ -79,6 +80,7 @@ std::array<double, 4> PcbWorld::press(const Vec2& cup_xy_m, double cup_yaw_rad, 
 }
 
 std::array<double, 4> PcbWorld::lift(double duration_s) {
+  cup_down_ = false;
   // Off the station the cup's push is gone: the board hangs free to tilt
   // onto the lip, and the lip keeps the compression the suction alone gives.
   // A good seal pulls the board tight; a partial one opens up further.
@@ -123,6 +125,19 @@ bool PcbWorld::transport() {
   return lifted_ && transport_holds(config_.transport_acceleration_m_per_s2);
 }
 
+std::array<double, 4> PcbWorld::chamber_vacuum_now() {
+  return noisy(cup_down_ || lifted_ ? last_seal_.vacuum_pa : open_cup_vacuum(config_.cup));
+}
+
+PlaneCalibration PcbWorld::calibration() const {
+  const double s = config_.camera_m_per_px;
+  const Vec2 c = config_.camera_centre_m;
+  PlaneCalibration cal;
+  cal.pixel_to_base_m =
+      cv::Matx23d(s, 0, c.x() - 0.5 * kImageWidth * s, 0, s, c.y() - 0.5 * kImageHeight * s);
+  return cal;
+}
+
 cv::Mat PcbWorld::render(PlaneCalibration& calibration) const {
   cv::Mat img(kImageHeight, kImageWidth, CV_8UC3, cv::Scalar(70, 70, 70));
   const double s = config_.camera_m_per_px;
@@ -142,10 +157,7 @@ cv::Mat PcbWorld::render(PlaneCalibration& calibration) const {
       box.push_back(px(pose_.to_base(p.centre_m + 0.5 * c.cwiseProduct(p.size_m))));
     cv::fillConvexPoly(img, box, p.flat_top ? cv::Scalar(30, 30, 30) : cv::Scalar(120, 110, 100));
   }
-  const Vec2 c = config_.camera_centre_m;
-  calibration.pixel_to_base_m =
-      cv::Matx23d(s, 0, c.x() - 0.5 * kImageWidth * s, 0, s, c.y() - 0.5 * kImageHeight * s);
-  calibration.plane_z_m = 0.0;
+  calibration = this->calibration();
   return img;
 }
 

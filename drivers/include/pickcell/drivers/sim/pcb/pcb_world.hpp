@@ -59,9 +59,15 @@ class PcbWorld {
   /// Whether the board hangs from the cup (it goes where the cup goes next).
   bool board_lifted() const { return lifted_; }
 
+  /// What the chambers hold now, one noisy sample each: the seal while the
+  /// cup is down or a board hangs from it, the open cup otherwise.
+  std::array<double, 4> chamber_vacuum_now();
+
   /// A top view of the station as the camera sees it, with the calibration
   /// the cell was given (which differs from the truth by the hand-eye error).
   cv::Mat render(PlaneCalibration& calibration) const;
+  /// The calibration the cell was given.
+  PlaneCalibration calibration() const;
 
   const PcbBoard& board() const { return board_; }
   const BoardPose& board_pose() const { return pose_; }
@@ -85,6 +91,7 @@ class PcbWorld {
   double last_yaw_board_rad_ = 0.0;
   double last_lip_height_m_ = 0.0;  ///< where the cup last came down, base frame
   bool lifted_ = false;
+  bool cup_down_ = false;
 };
 
 }  // namespace pickcell::sim::pcb
