@@ -109,7 +109,7 @@ std::array<double, 4> PcbWorld::lift(double duration_s) {
       noisy(lifted_ ? last_seal_.vacuum_pa : open_cup_vacuum(config_.cup));
   // A hold that only just lifted the board does not survive the jerk of the
   // arm's next move: the board drops back where it was.
-  if (lifted_ && !transport_holds(config_.jump_acceleration_m_per_s2)) lifted_ = false;
+  if (lifted_ && !transport_holds(config_.next_move_acceleration_m_per_s2)) lifted_ = false;
   return reading;
 }
 

@@ -29,7 +29,7 @@ struct PcbSceneConfig {
   /// (1 sigma, per trial): a belt sags and varies in thickness, a table does not.
   double surface_height_error_m = 0.0;
   double lift_acceleration_m_per_s2 = 5.0;       ///< the ΔH lift's start
-  double jump_acceleration_m_per_s2 = 8.0;       ///< a jump's start
+  double next_move_acceleration_m_per_s2 = 8.0;  ///< the start of the arm's next move
   double transport_acceleration_m_per_s2 = 8.0;  ///< the swing to the bin
   double peel_factor = 0.25;                     ///< extra hold for an off-centre board's moment
   SmartCupModel cup;
@@ -51,8 +51,11 @@ class PcbWorld {
   /// pause (noise included). Afterwards the cup stays down where it ended.
   std::array<double, 4> press(const Vec2& cup_xy_m, double cup_yaw_rad, double lip_height_m,
                               double duration_s, const Vec2& cup_velocity);
-  /// Lifts the cup by `dh_m` over `duration_s`; the board comes up if the
-  /// suction beats its weight. Returns the reading at the top.
+  /// Lifts the cup off the station over `duration_s`. Off the station the
+  /// lip keeps only the compression the suction gives; the board comes up if
+  /// that seal's pull beats its weight, the lift's acceleration and the peel
+  /// of an off-centre board, and stays on for the arm's next move only if it
+  /// also beats that move's acceleration. Returns the reading at the top.
   std::array<double, 4> lift(double duration_s);
   /// Carries a lifted board to the bin; false if it drops on the way.
   bool transport();
