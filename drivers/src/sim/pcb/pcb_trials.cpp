@@ -45,7 +45,7 @@ PcbSceneConfig scene_for(Station station) {
 
 RobotTiming timing_for(Station station) {
   RobotTiming timing;
-  if (station == Station::kBelt) timing.move_overhead_s = 0.3;
+  if (station == Station::kBelt) timing.move_overhead_s = 0.25;
   return timing;
 }
 
