@@ -1,0 +1,100 @@
+#pragma once
+// The simulated PCB station: one board on a table or a belt, the smart cup,
+// its chamber sensors, the belt's encoder and a top-down colour camera. It
+// knows tool poses, time and the belt, never strategies or recipes.
+
+#include <array>
+#include <cstdint>
+#include <opencv2/core/mat.hpp>
+#include <random>
+
+#include "pickcell/core/ports/color_camera.hpp"
+#include "pickcell/drivers/sim/pcb/belt_drag.hpp"
+#include "pickcell/drivers/sim/pcb/chamber_seal.hpp"
+#include "pickcell/drivers/sim/pcb/pcb_board.hpp"
+
+namespace pickcell::sim::pcb {
+
+/// The station and its devices.
+struct PcbSceneConfig {
+  Vec2 belt_velocity = Vec2::Zero();  ///< base frame; zero for a table
+  double sensor_noise_pa = 3.0;       ///< per sample, Gaussian
+  double sensor_rate_hz = 100.0;
+  std::int32_t encoder_pulses_per_rev = 2000;
+  double encoder_roller_diameter_m = 0.05;
+  double camera_m_per_px = 0.0005;
+  Vec2 camera_centre_m = Vec2(0.5, 0.0);  ///< base-frame point at the image centre
+  double camera_error_m = 0.0015;         ///< hand-eye calibration error (1 sigma per axis)
+  /// How far the surface under the board lies from its calibrated height
+  /// (1 sigma, per trial): a belt sags and varies in thickness, a table does not.
+  double surface_height_error_m = 0.0;
+  double lift_acceleration_m_per_s2 = 5.0;       ///< the ΔH lift's start
+  double next_move_acceleration_m_per_s2 = 8.0;  ///< the start of the arm's next move
+  double transport_acceleration_m_per_s2 = 8.0;  ///< the swing to the bin
+  double peel_factor = 0.25;                     ///< extra hold for an off-centre board's moment
+  SmartCupModel cup;
+  DragModel drag;
+};
+
+class PcbWorld {
+ public:
+  PcbWorld(const PcbSceneConfig& config, PcbBoard board, const BoardPose& pose, std::uint64_t seed);
+
+  double now_s() const { return t_s_; }
+  /// Lets time pass with the cup off the board: the belt carries the board.
+  void advance(double dt_s);
+  std::int64_t encoder_count() const;
+
+  /// Presses the cup (tool x axis at `cup_yaw_rad`, base frame) at `cup_xy_m`
+  /// with its lip at `lip_height_m` for `duration_s`, the cup moving at
+  /// `cup_velocity` meanwhile; returns each chamber's mean reading over the
+  /// pause (noise included). Afterwards the cup stays down where it ended.
+  std::array<double, 4> press(const Vec2& cup_xy_m, double cup_yaw_rad, double lip_height_m,
+                              double duration_s, const Vec2& cup_velocity);
+  /// Lifts the cup off the station over `duration_s`. Off the station the
+  /// lip keeps only the compression the suction gives; the board comes up if
+  /// that seal's pull beats its weight, the lift's acceleration and the peel
+  /// of an off-centre board, and stays on for the arm's next move only if it
+  /// also beats that move's acceleration. Returns the reading at the top.
+  std::array<double, 4> lift(double duration_s);
+  /// Carries a lifted board to the bin; false if it drops on the way.
+  bool transport();
+  /// Whether the board hangs from the cup (it goes where the cup goes next).
+  bool board_lifted() const { return lifted_; }
+
+  /// What the chambers hold now, one noisy sample each: the seal while the
+  /// cup is down or a board hangs from it, the open cup otherwise.
+  std::array<double, 4> chamber_vacuum_now();
+
+  /// A top view of the station as the camera sees it, with the calibration
+  /// the cell was given (which differs from the truth by the hand-eye error).
+  cv::Mat render(PlaneCalibration& calibration) const;
+  /// The calibration the cell was given.
+  PlaneCalibration calibration() const;
+
+  const PcbBoard& board() const { return board_; }
+  const BoardPose& board_pose() const { return pose_; }
+  const PcbSceneConfig& config() const { return config_; }
+
+ private:
+  std::array<double, 4> noisy(const std::array<double, 4>& p);
+  bool transport_holds(double acceleration_m_per_s2) const;
+
+  PcbSceneConfig config_;
+  PcbBoard board_;
+  BoardPose pose_;
+  std::mt19937_64 rng_;
+  Vec2 camera_offset_m_;
+  double surface_drop_m_ = 0.0;  ///< the surface this much below its calibrated height
+  double t_s_ = 0.0;
+  double belt_travel_m_ = 0.0;
+  ChamberSeal last_seal_;
+  Vec2 cup_board_xy_ = Vec2::Zero();
+  Vec2 last_cup_xy_m_ = Vec2::Zero();
+  double last_yaw_board_rad_ = 0.0;
+  double last_lip_height_m_ = 0.0;  ///< where the cup last came down, base frame
+  bool lifted_ = false;
+  bool cup_down_ = false;
+};
+
+}  // namespace pickcell::sim::pcb
