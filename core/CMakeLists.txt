@@ -9,6 +9,7 @@ add_library(pickcell_core
   src/cycle/cycle_runner.cpp
   src/cycle/packml_state.cpp
   src/cycle/pick_cycle.cpp
+  src/cycle/regrasp_policy.cpp
   src/cycle/trial_record.cpp
   src/ports/lifecycle.cpp
   src/flat_grasp.cpp

@@ -11,6 +11,7 @@
 
 #include "pickcell/core/errors.hpp"
 #include "pickcell/core/json_input.hpp"
+#include "pickcell/core/text_input.hpp"
 
 namespace pickcell {
 namespace {
@@ -58,12 +59,35 @@ const std::vector<NumberField>& number_fields() {
     {"/signals/leak_limit_mbar_per_s", [](Recipe& r) -> double& { return r.signals.leak_limit_mbar_per_s; }, 1.0, 1000.0, "mbar/s"},
     {"/place/yaw_deg",              [](Recipe& r) -> double& { return r.place.yaw_rad; },               -180.0, 180.0, "deg", kDegToRad},
     {"/piece/density_kg_per_m3",    [](Recipe& r) -> double& { return r.piece.density_kg_per_m3; },     300.0, 2500.0, "kg/m3"},
+    {"/regrasp/inward_step_m",      [](Recipe& r) -> double& { return r.regrasp.inward_step_m; },       0.0,   0.05, "m"},
   };
   // clang-format on
   return fields;
 }
 
-constexpr std::array<std::string_view, 3> kStringFields = {"/name", "/product", "/strategy"};
+/// An integer recipe field: a count, range-checked like a number and refused
+/// when it has a fraction.
+struct CountField {
+  std::string_view pointer;
+  std::function<int&(Recipe&)> member;
+  int min;
+  int max;
+};
+
+const std::vector<CountField>& count_fields() {
+  // More than a few attempts only repeats a failure the plan cannot avoid, and
+  // each one costs a capture, a plan and an approach.
+  static const std::vector<CountField> fields = {
+      {"/regrasp/max_attempts", [](Recipe& r) -> int& { return r.regrasp.max_attempts; }, 1, 5},
+  };
+  return fields;
+}
+
+constexpr std::string_view kRetryStrategyPointer = "/regrasp/retry_strategy";
+constexpr std::string_view kSameStrategy = "same";
+
+constexpr std::array<std::string_view, 4> kStringFields = {"/name", "/product", "/strategy",
+                                                           kRetryStrategyPointer};
 constexpr std::size_t kMaxNameLength = 64;
 constexpr std::size_t kMaxMembers = 64;
 
@@ -209,6 +233,15 @@ void validate(const Recipe& recipe) {
       out_of_range(field, json_value);
     }
   }
+  for (const CountField& field : count_fields()) {
+    const int value = field.member(copy);
+    if (value < field.min || value > field.max) {
+      throw InvalidInput(std::string(field.pointer.substr(1)) + " = " + std::to_string(value) +
+                             " is out of range; allowed " + std::to_string(field.min) + " to " +
+                             std::to_string(field.max),
+                         std::string(field.pointer));
+    }
+  }
   const GripperSpec& g = recipe.gripper;
   if (g.cup.minor_axis_m > g.cup.major_axis_m) {
     throw InvalidInput(
@@ -249,6 +282,7 @@ Recipe recipe_from_json(const json& input) {
 
   std::set<std::string, std::less<>> known(kStringFields.begin(), kStringFields.end());
   for (const NumberField& field : number_fields()) known.emplace(field.pointer);
+  for (const CountField& field : count_fields()) known.emplace(field.pointer);
   reject_unknown_fields(value, known);
 
   Recipe recipe;
@@ -265,6 +299,42 @@ Recipe recipe_from_json(const json& input) {
       throw InvalidInput("strategy must be a string", "/strategy");
     }
     recipe.strategy = strategy_from_string(value["strategy"].get<std::string>());
+  }
+  const json::json_pointer retry_pointer{std::string(kRetryStrategyPointer)};
+  if (value.contains(retry_pointer)) {
+    const json& retry = value.at(retry_pointer);
+    const std::string field(kRetryStrategyPointer.substr(1));
+    if (!retry.is_string()) {
+      throw InvalidInput(field + " must be a string", std::string(kRetryStrategyPointer));
+    }
+    const std::string text = retry.get<std::string>();
+    if (text == kSameStrategy) {
+      recipe.regrasp.retry_strategy.reset();
+    } else if (text == "flat" || text == "rolling") {
+      recipe.regrasp.retry_strategy = strategy_from_string(text);
+    } else {
+      throw InvalidInput(field + " \"" + printable(text) + "\" is not one of same, flat, rolling",
+                         std::string(kRetryStrategyPointer));
+    }
+  }
+  for (const CountField& field : count_fields()) {
+    const json::json_pointer pointer{std::string(field.pointer)};
+    if (!value.contains(pointer)) continue;
+    const json& number = value.at(pointer);
+    const std::string name(field.pointer.substr(1));
+    if (!number.is_number())
+      throw InvalidInput(name + " must be a number", std::string(field.pointer));
+    const double json_value = number.get<double>();
+    if (!(json_value >= field.min && json_value <= field.max)) {
+      throw InvalidInput(name + " = " + format_number(json_value) + " is out of range; allowed " +
+                             std::to_string(field.min) + " to " + std::to_string(field.max),
+                         std::string(field.pointer));
+    }
+    if (json_value != std::floor(json_value)) {
+      throw InvalidInput(name + " = " + format_number(json_value) + " must be a whole number",
+                         std::string(field.pointer));
+    }
+    field.member(recipe) = static_cast<int>(json_value);
   }
   for (const NumberField& field : number_fields()) {
     const json::json_pointer pointer{std::string(field.pointer)};
@@ -291,6 +361,12 @@ json recipe_to_json(const Recipe& recipe) {
   for (const NumberField& field : number_fields()) {
     out[json::json_pointer{std::string(field.pointer)}] = field.member(copy) / field.to_si;
   }
+  for (const CountField& field : count_fields()) {
+    out[json::json_pointer{std::string(field.pointer)}] = field.member(copy);
+  }
+  out[json::json_pointer{std::string(kRetryStrategyPointer)}] =
+      recipe.regrasp.retry_strategy ? std::string(to_string(*recipe.regrasp.retry_strategy))
+                                    : std::string(kSameStrategy);
   return out;
 }
 

@@ -94,9 +94,62 @@ void insert_payload(SQLite::Database& db, std::int64_t trial_id,
   insert.exec();
 }
 
+/// An attempt given up before the final one: its row, its traces and events.
+void insert_released_attempt(SQLite::Database& db, std::int64_t trial_id, const AttemptRecord& a) {
+  SQLite::Statement row(db,
+                        "INSERT OR REPLACE INTO attempts (trial_id, attempt, strategy, start_s, "
+                        "end_s, failed_cups, attach_vacuum_pa, reason, next_change, plan_json) "
+                        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  row.bind(1, trial_id);
+  row.bind(2, a.attempt);
+  row.bind(3, std::string(to_string(a.strategy)));
+  row.bind(4, a.start_s);
+  row.bind(5, a.end_s);
+  row.bind(6, json(a.failed_cups).dump());
+  json levels = json::array();
+  for (const float v : a.attach_vacuum_pa) levels.push_back(static_cast<double>(v));
+  row.bind(7, levels.dump());
+  row.bind(8, a.reason);
+  row.bind(9, a.next_change);
+  row.bind(10, a.plan ? plan_to_json(*a.plan).dump() : std::string("null"));
+  row.exec();
+  SQLite::Statement trace(
+      db,
+      "INSERT OR REPLACE INTO attempt_traces (trial_id, attempt, cup, "
+      "sample_rate_hz, start_s, encoding, samples) VALUES (?, ?, ?, ?, ?, ?, ?)");
+  for (const auto& [cup, samples] : split_by_cup(a.vacuum)) {
+    const std::string blob = encode_f32le(samples.vacuum_pa);
+    trace.bind(1, trial_id);
+    trace.bind(2, a.attempt);
+    trace.bind(3, cup);
+    trace.bind(4, samples.rate_hz());
+    trace.bind(5, samples.first_s);
+    trace.bind(6, kTraceEncoding);
+    trace.bind(7, blob.data(), static_cast<int>(blob.size()));
+    trace.exec();
+    trace.reset();
+  }
+}
+
+void insert_events(SQLite::Database& db, std::int64_t trial_id,
+                   const std::vector<PhaseMarker>& phases) {
+  SQLite::Statement event(
+      db, "INSERT INTO events (trial_id, phase, start_s, end_s, attempt) VALUES (?, ?, ?, ?, ?)");
+  for (const PhaseMarker& m : phases) {
+    event.bind(1, trial_id);
+    event.bind(2, std::string(to_string(m.phase)));
+    event.bind(3, m.start_s);
+    event.bind(4, m.end_s);
+    event.bind(5, m.attempt);
+    event.exec();
+    event.reset();
+  }
+}
+
 constexpr const char* kCountOutcomes =
     "INSERT INTO outcome_counts SELECT substr(started_utc, 1, 10), recipe_name, strategy, "
-    "product, outcome, count(*) FROM trials WHERE state = 'completed' GROUP BY 1, 2, 3, 4, 5";
+    "product, outcome, attempts, count(*) FROM trials WHERE state = 'completed' "
+    "GROUP BY 1, 2, 3, 4, 5, 6";
 
 }  // namespace
 
@@ -151,7 +204,7 @@ void TrialStore::complete_trial(std::int64_t trial_id, const TrialRecord& record
         db_,
         "UPDATE trials SET ended_utc = ?, state = ?, outcome = ?, reason = ?, confidence = ?, "
         "failed_cup = ?, duration_s = ?, expected_mass_kg = ?, plan_json = ?, "
-        "analytics_json = ?, cloud_preview = ?, plan_time_s = ? WHERE id = ?");
+        "analytics_json = ?, cloud_preview = ?, plan_time_s = ?, attempts = ? WHERE id = ?");
     const bool aborted = verdict.outcome == TrialOutcome::kAborted;
     update.bind(1, utc_now());
     update.bind(2, aborted ? "aborted" : "completed");
@@ -178,15 +231,16 @@ void TrialStore::complete_trial(std::int64_t trial_id, const TrialRecord& record
     } else {
       update.bind(12);
     }
-    update.bind(13, trial_id);
+    update.bind(13, record.attempts());
+    update.bind(14, trial_id);
     update.exec();
     if (!aborted) {
       SQLite::Statement count(
           db_,
-          "INSERT INTO outcome_counts (day, recipe_name, strategy, product, outcome, n) "
-          "SELECT substr(started_utc, 1, 10), recipe_name, strategy, product, outcome, 1 "
-          "FROM trials WHERE id = ? "
-          "ON CONFLICT (day, recipe_name, strategy, product, outcome) DO UPDATE SET n = n + 1");
+          "INSERT INTO outcome_counts (day, recipe_name, strategy, product, outcome, attempts, "
+          "n) SELECT substr(started_utc, 1, 10), recipe_name, strategy, product, outcome, "
+          "attempts, 1 FROM trials WHERE id = ? ON CONFLICT (day, recipe_name, strategy, "
+          "product, outcome, attempts) DO UPDATE SET n = n + 1");
       count.bind(1, trial_id);
       count.exec();
     }
@@ -197,15 +251,10 @@ void TrialStore::complete_trial(std::int64_t trial_id, const TrialRecord& record
     SQLite::Statement drop_chunks(db_, "DELETE FROM trace_chunks WHERE trial_id = ?");
     drop_chunks.bind(1, trial_id);
     drop_chunks.exec();
-    SQLite::Statement event(
-        db_, "INSERT INTO events (trial_id, phase, start_s, end_s) VALUES (?, ?, ?, ?)");
-    for (const PhaseMarker& m : record.phases) {
-      event.bind(1, trial_id);
-      event.bind(2, std::string(to_string(m.phase)));
-      event.bind(3, m.start_s);
-      event.bind(4, m.end_s);
-      event.exec();
-      event.reset();
+    insert_events(db_, trial_id, record.phases);
+    for (const AttemptRecord& a : record.released_attempts) {
+      insert_released_attempt(db_, trial_id, a);
+      insert_events(db_, trial_id, a.phases);
     }
     transaction.commit();
   });

@@ -26,7 +26,106 @@ std::optional<StoredPayload> read_payload(SQLite::Database& db, std::int64_t tri
   return p;
 }
 
+Phase phase_from_name(const std::string& name) {
+  for (Phase p : {Phase::kCapture, Phase::kPlan, Phase::kApproach, Phase::kAttach, Phase::kLift,
+                  Phase::kMove, Phase::kPlace, Phase::kRelease, Phase::kReturn}) {
+    if (name == to_string(p)) return p;
+  }
+  return Phase::kCapture;
+}
+
+std::vector<PhaseMarker> read_events(SQLite::Database& db, std::int64_t trial_id, int attempt) {
+  SQLite::Statement events(db,
+                           "SELECT phase, start_s, end_s, attempt FROM events WHERE trial_id = ? "
+                           "AND attempt = ? ORDER BY start_s");
+  events.bind(1, trial_id);
+  events.bind(2, attempt);
+  std::vector<PhaseMarker> out;
+  while (events.executeStep()) {
+    PhaseMarker m;
+    m.phase = phase_from_name(events.getColumn(0).getString());
+    m.start_s = events.getColumn(1).getDouble();
+    m.end_s = events.getColumn(2).getDouble();
+    m.attempt = events.getColumn(3).getInt();
+    out.push_back(m);
+  }
+  return out;
+}
+
+std::vector<StoredTrace> read_traces(SQLite::Statement& traces) {
+  std::vector<StoredTrace> out;
+  while (traces.executeStep()) {
+    StoredTrace t;
+    t.cup = traces.getColumn(0).getInt();
+    t.sample_rate_hz = traces.getColumn(1).getDouble();
+    t.start_s = traces.getColumn(2).getDouble();
+    t.vacuum_pa = decode_f32le(traces.getColumn(3).getString());
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
+/// A JSON array of numbers as stored by the trial log; anything else reads as empty.
+template <typename T>
+std::vector<T> number_list(const std::string& text) {
+  const auto parsed = nlohmann::json::parse(text, nullptr, false);
+  std::vector<T> out;
+  if (!parsed.is_array()) return out;
+  for (const auto& v : parsed)
+    if (v.is_number()) out.push_back(v.get<T>());
+  return out;
+}
+
+std::vector<StoredAttempt> read_released_attempts(SQLite::Database& db, std::int64_t trial_id) {
+  SQLite::Statement query(db,
+                          "SELECT attempt, strategy, start_s, end_s, failed_cups, "
+                          "attach_vacuum_pa, reason, next_change, coalesce(plan_json, 'null') "
+                          "FROM attempts WHERE trial_id = ? ORDER BY attempt");
+  query.bind(1, trial_id);
+  std::vector<StoredAttempt> out;
+  while (query.executeStep()) {
+    StoredAttempt a;
+    a.attempt = query.getColumn(0).getInt();
+    a.strategy = query.getColumn(1).getString();
+    a.start_s = query.getColumn(2).getDouble();
+    a.end_s = query.getColumn(3).getDouble();
+    a.failed_cups = number_list<int>(query.getColumn(4).getString());
+    a.attach_vacuum_pa = number_list<double>(query.getColumn(5).getString());
+    a.reason = query.getColumn(6).getString();
+    a.next_change = query.getColumn(7).getString();
+    a.plan_json = query.getColumn(8).getString();
+    out.push_back(std::move(a));
+  }
+  for (StoredAttempt& a : out) {
+    a.events = read_events(db, trial_id, a.attempt);
+    SQLite::Statement traces(db,
+                             "SELECT cup, sample_rate_hz, start_s, samples FROM attempt_traces "
+                             "WHERE trial_id = ? AND attempt = ? ORDER BY cup");
+    traces.bind(1, trial_id);
+    traces.bind(2, a.attempt);
+    a.traces = read_traces(traces);
+  }
+  return out;
+}
+
 }  // namespace
+
+double StatsRow::mean_attempts() const {
+  long n = 0;
+  double sum = 0.0;
+  for (const auto& [k, count] : attempts) {
+    n += count;
+    sum += static_cast<double>(k) * static_cast<double>(count);
+  }
+  return n > 0 ? sum / static_cast<double>(n) : 0.0;
+}
+
+RateInterval StatsRow::success_within(int k) const {
+  long s_within = 0;
+  for (const auto& [j, count] : succeeded_after)
+    if (j <= k) s_within += count;
+  return wilson_interval(s_within, trials);
+}
 
 StatsGroup stats_group_from_string(const std::string& text) {
   if (text == "strategy") return StatsGroup::kStrategy;
@@ -51,29 +150,41 @@ std::vector<StatsRow> TrialStore::stats(StatsGroup group, const std::string& fro
                     : group == StatsGroup::kRecipe  ? "recipe_name"
                     : group == StatsGroup::kProduct ? "product"
                                                     : "day";
+  // One row per group and number of attempts, summed into the group's row.
   SQLite::Statement query(db_, std::string("SELECT ") + key +
-                                   ", sum(n), sum(n * (outcome = 'S')), sum(n * (outcome = 'FL')), "
-                                   "sum(n * (outcome = 'FM')), sum(n * (outcome = 'FML')) "
+                                   ", attempts, sum(n), sum(n * (outcome = 'S')), "
+                                   "sum(n * (outcome = 'FL')), sum(n * (outcome = 'FM')), "
+                                   "sum(n * (outcome = 'FML')) "
                                    "FROM outcome_counts WHERE (? = '' OR day >= ?) AND "
-                                   "(? = '' OR day <= ?) GROUP BY 1 ORDER BY 1");
+                                   "(? = '' OR day <= ?) GROUP BY 1, 2 ORDER BY 1, 2");
   query.bind(1, from_day);
   query.bind(2, from_day);
   query.bind(3, to_day);
   query.bind(4, to_day);
   std::vector<StatsRow> rows;
   while (query.executeStep()) {
-    StatsRow row;
-    row.group = query.getColumn(0).getString();
-    row.trials = query.getColumn(1).getInt64();
-    row.s = query.getColumn(2).getInt64();
-    row.fl = query.getColumn(3).getInt64();
-    row.fm = query.getColumn(4).getInt64();
-    row.fml = query.getColumn(5).getInt64();
+    const std::string group = query.getColumn(0).getString();
+    if (rows.empty() || rows.back().group != group) {
+      rows.emplace_back();
+      rows.back().group = group;
+    }
+    StatsRow& row = rows.back();
+    const int attempts = query.getColumn(1).getInt();
+    const long n = query.getColumn(2).getInt64();
+    const long s = query.getColumn(3).getInt64();
+    row.trials += n;
+    row.s += s;
+    row.fl += query.getColumn(4).getInt64();
+    row.fm += query.getColumn(5).getInt64();
+    row.fml += query.getColumn(6).getInt64();
+    row.attempts[attempts] += n;
+    row.succeeded_after[attempts] += s;
+  }
+  for (StatsRow& row : rows) {
     row.failure = wilson_interval(row.fl + row.fm + row.fml, row.trials);
     row.fl_rate = wilson_interval(row.fl, row.trials);
     row.fm_rate = wilson_interval(row.fm, row.trials);
     row.fml_rate = wilson_interval(row.fml, row.trials);
-    rows.push_back(row);
   }
   return rows;
 }
@@ -82,19 +193,19 @@ std::string TrialStore::export_csv() {
   std::ostringstream out;
   out << "id,cycle_id,trial_index,recipe,strategy,product,started_utc,ended_utc,state,outcome,"
          "failed_cup,"
-         "confidence,duration_s,expected_mass_kg,reason\n";
+         "confidence,duration_s,expected_mass_kg,reason,attempts\n";
   SQLite::Statement query(
       db_,
       "SELECT id, cycle_id, trial_index, recipe_name, strategy, product, started_utc, "
       "ended_utc, state, outcome, failed_cup, confidence, duration_s, expected_mass_kg, "
-      "reason FROM trials ORDER BY id");
+      "reason, attempts FROM trials ORDER BY id");
   auto quoted = [](std::string text) {
     std::string q = "\"";
     for (char c : text) q += (c == '"') ? std::string("\"\"") : std::string(1, c);
     return q + "\"";
   };
   while (query.executeStep()) {
-    for (int c = 0; c < 15; ++c) {
+    for (int c = 0; c < 16; ++c) {
       if (c) out << ',';
       const SQLite::Column column = query.getColumn(c);
       if (column.isNull()) continue;
@@ -114,7 +225,7 @@ namespace {
 constexpr const char* kSummaryColumns =
     "id, coalesce(cycle_id, 0), trial_index, recipe_name, strategy, product, started_utc, "
     "coalesce(ended_utc, ''), state, coalesce(outcome, ''), coalesce(reason, ''), "
-    "coalesce(duration_s, 0)";
+    "coalesce(duration_s, 0), attempts";
 
 TrialSummary read_summary(SQLite::Statement& q) {
   TrialSummary t;
@@ -130,6 +241,7 @@ TrialSummary read_summary(SQLite::Statement& q) {
   t.outcome = q.getColumn(9).getString();
   t.reason = q.getColumn(10).getString();
   t.duration_s = q.getColumn(11).getDouble();
+  t.attempts = q.getColumn(12).getInt();
   return t;
 }
 
@@ -175,42 +287,23 @@ std::optional<TrialDetail> TrialStore::trial(std::int64_t id) {
   if (!query.executeStep()) return std::nullopt;
   TrialDetail detail;
   detail.summary = read_summary(query);
-  detail.plan_json = query.getColumn(12).getString();
-  detail.analytics_json = query.getColumn(13).getString();
-  if (!query.getColumn(14).isNull()) {
-    const SQLite::Column blob = query.getColumn(14);
+  detail.plan_json = query.getColumn(13).getString();
+  detail.analytics_json = query.getColumn(14).getString();
+  if (!query.getColumn(15).isNull()) {
+    const SQLite::Column blob = query.getColumn(15);
     const std::vector<float> xyz =
         decode_f32le(std::string(static_cast<const char*>(blob.getBlob()), blob.getBytes()));
     for (std::size_t i = 0; i + 2 < xyz.size(); i += 3)
       detail.cloud_preview.emplace_back(xyz[i], xyz[i + 1], xyz[i + 2]);
   }
-  SQLite::Statement events(
-      db_, "SELECT phase, start_s, end_s FROM events WHERE trial_id = ? ORDER BY start_s");
-  events.bind(1, id);
-  while (events.executeStep()) {
-    PhaseMarker m;
-    const std::string name = events.getColumn(0).getString();
-    for (Phase p : {Phase::kCapture, Phase::kPlan, Phase::kApproach, Phase::kAttach, Phase::kLift,
-                    Phase::kMove, Phase::kPlace, Phase::kRelease, Phase::kReturn}) {
-      if (name == to_string(p)) m.phase = p;
-    }
-    m.start_s = events.getColumn(1).getDouble();
-    m.end_s = events.getColumn(2).getDouble();
-    detail.events.push_back(m);
-  }
+  detail.events = read_events(db_, id, detail.summary.attempts);
   SQLite::Statement traces(
       db_,
       "SELECT cup, sample_rate_hz, start_s, samples FROM traces WHERE trial_id = ? "
       "ORDER BY cup");
   traces.bind(1, id);
-  while (traces.executeStep()) {
-    StoredTrace t;
-    t.cup = traces.getColumn(0).getInt();
-    t.sample_rate_hz = traces.getColumn(1).getDouble();
-    t.start_s = traces.getColumn(2).getDouble();
-    t.vacuum_pa = decode_f32le(traces.getColumn(3).getString());
-    detail.traces.push_back(std::move(t));
-  }
+  detail.traces = read_traces(traces);
+  detail.released_attempts = read_released_attempts(db_, id);
   detail.payload = read_payload(db_, id);
   SQLite::Statement plan_time(db_, "SELECT plan_time_s FROM trials WHERE id = ?");
   plan_time.bind(1, id);

@@ -139,6 +139,54 @@ const std::vector<const char*>& migrations() {
       R"sql(
       ALTER TABLE cycles ADD COLUMN end_detail TEXT;
       )sql",
+      // 8 -> 9: regrasp. A trial may take several attempts; the trial row, its
+      // traces and payload are its final attempt's (its outcome is that
+      // attempt's), events carry their attempt, and the attempts given up
+      // before have their own rows and traces. Trials stored before took one
+      // attempt. The outcome counts are kept per number of attempts, so that
+      // the stats give success after 1, 2, 3 attempts without reading trials.
+      R"sql(
+      ALTER TABLE trials ADD COLUMN attempts INTEGER NOT NULL DEFAULT 1;
+      ALTER TABLE events ADD COLUMN attempt INTEGER NOT NULL DEFAULT 1;
+      CREATE TABLE attempts (
+        trial_id INTEGER NOT NULL REFERENCES trials(id) ON DELETE CASCADE,
+        attempt INTEGER NOT NULL,
+        strategy TEXT NOT NULL,
+        start_s REAL NOT NULL,
+        end_s REAL NOT NULL,
+        failed_cups TEXT NOT NULL,
+        attach_vacuum_pa TEXT NOT NULL,
+        reason TEXT NOT NULL,
+        next_change TEXT NOT NULL,
+        plan_json TEXT,
+        PRIMARY KEY (trial_id, attempt)
+      ) WITHOUT ROWID;
+      CREATE TABLE attempt_traces (
+        trial_id INTEGER NOT NULL,
+        attempt INTEGER NOT NULL,
+        cup INTEGER NOT NULL,
+        sample_rate_hz REAL NOT NULL,
+        start_s REAL NOT NULL,
+        encoding TEXT NOT NULL,
+        samples BLOB NOT NULL,
+        PRIMARY KEY (trial_id, attempt, cup),
+        FOREIGN KEY (trial_id, attempt) REFERENCES attempts(trial_id, attempt) ON DELETE CASCADE
+      ) WITHOUT ROWID;
+      CREATE TABLE outcome_counts_by_attempts (
+        day TEXT NOT NULL,
+        recipe_name TEXT NOT NULL,
+        strategy TEXT NOT NULL,
+        product TEXT NOT NULL,
+        outcome TEXT NOT NULL,
+        attempts INTEGER NOT NULL,
+        n INTEGER NOT NULL,
+        PRIMARY KEY (day, recipe_name, strategy, product, outcome, attempts)
+      ) WITHOUT ROWID;
+      INSERT INTO outcome_counts_by_attempts
+        SELECT day, recipe_name, strategy, product, outcome, 1, n FROM outcome_counts;
+      DROP TABLE outcome_counts;
+      ALTER TABLE outcome_counts_by_attempts RENAME TO outcome_counts;
+      )sql",
   };
   return steps;
 }

@@ -48,12 +48,17 @@ int run_sim(const SimOptions& options) {
       std::map<std::string, std::map<std::string, int>> confusion;  // truth → classified
       double cycle_time_sum = 0.0;
       int completed = 0;
+      /// Trials by the attempts they took, and the successful ones among them.
+      std::map<int, int> attempts;
+      std::map<int, int> succeeded_after;
       Tally(sim::SimWorld& w, bool v, const SignalThresholds* c)
           : world(w), verbose(v), classify(c) {}
       void on_trial(const TrialRecord& record) override {
         const sim::GroundTruth truth = world.ground_truth();
         const std::string truth_name(sim::to_string(truth.outcome));
         counts[truth_name]++;
+        attempts[record.attempts()]++;
+        if (truth.outcome == TrialOutcome::kS) succeeded_after[record.attempts()]++;
         if (classify) {
           // Exactly what the server's trial writer does with a record.
           const std::string verdict(to_string(classify_trial(record, *classify).outcome));
@@ -66,7 +71,11 @@ int run_sim(const SimOptions& options) {
         }
         if (verbose) {
           std::cerr << "trial " << record.index << ": " << sim::to_string(truth.outcome) << " "
-                    << truth.reason << " (" << to_string(record.end) << ")\n";
+                    << truth.reason << " (" << to_string(record.end) << ", attempts "
+                    << record.attempts() << ")\n";
+          for (const AttemptRecord& a : record.released_attempts)
+            std::cerr << "  attempt " << a.attempt << " released: " << a.reason << "; next: "
+                      << (a.next_change.empty() ? "a new capture" : a.next_change) << "\n";
         }
       }
     } tally(rig.cell.world(), options.verbose, options.classify ? &recipe.signals : nullptr);
@@ -87,6 +96,16 @@ int run_sim(const SimOptions& options) {
                               {"FML", counts["FML"]}}},
                             {"unfinished", counts["none"]},
                             {"mean_cycle_s", mean_cycle}};
+      // Trials that ended after 1, 2, 3 ... attempts, and how many of them succeeded.
+      nlohmann::json attempts = nlohmann::json::object();
+      nlohmann::json succeeded = nlohmann::json::object();
+      const int most = std::max(1, recipe.regrasp.max_attempts);
+      for (int k = 1; k <= most; ++k) {
+        attempts[std::to_string(k)] = tally.attempts[k];
+        succeeded[std::to_string(k)] = tally.succeeded_after[k];
+      }
+      out["attempts"] = attempts;
+      out["succeeded_after"] = succeeded;
       if (options.classify) {
         out["classified"] = tally.classified;
         out["confusion"] = tally.confusion;
@@ -104,6 +123,16 @@ int run_sim(const SimOptions& options) {
                 100.0 * counts["FML"] / n);
     std::printf("mean cycle time %.2f s (cell time); ground truth from the simulator\n",
                 mean_cycle);
+    if (recipe.regrasp.max_attempts > 1) {
+      std::printf("attempts:");
+      int within = 0;
+      for (int k = 1; k <= recipe.regrasp.max_attempts; ++k) {
+        within += tally.succeeded_after[k];
+        std::printf(" %d: %d trials (success within %d: %.1f%%)", k, tally.attempts[k], k,
+                    100.0 * within / n);
+      }
+      std::printf("\n");
+    }
     if (options.classify) {
       std::printf("classified from the signals: S %d, FL %d, FM %d, FML %d, aborted %d\n",
                   tally.classified["S"], tally.classified["FL"], tally.classified["FM"],

@@ -8,6 +8,7 @@
 // in degrees (`_deg`) because people type them; inside they are radians.
 
 #include <nlohmann/json_fwd.hpp>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -80,6 +81,23 @@ struct PlacePose {
   double yaw_rad = 0.0;
 };
 
+/// Grasping again after a failed attach (the meat paper's future work): when
+/// not every cup reaches the cycle's hold level within the attach time, the
+/// cycle releases the piece, captures anew and plans again, avoiding what
+/// failed (see PickCycle and regrasp_plan_recipe).
+struct RegraspParams {
+  /// Attempts per trial, the first included; 1 never regrasps.
+  int max_attempts = 1;
+  /// The strategy of the attempts after a failed one; empty keeps the recipe's.
+  /// A failed flat grasp retried as a rolling lift puts the cups by the edge
+  /// model instead of over the centroid's folds, and vents the pocket.
+  std::optional<Strategy> retry_strategy;
+  /// How far the rolling lift's edge margin grows after each failed attempt:
+  /// the failed cup's side moves inward, onto more of the meat and away from
+  /// its uneven rim.
+  double inward_step_m = 0.0;
+};
+
 /// A complete product recipe.
 struct Recipe {
   std::string name = "belly-rolling";
@@ -91,6 +109,7 @@ struct Recipe {
   PlacePose place;
   SignalThresholds signals;
   PieceParams piece;
+  RegraspParams regrasp;
 };
 
 /// Checks every field against its physical range and the cross-field rules

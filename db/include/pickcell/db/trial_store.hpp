@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -20,7 +21,7 @@
 namespace pickcell::db {
 
 /// The schema version this build writes; open() upgrades older files to it.
-inline constexpr int kSchemaVersion = 8;
+inline constexpr int kSchemaVersion = 9;
 
 /// One group of the failure-rate table (Table I of the meat paper).
 struct StatsRow {
@@ -28,6 +29,14 @@ struct StatsRow {
   long trials = 0;
   long s = 0, fl = 0, fm = 0, fml = 0;
   RateInterval failure, fl_rate, fm_rate, fml_rate;
+  /// Trials by the number of attempts they took (1 without regrasp), and of
+  /// those the successful ones: success after k attempts is the sum of
+  /// `succeeded_after[j]` for j <= k over `trials`.
+  std::map<int, long> attempts;
+  std::map<int, long> succeeded_after;
+  double mean_attempts() const;
+  /// The share of trials that succeeded within `k` attempts, with its interval.
+  RateInterval success_within(int k) const;
 };
 
 /// Which trials a listing returns. Empty fields do not filter.
@@ -46,6 +55,7 @@ struct TrialSummary {
   std::int64_t trial_index = 0;
   std::string recipe, strategy, product, started_utc, ended_utc, state, outcome, reason;
   double duration_s = 0.0;
+  int attempts = 1;  ///< grasp attempts; the outcome is the last one's
 };
 
 /// A page of trials, newest first; `next_before_id` continues the listing.
@@ -69,16 +79,32 @@ struct StoredPayload {
   std::vector<float> mass_kg;
 };
 
+/// An attempt a trial gave up (a regrasp followed), v9 on.
+struct StoredAttempt {
+  int attempt = 1;
+  std::string strategy;
+  double start_s = 0.0;
+  double end_s = 0.0;
+  std::vector<int> failed_cups;  ///< 0-based, like StoredTrace::cup
+  std::vector<double> attach_vacuum_pa;
+  std::string reason;
+  std::string next_change;
+  std::string plan_json;
+  std::vector<PhaseMarker> events;
+  std::vector<StoredTrace> traces;
+};
+
 /// One trial with everything stored about it.
 struct TrialDetail {
   TrialSummary summary;
   std::string plan_json;
   std::string analytics_json;
-  Points cloud_preview;  ///< a strided sample of the captured cloud (base frame)
-  std::vector<PhaseMarker> events;
-  std::vector<StoredTrace> traces;
+  Points cloud_preview;                  ///< a strided sample of the captured cloud (base frame)
+  std::vector<PhaseMarker> events;       ///< the final attempt's
+  std::vector<StoredTrace> traces;       ///< the final attempt's
   std::optional<StoredPayload> payload;  ///< none for trials stored before v7
-  std::optional<double> plan_time_s;     ///< wall-clock planning time, where recorded
+  std::vector<StoredAttempt> released_attempts;  ///< oldest first; empty with one attempt
+  std::optional<double> plan_time_s;             ///< wall-clock planning time, where recorded
 };
 
 /// Which stored trials are classified again: UTC days inclusive and a recipe

@@ -19,11 +19,12 @@ namespace pickcell {
 enum class Phase { kCapture, kPlan, kApproach, kAttach, kLift, kMove, kPlace, kRelease, kReturn };
 std::string_view to_string(Phase phase);
 
-/// When a phase ran, in cell time.
+/// When a phase ran, in cell time, and in which attempt of its trial.
 struct PhaseMarker {
   Phase phase = Phase::kCapture;
   double start_s = 0.0;
   double end_s = 0.0;
+  int attempt = 1;  ///< 1 for the first grasp; each regrasp counts one more
 };
 
 /// How a trial ended, as far as the cycle can tell (not the grasp outcome).
@@ -39,6 +40,26 @@ std::string_view to_string(TrialEnd end);
 
 /// How many points of the capture a trial record keeps.
 inline constexpr std::size_t kCloudPreviewPoints = 600;
+
+/// An attempt the cycle gave up after the attach (a regrasp followed): its own
+/// plan, phases and signals, and why it was released.
+struct AttemptRecord {
+  int attempt = 1;
+  Strategy strategy = Strategy::kFlat;  ///< what this attempt planned
+  double start_s = 0.0;
+  double end_s = 0.0;
+  std::optional<GraspPlan> plan;
+  std::optional<double> valves_on_s;
+  std::vector<PhaseMarker> phases;
+  std::vector<VacuumSample> vacuum;
+  std::vector<PayloadSample> payload;
+  /// Cups below the hold level when the attach time ran out (0-based), and
+  /// every cup's last reading then.
+  std::vector<int> failed_cups;
+  std::vector<float> attach_vacuum_pa;
+  std::string reason;       ///< why it was released
+  std::string next_change;  ///< what the next attempt's plan changes to avoid it
+};
 
 /// The record of one trial.
 struct TrialRecord {
@@ -63,8 +84,13 @@ struct TrialRecord {
   std::vector<PayloadSample> payload;
   TrialEnd end = TrialEnd::kCompleted;
   std::string message;
+  /// The attempts released before the final one, oldest first. Everything
+  /// above (plan, phases, signals, the end) is the final attempt's, so the
+  /// trial's outcome is its final attempt's; `start_s` is the first's.
+  std::vector<AttemptRecord> released_attempts;
 
   double duration_s() const { return end_s - start_s; }
+  int attempts() const { return static_cast<int>(released_attempts.size()) + 1; }
 };
 
 }  // namespace pickcell
