@@ -74,6 +74,26 @@ json stats_json(const std::vector<db::StatsRow>& rows, const std::string& group_
                    {"FM", cls(r.fm, r.fm_rate)},
                    {"FML", cls(r.fml, r.fml_rate)},
                    {"failure", cls(r.fl + r.fm + r.fml, r.failure)}});
+    // Attempts per trial and the success-versus-attempts curve: the share of
+    // the group's trials that succeeded within 1, 2, 3 ... attempts.
+    json attempts = json::object();
+    json success_within = json::array();
+    const int most = r.attempts.empty() ? 1 : r.attempts.rbegin()->first;
+    for (int k = 1; k <= most; ++k) {
+      const auto n = r.attempts.find(k);
+      attempts[std::to_string(k)] = n == r.attempts.end() ? 0L : n->second;
+      const db::RateInterval within = r.success_within(k);
+      long s_within = 0;
+      for (const auto& [j, count] : r.succeeded_after)
+        if (j <= k) s_within += count;
+      success_within.push_back({{"attempts", k},
+                                {"count", s_within},
+                                {"rate", within.rate},
+                                {"ci95", {within.low, within.high}}});
+    }
+    out.back()["attempts"] = attempts;
+    out.back()["mean_attempts"] = r.mean_attempts();
+    out.back()["success_within"] = success_within;
   }
   return {{"group_by", group_by}, {"groups", out}};
 }

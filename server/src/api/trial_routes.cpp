@@ -51,7 +51,32 @@ json summary_json(const db::TrialSummary& t) {
           {"state", t.state},
           {"outcome", t.outcome.empty() ? json() : json(t.outcome)},
           {"reason", t.reason},
-          {"duration_s", t.duration_s}};
+          {"duration_s", t.duration_s},
+          {"attempts", t.attempts}};
+}
+
+json events_json(const std::vector<PhaseMarker>& markers) {
+  json events = json::array();
+  for (const PhaseMarker& m : markers) {
+    events.push_back({{"phase", std::string(to_string(m.phase))},
+                      {"start_s", m.start_s},
+                      {"end_s", m.end_s},
+                      {"attempt", m.attempt}});
+  }
+  return events;
+}
+
+json traces_json(const std::vector<db::StoredTrace>& stored) {
+  json traces = json::array();
+  for (const db::StoredTrace& t : stored) {
+    json kpa = json::array();
+    for (float v : t.vacuum_pa) kpa.push_back(kpa_for_display(v));
+    traces.push_back({{"cup", t.cup},
+                      {"sample_rate_hz", t.sample_rate_hz},
+                      {"start_s", t.start_s},
+                      {"vacuum_kpa", kpa}});
+  }
+  return traces;
 }
 
 json parse_or_null(const std::string& text) {
@@ -101,20 +126,27 @@ void add_trial_routes(Router& router, ApiServices& s) {
                 const std::int64_t id = id_param(c.param("id"), "a trial id");
                 const auto detail = s.store.with([&](db::TrialStore& st) { return st.trial(id); });
                 if (!detail) throw NotFound("no trial " + std::to_string(id));
-                json events = json::array();
-                for (const PhaseMarker& m : detail->events) {
-                  events.push_back({{"phase", std::string(to_string(m.phase))},
-                                    {"start_s", m.start_s},
-                                    {"end_s", m.end_s}});
-                }
-                json traces = json::array();
-                for (const db::StoredTrace& t : detail->traces) {
-                  json kpa = json::array();
-                  for (float v : t.vacuum_pa) kpa.push_back(kpa_for_display(v));
-                  traces.push_back({{"cup", t.cup},
-                                    {"sample_rate_hz", t.sample_rate_hz},
-                                    {"start_s", t.start_s},
-                                    {"vacuum_kpa", kpa}});
+                const json events = events_json(detail->events);
+                const json traces = traces_json(detail->traces);
+                // The attempts given up before the final one, oldest first;
+                // the trial's own plan, events and traces are the final's.
+                json released = json::array();
+                for (const db::StoredAttempt& a : detail->released_attempts) {
+                  json cups = json::array();
+                  for (const int cup : a.failed_cups) cups.push_back(cup);
+                  json levels = json::array();
+                  for (const double pa : a.attach_vacuum_pa) levels.push_back(kpa_for_display(pa));
+                  released.push_back({{"attempt", a.attempt},
+                                      {"strategy", a.strategy},
+                                      {"start_s", a.start_s},
+                                      {"end_s", a.end_s},
+                                      {"failed_cups", cups},
+                                      {"attach_vacuum_kpa", levels},
+                                      {"reason", a.reason},
+                                      {"next_change", a.next_change},
+                                      {"plan", parse_or_null(a.plan_json)},
+                                      {"events", events_json(a.events)},
+                                      {"traces", traces_json(a.traces)}});
                 }
                 json out = summary_json(detail->summary);
                 out["plan"] = parse_or_null(detail->plan_json);
@@ -126,6 +158,7 @@ void add_trial_routes(Router& router, ApiServices& s) {
                                      std::round(p.z() * 1e4) / 1e4});
                 out["cloud_preview_m"] = preview;
                 out["traces"] = traces;
+                out["released_attempts"] = released;
                 return json_response(http::status::ok, out, c.request);
               },
               /*slow=*/true});

@@ -81,6 +81,15 @@ int run_stats(const StatsOptions& options) {
                   cell(r.fl + r.fm + r.fml, r.failure).c_str(), cell(r.fl, r.fl_rate).c_str(),
                   cell(r.fm, r.fm_rate).c_str(), cell(r.fml, r.fml_rate).c_str());
     }
+    // With regrasp: success within 1, 2, 3 ... attempts per group.
+    for (const auto& r : rows) {
+      if (r.attempts.empty() || r.attempts.rbegin()->first < 2) continue;
+      std::printf("%-20s mean attempts %.2f; success within", r.group.c_str(), r.mean_attempts());
+      for (const auto& [k, n] : r.attempts) {
+        std::printf(" %d: %.1f%% (%ld trials took %d)", k, 100 * r.success_within(k).rate, n, k);
+      }
+      std::printf("\n");
+    }
     std::printf("rates with 95%% Wilson intervals, completed trials only\n");
     return 0;
   } catch (const pickcell::Error& e) {
