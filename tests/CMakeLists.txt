@@ -32,6 +32,8 @@ pickcell_test(core_tests
   core/bounded_queue_test.cpp
   core/trial_classifier_test.cpp
   core/recipe_fields_test.cpp
+  core/regrasp_policy_test.cpp
+  core/regrasp_cycle_test.cpp
 )
 pickcell_test(drivers_tests
   drivers/cloud_file_test.cpp

@@ -60,7 +60,23 @@ TEST_F(TrialStoreTest, NewFileIsMigratedToTheCurrentSchema) {
 // Takes a current file back to the tables of version 3 (before users and
 // deletable recipes). The access tables are the access store's now; a file
 // the trial store alone made has none.
-void drop_v8(SQLite::Database& raw) { raw.exec("ALTER TABLE cycles DROP COLUMN end_detail;"); }
+// Version 8: before regrasp attempts (the outcome counts without attempts).
+void drop_v9(SQLite::Database& raw) {
+  raw.exec(R"sql(
+    DROP TABLE attempt_traces; DROP TABLE attempts;
+    ALTER TABLE events DROP COLUMN attempt; ALTER TABLE trials DROP COLUMN attempts;
+    CREATE TABLE counts_v8 (day TEXT NOT NULL, recipe_name TEXT NOT NULL,
+      strategy TEXT NOT NULL, product TEXT NOT NULL, outcome TEXT NOT NULL, n INTEGER NOT NULL,
+      PRIMARY KEY (day, recipe_name, strategy, product, outcome)) WITHOUT ROWID;
+    INSERT INTO counts_v8 SELECT day, recipe_name, strategy, product, outcome, sum(n)
+      FROM outcome_counts GROUP BY 1, 2, 3, 4, 5;
+    DROP TABLE outcome_counts; ALTER TABLE counts_v8 RENAME TO outcome_counts;
+  )sql");
+}
+void drop_v8(SQLite::Database& raw) {
+  drop_v9(raw);
+  raw.exec("ALTER TABLE cycles DROP COLUMN end_detail;");
+}
 void drop_v7(SQLite::Database& raw) {
   drop_v8(raw);
   raw.exec("DROP TABLE payload_traces; ALTER TABLE trials DROP COLUMN plan_time_s;");
@@ -198,11 +214,132 @@ TEST_F(TrialStoreTest, OlderSchemaVersionsAreUpgradedAndNewerRefused) {
                   .getInt(),
               1);
   }
-  {
-    SQLite::Database raw(path("v9.db").string(), SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
-    raw.exec("PRAGMA user_version = 9");
+  {  // version 8: before regrasp attempts (see VersionEightTrialsMigrateWithOneAttempt)
+    { db::TrialStore current(path("v8.db")); }
+    SQLite::Database raw(path("v8.db").string(), SQLite::OPEN_READWRITE);
+    drop_v9(raw);
+    raw.exec("PRAGMA user_version = 8");
   }
-  EXPECT_THROW(db::TrialStore store(path("v9.db")), InvalidInput);
+  EXPECT_EQ(db::TrialStore(path("v8.db")).schema_version(), db::kSchemaVersion);
+  {
+    SQLite::Database raw(path("v10.db").string(), SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
+    raw.exec("PRAGMA user_version = 10");
+  }
+  EXPECT_THROW(db::TrialStore store(path("v10.db")), InvalidInput);
+}
+
+TEST_F(TrialStoreTest, VersionEightTrialsMigrateWithOneAttempt) {
+  const Recipe recipe = test::recipe("belly-flat");
+  std::vector<std::string> outcomes;
+  {  // a v8 file with three classified trials and their counts
+    db::TrialStore current(path("old8.db"));
+    const auto version = current.save_recipe(recipe);
+    const auto cycle_id = current.start_cycle(version, 3);
+    sim::SimRig rig(recipe, 5);
+    for (int i = 0; i < 3; ++i) {
+      const auto id = current.begin_trial(cycle_id, version, recipe, static_cast<std::uint64_t>(i));
+      const TrialRecord record = rig.cycle.run_trial(recipe, static_cast<std::uint64_t>(i));
+      const Classification verdict = classify_trial(record, recipe.signals);
+      outcomes.emplace_back(to_string(verdict.outcome));
+      current.complete_trial(id, record, verdict, analyse_traces(record, recipe.signals));
+    }
+    SQLite::Database raw(path("old8.db").string(), SQLite::OPEN_READWRITE);
+    drop_v9(raw);
+    raw.exec("PRAGMA user_version = 8");
+    ASSERT_EQ(raw.execAndGet("SELECT sum(n) FROM outcome_counts").getInt(), 3);
+  }
+  db::TrialStore upgraded(path("old8.db"));
+  EXPECT_EQ(upgraded.schema_version(), db::kSchemaVersion);
+  const auto rows = upgraded.stats(db::StatsGroup::kRecipe);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].trials, 3);
+  EXPECT_EQ(rows[0].attempts, (std::map<int, long>{{1, 3}}));
+  const long s = std::count(outcomes.begin(), outcomes.end(), "S");
+  EXPECT_EQ(rows[0].s, s);
+  EXPECT_DOUBLE_EQ(rows[0].success_within(1).rate, s / 3.0);
+  EXPECT_DOUBLE_EQ(rows[0].mean_attempts(), 1.0);
+  for (std::int64_t id = 1; id <= 3; ++id) {
+    const auto detail = upgraded.trial(id);
+    ASSERT_TRUE(detail.has_value());
+    EXPECT_EQ(detail->summary.attempts, 1);
+    EXPECT_TRUE(detail->released_attempts.empty());
+    EXPECT_EQ(detail->summary.outcome, outcomes[static_cast<std::size_t>(id - 1)]);
+    ASSERT_EQ(detail->events.size(), 9u);  // the old events are attempt 1's
+    for (const PhaseMarker& m : detail->events) EXPECT_EQ(m.attempt, 1);
+    EXPECT_EQ(detail->traces.size(), 3u);
+  }
+  // A trial written after the upgrade counts beside the old ones.
+  const auto version = upgraded.save_recipe(recipe);
+  const auto id = upgraded.begin_trial(upgraded.start_cycle(version, 1), version, recipe, 9);
+  sim::SimRig rig(recipe, 6);
+  const TrialRecord record = rig.cycle.run_trial(recipe, 0);
+  upgraded.complete_trial(id, record, classify_trial(record, recipe.signals),
+                          analyse_traces(record, recipe.signals));
+  EXPECT_EQ(upgraded.stats(db::StatsGroup::kRecipe)[0].attempts.at(1), 4);
+}
+
+TEST_F(TrialStoreTest, EveryAttemptIsStoredAndTheOutcomeIsTheFinalOnes) {
+  db::TrialStore store(path("attempts.db"));
+  const Recipe recipe = test::recipe("belly-flat-regrasp");
+  const auto version = store.save_recipe(recipe);
+  const auto cycle_id = store.start_cycle(version, 30);
+  sim::SimRig rig(recipe, 1);
+  std::map<int, long> attempts;
+  std::map<int, long> succeeded;
+  std::optional<std::pair<std::int64_t, TrialRecord>> regrasped;
+  for (int i = 0; i < 12; ++i) {
+    const auto id = store.begin_trial(cycle_id, version, recipe, static_cast<std::uint64_t>(i));
+    TrialRecord record = rig.cycle.run_trial(recipe, static_cast<std::uint64_t>(i));
+    const Classification verdict = classify_trial(record, recipe.signals);
+    attempts[record.attempts()]++;
+    if (verdict.outcome == TrialOutcome::kS) succeeded[record.attempts()]++;
+    store.complete_trial(id, record, verdict, analyse_traces(record, recipe.signals));
+    if (record.attempts() > 1 && !regrasped) regrasped.emplace(id, std::move(record));
+  }
+  ASSERT_TRUE(regrasped.has_value()) << "no trial regrasped";
+  const auto& [id, record] = *regrasped;
+  const auto detail = store.trial(id);
+  ASSERT_TRUE(detail.has_value());
+  EXPECT_EQ(detail->summary.attempts, record.attempts());
+  ASSERT_EQ(detail->released_attempts.size(), record.released_attempts.size());
+  for (std::size_t k = 0; k < record.released_attempts.size(); ++k) {
+    const AttemptRecord& written = record.released_attempts[k];
+    const db::StoredAttempt& read = detail->released_attempts[k];
+    EXPECT_EQ(read.attempt, written.attempt);
+    EXPECT_EQ(read.strategy, to_string(written.strategy));
+    EXPECT_EQ(read.failed_cups, written.failed_cups);
+    EXPECT_EQ(read.reason, written.reason);
+    EXPECT_EQ(read.next_change, written.next_change);
+    EXPECT_NE(read.plan_json.find("frames"), std::string::npos);
+    ASSERT_EQ(read.events.size(), written.phases.size());
+    for (const PhaseMarker& m : read.events) EXPECT_EQ(m.attempt, written.attempt);
+    ASSERT_EQ(read.traces.size(), 3u);
+    std::size_t samples = 0;
+    for (const auto& t : read.traces) samples += t.vacuum_pa.size();
+    EXPECT_EQ(samples, written.vacuum.size());
+  }
+  // The trial's own events and traces are the final attempt's.
+  ASSERT_EQ(detail->events.size(), record.phases.size());
+  for (const PhaseMarker& m : detail->events) EXPECT_EQ(m.attempt, record.attempts());
+  std::size_t final_samples = 0;
+  for (const auto& t : detail->traces) final_samples += t.vacuum_pa.size();
+  EXPECT_EQ(final_samples, record.vacuum.size());
+  // Reclassifying reads the final attempt's signals.
+  const auto signals = store.trial_signals(id);
+  ASSERT_TRUE(signals.has_value());
+  EXPECT_EQ(signals->record.vacuum.size(), record.vacuum.size());
+  // The stats count trials per number of attempts, and successes among them.
+  const auto rows = store.stats(db::StatsGroup::kRecipe);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].attempts, attempts);
+  EXPECT_EQ(rows[0].succeeded_after, succeeded);
+  long within = 0;
+  for (int k = 1; k <= 3; ++k) {
+    within += succeeded[k];
+    EXPECT_DOUBLE_EQ(rows[0].success_within(k).rate, within / 12.0) << k;
+  }
+  const std::string csv = store.export_csv();
+  EXPECT_NE(csv.find(",attempts\n"), std::string::npos);
 }
 
 TEST_F(TrialStoreTest, AFileFromBeforeTheAccessSchemaSplitKeepsItsUsers) {

@@ -42,6 +42,24 @@ function bars(groups) {
     "aria-label": "Failure rates by class, stacked" }, legend, rows);
 }
 
+// Attempts per trial and success within 1, 2, 3 attempts (a regrasp recipe's
+// success-versus-attempts curve); groups that never regrasped show 1 attempt.
+function attemptsTable(label, groups) {
+  const most = Math.max(1, ...groups.map((g) => (g.success_within || []).length));
+  const ks = Array.from({ length: most }, (_, i) => i + 1);
+  return el("table", { "aria-label": label },
+    el("thead", {}, el("tr", {}, el("th", {}, label.split(" by ")[1]), el("th", { class: "num" }, "Mean attempts"),
+      ks.map((k) => el("th", { class: "num" }, `Ended after ${k}`)),
+      ks.map((k) => el("th", { class: "num" }, `Success within ${k}`)))),
+    el("tbody", {}, groups.map((g) => el("tr", {}, el("td", {}, g.group),
+      el("td", { class: "num" }, (g.mean_attempts ?? 1).toFixed(2)),
+      ks.map((k) => el("td", { class: "num" }, g.attempts?.[String(k)] ?? 0)),
+      ks.map((k) => {
+        const s = (g.success_within || [])[k - 1] || (g.success_within || []).at(-1);
+        return el("td", { class: "num", title: s ? `95 % interval ${interval(s)}` : "" }, s ? pct(s.rate) : "–");
+      })))));
+}
+
 export async function renderStats(view) {
   const from = el("input", { id: "stats-from", type: "date" });
   const to = el("input", { id: "stats-to", type: "date" });
@@ -63,6 +81,7 @@ export async function renderStats(view) {
     content.replaceChildren(
       el("h2", {}, "By strategy"), table("Failure rates by strategy", byStrategy.groups), bars(byStrategy.groups),
       el("h2", {}, "By recipe"), table("Failure rates by recipe", byRecipe.groups), bars(byRecipe.groups),
+      el("h2", {}, "Attempts by recipe"), attemptsTable("Attempts by recipe", byRecipe.groups),
       el("p", { class: "hint" }, "Counts with rates; below each, the 95 % Wilson interval. S is every cup holding through the place; " +
         "FL vacuum lost or never made in the lift; FM lost in the move to the belt; FML more than one object lifted."));
   };

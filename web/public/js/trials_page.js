@@ -8,6 +8,21 @@ import { TraceChart, recipeThresholds } from "./trace_chart.js";
 
 const kPage = 20;
 
+// A regrasped trial: each attempt given up, what failed and what the next
+// plan changed; the trace, plan and analytics below are the final attempt's.
+function attemptsList(t) {
+  const released = t.released_attempts || [];
+  const attempts = t.attempts ?? 1;
+  if (!released.length) return el("p", { id: "trial-attempts" }, el("strong", {}, "Attempts: "), String(attempts));
+  return el("div", { id: "trial-attempts" },
+    el("p", {}, el("strong", {}, "Attempts: "), `${attempts} (the outcome, trace and plan below are attempt ${attempts}'s)`),
+    el("table", { "aria-label": "Attempts released" },
+      el("thead", {}, el("tr", {}, ["Attempt", "Strategy", "Cups below hold", "Why released", "Next attempt"].map((h) => el("th", {}, h)))),
+      el("tbody", {}, released.map((a) => el("tr", {}, el("td", { class: "num" }, a.attempt), el("td", {}, a.strategy),
+        el("td", {}, a.failed_cups.map((c) => `cup ${c + 1} (${fmt(a.attach_vacuum_kpa[c])} kPa)`).join(", ")),
+        el("td", {}, a.reason), el("td", {}, a.next_change || "a new capture, the same plan settings"))))));
+}
+
 export async function renderTrials(view, session, [selectedId]) {
   const { recipes } = await api("GET", "/recipes");
   const filter = { from: "", to: "", recipe: "", strategy: "", outcome: "" };
@@ -35,7 +50,7 @@ export async function renderTrials(view, session, [selectedId]) {
         input("filter-from", "From", from), input("filter-to", "To", to), input("filter-recipe", "Recipe", recipe),
         input("filter-strategy", "Strategy", strategy), input("filter-outcome", "Outcome", outcome), csv),
       el("table", { "aria-label": "Trials" },
-        el("thead", {}, el("tr", {}, ["Trial", "Started (UTC)", "Recipe", "Strategy", "Outcome", "Reason", "Cycle time (s)"].map((h) => el("th", {}, h)))),
+        el("thead", {}, el("tr", {}, ["Trial", "Started (UTC)", "Recipe", "Strategy", "Outcome", "Attempts", "Reason", "Cycle time (s)"].map((h) => el("th", {}, h)))),
         body),
       el("div", { class: "row" }, previous, next, where)),
     el("section", { class: "card", "aria-labelledby": "trial-title" }, detail));
@@ -48,13 +63,14 @@ export async function renderTrials(view, session, [selectedId]) {
     body.replaceChildren(...result.trials.map((t) => {
       const row = el("tr", { class: "selectable", tabindex: 0, "data-id": t.id, "aria-selected": String(String(t.id) === selectedId) },
         el("td", { class: "num" }, el("a", { href: `#/trials/${t.id}` }, t.id)), el("td", {}, t.started_utc), el("td", {}, t.recipe),
-        el("td", {}, t.strategy), el("td", {}, t.outcome ? outcomeChip(t.outcome) : t.state), el("td", {}, t.reason),
+        el("td", {}, t.strategy), el("td", {}, t.outcome ? outcomeChip(t.outcome) : t.state),
+        el("td", { class: "num" }, t.attempts ?? 1), el("td", {}, t.reason),
         el("td", { class: "num" }, fmt(t.duration_s, 2)));
       row.addEventListener("click", () => (location.hash = `#/trials/${t.id}`));
       row.addEventListener("keydown", (e) => e.key === "Enter" && (location.hash = `#/trials/${t.id}`));
       return row;
     }));
-    if (!result.trials.length) body.append(el("tr", {}, el("td", { colspan: 7 }, "No trials match.")));
+    if (!result.trials.length) body.append(el("tr", {}, el("td", { colspan: 8 }, "No trials match.")));
     const nextBefore = result.next ? new URL(result.next, location.origin).searchParams.get("before") : null;
     pageStarts[page + 1] = nextBefore;
     previous.disabled = page === 0;
@@ -87,6 +103,7 @@ export async function renderTrials(view, session, [selectedId]) {
   detail.append(
     el("h2", { id: "trial-title" }, `Trial ${t.id} `, t.outcome ? outcomeChip(t.outcome) : t.state),
     el("p", {}, el("strong", {}, "Classification: "), t.reason || "–"),
+    attemptsList(t),
     el("div", { class: "grid" },
       el("div", {}, el("h2", {}, "Recorded vacuum trace"), traceBox),
       el("div", {}, el("h2", {}, "Plan, top view"),
