@@ -123,8 +123,8 @@ void expect_gain(const std::string& plain_name, double required_points) {
   // difference near 6 points for the flat grasp and 4 for the rolling lift.
   constexpr int kTrials = 300;
   constexpr std::uint64_t kSeed = 23;
-  const RegraspRun plain = run(plain_name, kTrials, kSeed);
-  const RegraspRun regrasp = run(plain_name + "-regrasp", kTrials, kSeed);
+  RegraspRun plain = run(plain_name, kTrials, kSeed);
+  RegraspRun regrasp = run(plain_name + "-regrasp", kTrials, kSeed);
   const double gain = plain.counts.failure_rate() - regrasp.counts.failure_rate();
   const double apart = test::standard_errors_apart(plain.counts, regrasp.counts, "total");
   std::printf(
