@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <map>
 #include <set>
 #include <thread>
 
@@ -181,6 +182,59 @@ TEST_F(Api, ACycleRunsLogsItsTrialsAndRefusesASecondOne) {
             3);
   EXPECT_TRUE(json_of(as_admin(verb::get, "/api/v1/stats?to=2000-01-01"))["groups"].empty());
   EXPECT_EQ(as_admin(verb::get, "/api/v1/stats?from=today").result_int(), 400);
+}
+
+TEST_F(Api, ARegraspTrialShowsItsAttemptsAndTheStatsTheSuccessAfterEach) {
+  ASSERT_EQ(
+      as_admin(verb::post, "/api/v1/cycles", R"({"recipe": "belly-flat-regrasp", "trials": 8})")
+          .result_int(),
+      202);
+  wait_for_state("Complete", 60.0);
+  const json trials = json_of(as_admin(verb::get, "/api/v1/trials?limit=8"));
+  ASSERT_EQ(trials["trials"].size(), 8u);
+  std::map<int, int> attempts;
+  std::map<int, int> succeeded;
+  json regrasped;
+  for (const json& t : trials["trials"]) {
+    const int n = t["attempts"];
+    attempts[n]++;
+    if (t["outcome"] == "S") succeeded[n]++;
+    if (n > 1 && regrasped.is_null()) regrasped = t;
+  }
+  ASSERT_FALSE(regrasped.is_null()) << "no trial of 8 regrasped";
+  const json detail =
+      json_of(as_admin(verb::get, "/api/v1/trials/" + std::to_string(regrasped["id"].get<int>())));
+  const int n = detail["attempts"];
+  ASSERT_EQ(detail["released_attempts"].size(), static_cast<std::size_t>(n - 1));
+  const json& first = detail["released_attempts"][0];
+  EXPECT_EQ(first["attempt"], 1);
+  EXPECT_EQ(first["strategy"], "flat");
+  EXPECT_EQ(first["next_change"], "flat grasp retried as a rolling lift");
+  ASSERT_FALSE(first["failed_cups"].empty());
+  for (const json& cup : first["failed_cups"])
+    EXPECT_LT(first["attach_vacuum_kpa"][cup.get<int>()].get<double>(), 40.0);
+  EXPECT_EQ(first["traces"].size(), 3u);
+  EXPECT_TRUE(first["plan"].is_object());
+  ASSERT_FALSE(first["events"].empty());
+  for (const json& e : first["events"]) EXPECT_EQ(e["attempt"], 1);
+  for (const json& e : detail["events"]) EXPECT_EQ(e["attempt"], n);
+  EXPECT_EQ(detail["plan"]["strategy"], "rolling");
+
+  const json stats = json_of(as_admin(verb::get, "/api/v1/stats?group_by=recipe"));
+  ASSERT_EQ(stats["groups"].size(), 1u);
+  const json& g = stats["groups"][0];
+  int within = 0;
+  double mean = 0.0;
+  for (int k = 1; k <= static_cast<int>(g["success_within"].size()); ++k) {
+    EXPECT_EQ(g["attempts"][std::to_string(k)], attempts[k]) << k;
+    within += succeeded[k];
+    EXPECT_EQ(g["success_within"][k - 1]["attempts"], k);
+    EXPECT_EQ(g["success_within"][k - 1]["count"], within) << k;
+    EXPECT_DOUBLE_EQ(g["success_within"][k - 1]["rate"].get<double>(), within / 8.0) << k;
+    mean += k * attempts[k] / 8.0;
+  }
+  EXPECT_EQ(g["success_within"].size(), static_cast<std::size_t>(attempts.rbegin()->first));
+  EXPECT_NEAR(g["mean_attempts"].get<double>(), mean, 1e-9);
 }
 
 TEST_F(Api, CommandsFollowPackmlAndARunningRecipeCannotBeEdited) {

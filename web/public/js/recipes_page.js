@@ -14,7 +14,8 @@ function unitOf(key) {
   return { label: "", scale: 1 };
 }
 const pretty = (key) => key.replace(/_(pa|m|deg|s)$/, "").replaceAll("_", " ");
-const choices = { product: ["belly_skin", "belly", "loin", "back", "other"], strategy: ["flat", "rolling"] };
+const choices = { product: ["belly_skin", "belly", "loin", "back", "other"], strategy: ["flat", "rolling"],
+  retry_strategy: ["same", "flat", "rolling"] };
 
 function gripperDiagram(gripper) {
   // Top view, to scale: 1 SVG unit = 1 mm.
