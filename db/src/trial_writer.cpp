@@ -127,7 +127,8 @@ std::future<std::int64_t> TrialWriter::begin_cycle(const Recipe& recipe, int req
 void TrialWriter::end_cycle(const std::string& reason) { enqueue(EndCycle{reason}); }
 
 void TrialWriter::on_phase(std::uint64_t trial, const PhaseMarker& marker) {
-  if (marker.phase == Phase::kCapture) enqueue(BeginTrial{trial});
+  // A trial begins with its first capture; a regrasp's capture is the same trial.
+  if (marker.phase == Phase::kCapture && marker.attempt == 1) enqueue(BeginTrial{trial});
 }
 
 void TrialWriter::on_vacuum(std::uint64_t, const std::vector<VacuumSample>& batch) {

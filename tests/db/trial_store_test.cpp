@@ -342,6 +342,26 @@ TEST_F(TrialStoreTest, EveryAttemptIsStoredAndTheOutcomeIsTheFinalOnes) {
   EXPECT_NE(csv.find(",attempts\n"), std::string::npos);
 }
 
+TEST_F(TrialStoreTest, TheWriterMakesOneRowPerTrialHoweverManyAttemptsItTakes) {
+  const Recipe recipe = test::recipe("belly-flat-regrasp");
+  {
+    db::TrialWriter writer(path("wr.db"));
+    sim::SimRig rig(recipe, 1);
+    CycleRunner runner(rig.cycle, rig.cell.ports().clock);
+    writer.begin_cycle(recipe, 8).get();
+    runner.run(recipe, 8, 0, &writer);
+    writer.end_cycle("completed");
+    writer.flush();
+  }
+  db::TrialStore store(path("wr.db"));
+  EXPECT_EQ(store.count_trials(), 8);
+  EXPECT_EQ(store.count_trials("completed"), 8);
+  const auto rows = store.stats(db::StatsGroup::kRecipe);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].trials, 8);
+  EXPECT_GT(rows[0].attempts.rbegin()->first, 1) << "no trial of 8 regrasped";
+}
+
 TEST_F(TrialStoreTest, AFileFromBeforeTheAccessSchemaSplitKeepsItsUsers) {
   {
     db::AccessStore before(path("old.db"), db::PasswordCost::minimum());
