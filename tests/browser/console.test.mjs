@@ -109,7 +109,7 @@ test("an operator runs three trials and follows them to the trial record", async
   });
   await t.test("an out-of-range recipe value is refused next to the field", async () => {
     await page.getByRole("link", { name: "Recipes" }).click();
-    await page.getByRole("link", { name: "belly-flat" }).click();
+    await page.getByRole("link", { name: "belly-flat", exact: true }).click();
     await page.getByRole("heading", { name: /belly-flat, version 1/ }).waitFor();
     const spacing = page.getByLabel("spacing (mm)");
     await spacing.fill("5000");
