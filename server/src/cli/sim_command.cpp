@@ -74,8 +74,9 @@ int run_sim(const SimOptions& options) {
                     << truth.reason << " (" << to_string(record.end) << ", attempts "
                     << record.attempts() << ")\n";
           for (const AttemptRecord& a : record.released_attempts)
-            std::cerr << "  attempt " << a.attempt << " released: " << a.reason << "; next: "
-                      << (a.next_change.empty() ? "a new capture" : a.next_change) << "\n";
+            std::cerr << "  attempt " << a.attempt << " released: " << a.reason
+                      << "; next: " << (a.next_change.empty() ? "a new capture" : a.next_change)
+                      << "\n";
         }
       }
     } tally(rig.cell.world(), options.verbose, options.classify ? &recipe.signals : nullptr);
