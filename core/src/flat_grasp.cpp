@@ -8,9 +8,14 @@
 namespace pickcell {
 
 GraspPlan plan_flat_grasp(const Points& points_cloud, const Recipe& recipe) {
+  return detail::plan_flat_grasp(points_cloud, recipe, nullptr);
+}
+
+GraspPlan detail::plan_flat_grasp(const Points& points_cloud, const Recipe& recipe,
+                                  const CloudMoments* moments) {
   detail::LapTimer timer;
   GraspPlan plan;
-  detail::begin_plan(plan, Strategy::kFlat, points_cloud);
+  detail::begin_plan(plan, Strategy::kFlat, points_cloud, moments);
   plan.timing.pca_ms = timer.lap_ms();
 
   // The cloud is projected into the PCA frame inside the contact pass, not copied.

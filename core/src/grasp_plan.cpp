@@ -27,6 +27,7 @@ json plan_to_json(const GraspPlan& plan) {
   out["strategy"] = std::string(to_string(plan.strategy));
   out["points_used"] = plan.points_used;
   out["timing_ms"] = {{"total", plan.timing.total_ms},
+                      {"sanitize", plan.timing.sanitize_ms},
                       {"pca", plan.timing.pca_ms},
                       {"edge", plan.timing.edge_ms},
                       {"optimize", plan.timing.optimize_ms},

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "pickcell/core/errors.hpp"
+#include "plan_frames.hpp"
 #include "vector_dispatch.hpp"
 
 namespace pickcell {
@@ -105,7 +106,12 @@ CloudMoments compute_moments(const Points& points) {
 
 PcaFrame compute_pca_frame(const Points& points, const Vec3& up) {
   if (points.empty()) throw InvalidInput("cannot compute a PCA frame of an empty cloud");
-  const CloudMoments moments = compute_moments(points);
+  return detail::compute_pca_frame(points, compute_moments(points), up);
+}
+
+PcaFrame detail::compute_pca_frame(const Points& points, const CloudMoments& moments,
+                                   const Vec3& up) {
+  if (points.empty()) throw InvalidInput("cannot compute a PCA frame of an empty cloud");
   const Vec3& centroid = moments.centroid;
   const double n = static_cast<double>(points.size());
 

@@ -3,17 +3,31 @@
 // into the plan's grasp and approach frames and cloud-frame cups.
 
 #include "pickcell/core/cup_contact.hpp"
+#include "pickcell/core/edge_model.hpp"
 #include "pickcell/core/grasp_plan.hpp"
 #include "pickcell/core/pca_frame.hpp"
 #include "pickcell/core/recipe.hpp"
 
 namespace pickcell::detail {
 
+/// compute_pca_frame with the cloud's moments already taken (plan_grasp's
+/// checks take them), so that the points are summed once per plan.
+PcaFrame compute_pca_frame(const Points& points, const CloudMoments& moments,
+                           const Vec3& up = Vec3::UnitZ());
+
+/// The planners, given the moments when plan_grasp has them (null: take them).
+GraspPlan plan_flat_grasp(const Points& points_cloud, const Recipe& recipe,
+                          const CloudMoments* moments);
+GraspPlan plan_rolling_lift(const Points& points_cloud, const Recipe& recipe,
+                            const EdgeModel& edge_model, const CloudMoments* moments);
+
 /// The start both planners share: what was planned on, and the PCA frame.
-inline void begin_plan(GraspPlan& plan, Strategy strategy, const Points& points_cloud) {
+inline void begin_plan(GraspPlan& plan, Strategy strategy, const Points& points_cloud,
+                       const CloudMoments* moments) {
   plan.strategy = strategy;
   plan.points_used = points_cloud.size();
-  plan.pca = compute_pca_frame(points_cloud);
+  plan.pca = moments ? compute_pca_frame(points_cloud, *moments)
+                     : pickcell::compute_pca_frame(points_cloud);
 }
 
 inline void set_grasp_from_contact(GraspPlan& plan, const ContactResult& contact,

@@ -1,5 +1,7 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <limits>
 #include <opencv2/imgproc.hpp>
 
@@ -16,16 +18,149 @@ struct Grid {
   int cols;
   int rows;
 
-  /// Every point lies above and right of the origin, so truncation is floor.
-  int index_of(const Eigen::Vector3f& p) const {
-    const int c = static_cast<int>((p.x() - origin.x()) / cell_m);
-    const int r = static_cast<int>((p.y() - origin.y()) / cell_m);
-    return r * cols + c;
-  }
   Vec2 center(const cv::Point& q) const {
     return origin + Vec2((q.x + 0.5) * cell_m, (q.y + 0.5) * cell_m);
   }
 };
+
+/// Maps cloud points into the PCA plane as they are read, in the same float
+/// arithmetic as `X * p` (so the identity gives the points back exactly).
+struct PlaneMap {
+  explicit PlaneMap(const Eigen::Isometry3f& X)
+      : r00(X.linear()(0, 0)),
+        r01(X.linear()(0, 1)),
+        r02(X.linear()(0, 2)),
+        r10(X.linear()(1, 0)),
+        r11(X.linear()(1, 1)),
+        r12(X.linear()(1, 2)),
+        t0(X.translation().x()),
+        t1(X.translation().y()) {}
+  float x(float px, float py, float pz) const { return r00 * px + r01 * py + r02 * pz + t0; }
+  float y(float px, float py, float pz) const { return r10 * px + r11 * py + r12 * pz + t1; }
+
+  float r00, r01, r02, r10, r11, r12, t0, t1;
+};
+
+/// The box of the mapped points, in one vectorised pass.
+Eigen::AlignedBox2f plane_box(const Points& points, const PlaneMap& to_plane) {
+  const float* xyz = points.front().data();
+  const std::size_t n = points.size();
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  float x_lo = kInf, y_lo = kInf, x_hi = -kInf, y_hi = -kInf;
+#pragma omp simd reduction(min : x_lo, y_lo) reduction(max : x_hi, y_hi)
+  for (std::size_t i = 0; i < n; ++i) {
+    const float x = to_plane.x(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+    const float y = to_plane.y(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+    x_lo = x < x_lo ? x : x_lo;
+    y_lo = y < y_lo ? y : y_lo;
+    x_hi = x > x_hi ? x : x_hi;
+    y_hi = y > y_hi ? y : y_hi;
+  }
+  return Eigen::AlignedBox2f(Eigen::Vector2f(x_lo, y_lo), Eigen::Vector2f(x_hi, y_hi));
+}
+
+/// Visits the points a block at a time: a tight loop maps each block into the
+/// plane and finds its raster cells, then `visit(x, y, cell)` runs on each point
+/// of it in order, the scatter or gather kept out of the mapping loop.
+template <typename Visit>
+void for_each_cell(const Points& points, const PlaneMap& to_plane, const Grid& grid,
+                   Visit&& visit) {
+  // Scalars, not the map's members: the stores below could alias its floats.
+  const float r00 = to_plane.r00, r01 = to_plane.r01, r02 = to_plane.r02, t0 = to_plane.t0;
+  const float r10 = to_plane.r10, r11 = to_plane.r11, r12 = to_plane.r12, t1 = to_plane.t1;
+  constexpr std::size_t kBlock = 256;
+  float xs[kBlock];
+  float ys[kBlock];
+  int cells[kBlock];
+  const float* xyz = points.front().data();
+  const double ox = grid.origin.x(), oy = grid.origin.y(), cell_m = grid.cell_m;
+  const int cols = grid.cols;
+  for (std::size_t begin = 0; begin < points.size(); begin += kBlock) {
+    const std::size_t size = std::min(kBlock, points.size() - begin);
+    const float* block = xyz + 3 * begin;
+#pragma omp simd
+    for (std::size_t i = 0; i < size; ++i) {
+      const float px = block[3 * i], py = block[3 * i + 1], pz = block[3 * i + 2];
+      const float x = r00 * px + r01 * py + r02 * pz + t0;
+      const float y = r10 * px + r11 * py + r12 * pz + t1;
+      xs[i] = x;
+      ys[i] = y;
+      // Every point lies above and right of the origin, so truncation is floor.
+      cells[i] = static_cast<int>((y - oy) / cell_m) * cols + static_cast<int>((x - ox) / cell_m);
+    }
+    for (std::size_t i = 0; i < size; ++i) visit(xs[i], ys[i], cells[i]);
+  }
+}
+
+/// Buffers an outline needs, kept per thread from one plan to the next: each
+/// capture is a new cloud, and freshly allocated rasters would be first-touch
+/// memory (a page fault per 4 KiB) on every plan. A few hundred KiB per thread
+/// that plans, sized by the largest raster it has seen.
+struct OutlineScratch {
+  std::vector<unsigned char> occupied;
+  std::vector<unsigned char> dilated;
+  std::vector<unsigned char> closed;
+  std::vector<std::uint16_t> row_distance;
+  std::vector<int> slot_of_cell;
+  std::vector<int> cell_of_point;  ///< the mark pass's cells, for the snapping pass
+};
+
+OutlineScratch& outline_scratch() {
+  thread_local OutlineScratch scratch;
+  return scratch;
+}
+
+/// Marks in `out` every cell within Euclidean distance `radius` (in cells,
+/// centre to centre) of a cell set in `in`: a dilation by a disc, exact. First
+/// the distance along its row from each cell to the nearest set cell (capped just
+/// past the radius), then for each row offset dy the cells whose row distance r
+/// at that offset has dy² + r² <= radius². Cells beyond the raster count as unset.
+void dilate_by_disc(const unsigned char* in, unsigned char* out, int rows, int cols, double radius,
+                    std::vector<std::uint16_t>& row_distance) {
+  const int reach = static_cast<int>(std::floor(radius));
+  if (reach + 1 > std::numeric_limits<std::uint16_t>::max()) {
+    throw InvalidInput("the edge model's alpha spans too many raster cells");
+  }
+  const auto cap = static_cast<std::uint16_t>(reach + 1);
+  const std::size_t cells = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
+  row_distance.resize(cells);
+  for (int r = 0; r < rows; ++r) {
+    const unsigned char* row = in + static_cast<std::size_t>(r) * cols;
+    std::uint16_t* d = row_distance.data() + static_cast<std::size_t>(r) * cols;
+    std::uint16_t run = cap;
+    for (int c = 0; c < cols; ++c) {
+      run = row[c] ? 0 : static_cast<std::uint16_t>(std::min<int>(run + 1, cap));
+      d[c] = run;
+    }
+    run = cap;
+    for (int c = cols - 1; c >= 0; --c) {
+      run = row[c] ? 0 : static_cast<std::uint16_t>(std::min<int>(run + 1, cap));
+      d[c] = std::min(d[c], run);
+    }
+  }
+  // The largest row distance each row offset allows, in integers: exact.
+  const double radius_sq = radius * radius;
+  std::vector<std::uint16_t> allowed(static_cast<std::size_t>(reach) + 1);
+  for (int dy = 0; dy <= reach; ++dy) {
+    int dx = static_cast<int>(std::floor(std::sqrt(std::max(0.0, radius_sq - dy * dy))));
+    while (dx > 0 && static_cast<double>(dx * dx + dy * dy) > radius_sq) --dx;
+    while (static_cast<double>((dx + 1) * (dx + 1) + dy * dy) <= radius_sq) ++dx;
+    allowed[static_cast<std::size_t>(dy)] = static_cast<std::uint16_t>(dx);
+  }
+  for (int r = 0; r < rows; ++r) {
+    unsigned char* o = out + static_cast<std::size_t>(r) * cols;
+    std::fill(o, o + cols, 0);
+    for (int dy = -reach; dy <= reach; ++dy) {
+      const int source = r + dy;
+      if (source < 0 || source >= rows) continue;
+      const std::uint16_t limit = allowed[static_cast<std::size_t>(std::abs(dy))];
+      const std::uint16_t* d = row_distance.data() + static_cast<std::size_t>(source) * cols;
+      // `o` may alias anything (unsigned char), so the vectoriser needs telling.
+#pragma omp simd
+      for (int c = 0; c < cols; ++c) o[c] |= static_cast<unsigned char>(d[c] <= limit);
+    }
+  }
+}
 
 /// The largest outer contour of a binary image.
 std::vector<cv::Point> largest_contour(const cv::Mat& binary) {
@@ -80,9 +215,15 @@ std::vector<cv::Point2f> bridge_small_dents(const std::vector<cv::Point2f>& ring
 }  // namespace
 
 Polygon2 RasterEdgeModel::outline(const Points& points_pca, double alpha_m) const {
-  if (points_pca.size() < 3) throw InvalidInput("an edge model needs at least 3 points");
-  Eigen::AlignedBox2f box;
-  for (const auto& p : points_pca) box.extend(p.head<2>());
+  return outline_in_pca(points_pca, Eigen::Isometry3f::Identity(), alpha_m);
+}
+
+Polygon2 RasterEdgeModel::outline_in_pca(const Points& points_cloud,
+                                         const Eigen::Isometry3f& X_pca_cloud,
+                                         double alpha_m) const {
+  if (points_cloud.size() < 3) throw InvalidInput("an edge model needs at least 3 points");
+  const PlaneMap to_plane(X_pca_cloud);
+  const Eigen::AlignedBox2f box = plane_box(points_cloud, to_plane);
 
   // Pad by alpha and a few cells so that the dilation never reaches the border.
   const double alpha_cells = alpha_m / cell_m_;
@@ -92,21 +233,28 @@ Polygon2 RasterEdgeModel::outline(const Points& points_pca, double alpha_m) cons
   grid.origin = box.min().cast<double>() - Vec2::Constant(pad * cell_m_);
   grid.cols = static_cast<int>(std::ceil(box.sizes().x() / cell_m_)) + 2 * pad + 1;
   grid.rows = static_cast<int>(std::ceil(box.sizes().y() / cell_m_)) + 2 * pad + 1;
+  const auto cells = static_cast<std::size_t>(grid.rows) * static_cast<std::size_t>(grid.cols);
 
-  // 0 where a point falls, 255 elsewhere: the distance transform then gives every
-  // cell its distance to the nearest point.
-  cv::Mat empty(grid.rows, grid.cols, CV_8UC1, cv::Scalar(255));
-  unsigned char* cells = empty.ptr<unsigned char>();
-  for (const auto& p : points_pca) cells[grid.index_of(p)] = 0;
-
-  // Closing by a disc of radius alpha = dilation then erosion, each one exact
-  // Euclidean distance transform and a threshold.
-  cv::Mat distance_to_point;
-  cv::distanceTransform(empty, distance_to_point, cv::DIST_L2, cv::DIST_MASK_5);
-  const cv::Mat dilated = distance_to_point <= alpha_cells;
-  cv::Mat distance_to_outside;
-  cv::distanceTransform(dilated, distance_to_outside, cv::DIST_L2, cv::DIST_MASK_5);
-  const cv::Mat closed = distance_to_outside > alpha_cells;
+  // Closing by a disc of radius alpha: dilate the occupied cells, then erode,
+  // which is dilating the outside and taking what it does not reach.
+  OutlineScratch& scratch = outline_scratch();
+  scratch.occupied.assign(cells, 0);
+  unsigned char* occupied = scratch.occupied.data();
+  scratch.cell_of_point.resize(points_cloud.size());
+  int* cell_of_point = scratch.cell_of_point.data();
+  for_each_cell(points_cloud, to_plane, grid, [occupied, &cell_of_point](float, float, int cell) {
+    occupied[cell] = 1;
+    *cell_of_point++ = cell;
+  });
+  scratch.dilated.resize(cells);
+  dilate_by_disc(scratch.occupied.data(), scratch.dilated.data(), grid.rows, grid.cols, alpha_cells,
+                 scratch.row_distance);
+  for (unsigned char& cell : scratch.dilated) cell = cell ? 0 : 1;  // now: outside
+  scratch.closed.resize(cells);
+  dilate_by_disc(scratch.dilated.data(), scratch.closed.data(), grid.rows, grid.cols, alpha_cells,
+                 scratch.row_distance);
+  for (unsigned char& cell : scratch.closed) cell = cell ? 0 : 255;  // now: closed
+  const cv::Mat closed(grid.rows, grid.cols, CV_8UC1, scratch.closed.data());
 
   // The traced boundary cells, counter-clockwise, with their outward normals.
   std::vector<cv::Point> contour = largest_contour(closed);
@@ -120,7 +268,8 @@ Polygon2 RasterEdgeModel::outline(const Points& points_pca, double alpha_m) cons
   const std::size_t n = centers.size();
   constexpr std::size_t kTangentReach = 2;
   std::vector<Eigen::Vector2f> normals(n);
-  std::vector<int> slot_of_cell(static_cast<std::size_t>(grid.rows * grid.cols), -1);
+  std::vector<int>& slot_of_cell = scratch.slot_of_cell;
+  slot_of_cell.assign(cells, -1);
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2 tangent = centers[(i + kTangentReach) % n] - centers[(i + n - kTangentReach) % n];
     normals[i] = Eigen::Vector2f(static_cast<float>(tangent.y()), static_cast<float>(-tangent.x()));
@@ -133,13 +282,16 @@ Polygon2 RasterEdgeModel::outline(const Points& points_pca, double alpha_m) cons
   // out the pixel staircase and the half-cell bias of the centres.
   std::vector<Eigen::Vector2f> best(n);
   std::vector<float> best_score(n, -std::numeric_limits<float>::infinity());
-  for (const auto& p : points_pca) {
-    const int slot = slot_of_cell[static_cast<std::size_t>(grid.index_of(p))];
+  // Only the few points in boundary cells are mapped again.
+  for (std::size_t k = 0; k < points_cloud.size(); ++k) {
+    const int slot = slot_of_cell[static_cast<std::size_t>(scratch.cell_of_point[k])];
     if (slot < 0) continue;
-    const float score = normals[static_cast<std::size_t>(slot)].dot(p.head<2>());
+    const Eigen::Vector3f& q = points_cloud[k];
+    const Eigen::Vector2f p(to_plane.x(q.x(), q.y(), q.z()), to_plane.y(q.x(), q.y(), q.z()));
+    const float score = normals[static_cast<std::size_t>(slot)].dot(p);
     if (score > best_score[static_cast<std::size_t>(slot)]) {
       best_score[static_cast<std::size_t>(slot)] = score;
-      best[static_cast<std::size_t>(slot)] = p.head<2>();
+      best[static_cast<std::size_t>(slot)] = p;
     }
   }
 
@@ -163,6 +315,14 @@ Polygon2 RasterEdgeModel::outline(const Points& points_pca, double alpha_m) cons
   if (polygon.size() < 3)
     throw InvalidInput("the cloud's outline collapsed to fewer than 3 vertices");
   return polygon;
+}
+
+Polygon2 EdgeModel::outline_in_pca(const Points& points_cloud, const Eigen::Isometry3f& X_pca_cloud,
+                                   double alpha_m) const {
+  Points points_pca;
+  points_pca.reserve(points_cloud.size());
+  for (const auto& p : points_cloud) points_pca.push_back(X_pca_cloud * p);
+  return outline(points_pca, alpha_m);
 }
 
 std::unique_ptr<EdgeModel> make_edge_model(std::string_view name) {

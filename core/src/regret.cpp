@@ -6,10 +6,50 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "vector_dispatch.hpp"
+
 namespace pickcell {
 namespace {
 
 constexpr double kMaskCell_m = 0.001;
+
+/// The pass over all rim-edge pairs, fused into one loop per rim point: the
+/// squared distance from rim point i (shifted by the offset) to its nearest edge
+/// point goes to rim_nearest_sq[i], and each edge point's nearest so far is
+/// lowered in edge_nearest_sq. Minima of the same float values: every copy of
+/// the loop gives the same result.
+PICKCELL_VECTOR_BODY void nearest_pairs_body(const float* rim_x, const float* rim_y,
+                                             std::size_t rim_count, float ox, float oy,
+                                             const float* edge_x, const float* edge_y,
+                                             std::size_t edge_count, float* edge_nearest_sq,
+                                             float* rim_nearest_sq) {
+  for (std::size_t j = 0; j < edge_count; ++j) {
+    edge_nearest_sq[j] = std::numeric_limits<float>::infinity();
+  }
+  for (std::size_t i = 0; i < rim_count; ++i) {
+    const float sx = rim_x[i] + ox;
+    const float sy = rim_y[i] + oy;
+    float nearest = std::numeric_limits<float>::infinity();
+#pragma omp simd reduction(min : nearest)
+    for (std::size_t j = 0; j < edge_count; ++j) {
+      const float dx = edge_x[j] - sx;
+      const float dy = edge_y[j] - sy;
+      const float d = dx * dx + dy * dy;
+      // Minima by value: std::min returns a reference, a select of addresses
+      // that the vectoriser does not take.
+      const float e = edge_nearest_sq[j];
+      edge_nearest_sq[j] = d < e ? d : e;
+      nearest = d < nearest ? d : nearest;
+    }
+    rim_nearest_sq[i] = nearest;
+  }
+}
+PICKCELL_VECTOR_DISPATCH(void, nearest_pairs,
+                         (const float* rim_x, const float* rim_y, std::size_t rim_count, float ox,
+                          float oy, const float* edge_x, const float* edge_y,
+                          std::size_t edge_count, float* edge_nearest_sq, float* rim_nearest_sq),
+                         (rim_x, rim_y, rim_count, ox, oy, edge_x, edge_y, edge_count,
+                          edge_nearest_sq, rim_nearest_sq))
 
 }  // namespace
 
@@ -24,7 +64,6 @@ RegretEvaluator::RegretEvaluator(const GripperSpec& gripper, const Polygon2& edg
   segment_by_.resize(m);
   segment_inverse_slope_.resize(m);
   edge_nearest_sq_.resize(m);
-  scratch_.resize(m);
   for (Eigen::Index j = 0; j < m; ++j) {
     const Vec2& a = edge[static_cast<std::size_t>(j)];
     const Vec2& b = edge[static_cast<std::size_t>((j + 1) % m)];
@@ -63,9 +102,11 @@ RegretEvaluator::RegretEvaluator(const GripperSpec& gripper, const Polygon2& edg
     cells.emplace_back(static_cast<int>(std::lround(c.x() - 0.5)),
                        static_cast<int>(std::lround(c.y() - 0.5)));
   }
-  cv::Mat mask(mask_rows_, mask_cols_, CV_8UC1, cv::Scalar(0));
+  // Filled in place: no second copy of a raster that is new memory every plan.
+  inside_mask_.assign(static_cast<std::size_t>(mask_rows_) * static_cast<std::size_t>(mask_cols_),
+                      0);
+  cv::Mat mask(mask_rows_, mask_cols_, CV_8UC1, inside_mask_.data());
   cv::fillPoly(mask, std::vector<std::vector<cv::Point>>{cells}, cv::Scalar(1));
-  inside_mask_.assign(mask.datastart, mask.dataend);
   const double safe = 0.5 * longest_segment + 2.0 * kMaskCell_m;
   mask_safe_distance_sq_ = static_cast<float>(safe * safe);
 }
@@ -93,15 +134,15 @@ Regret RegretEvaluator::operator()(const Vec2& offset_pca) const {
   // One pass over all rim-edge pairs gives both nearest-neighbour sets: each rim
   // point's closest edge point (equation 1) and each edge point's closest rim
   // point (equation 2).
-  edge_nearest_sq_.setConstant(std::numeric_limits<float>::infinity());
+  std::array<float, kCupCount * kRimPointsPerCup> rim_nearest_sq;
+  nearest_pairs(rim_x_.data(), rim_y_.data(), rim_x_.size(), ox, oy, edge_x_.data(), edge_y_.data(),
+                static_cast<std::size_t>(m), edge_nearest_sq_.data(), rim_nearest_sq.data());
   double cups_sum = 0.0;
   for (std::size_t i = 0; i < rim_x_.size(); ++i) {
     const float sx = rim_x_[i] + ox;
     const float sy = rim_y_[i] + oy;
-    scratch_ = (edge_x_ - sx).square() + (edge_y_ - sy).square();
-    edge_nearest_sq_ = edge_nearest_sq_.min(scratch_);
     // Equation (1): a rim point outside the meat costs the penalty.
-    const float nearest_sq = scratch_.minCoeff();
+    const float nearest_sq = rim_nearest_sq[i];
     if (!inside_edge(sx, sy, nearest_sq)) {
       cups_sum += params_.outside_penalty;
     } else {
@@ -185,13 +226,18 @@ RegretOptimum minimize_regret(const GripperSpec& gripper, const Polygon2& edge,
 
 RegretOptimum place_cups_by_regret(const GripperSpec& gripper, const Polygon2& edge,
                                    const RollingParams& params) {
+  return place_cups_by_regret(RegretEvaluator(gripper, edge, params), edge, params);
+}
+
+RegretOptimum place_cups_by_regret(const RegretEvaluator& regret_at, const Polygon2& edge,
+                                   const RollingParams& params) {
+  const GripperSpec& gripper = regret_at.gripper();
   Eigen::AlignedBox2d box;
   for (const Vec2& p : edge) box.extend(p);
   const double array_length = 2.0 * gripper.spacing_m + gripper.cup.minor_axis_m;
   const double dx = std::max(0.0, 0.25 * (box.sizes().x() - array_length));
   const double dy = std::max(0.0, 0.25 * (box.sizes().y() - gripper.cup.major_axis_m));
   const Vec2 starts[] = {Vec2::Zero(), Vec2(dx, dy), Vec2(dx, -dy), Vec2(-dx, dy), Vec2(-dx, -dy)};
-  const RegretEvaluator regret_at(gripper, edge, params);
   RegretOptimum best;
   int evaluations = 0;
   for (const Vec2& start : starts) {

@@ -28,30 +28,40 @@ constexpr double kTieTolerance_m = 0.001;
 
 GraspPlan plan_rolling_lift(const Points& points_cloud, const Recipe& recipe,
                             const EdgeModel& edge_model) {
+  return detail::plan_rolling_lift(points_cloud, recipe, edge_model, nullptr);
+}
+
+GraspPlan detail::plan_rolling_lift(const Points& points_cloud, const Recipe& recipe,
+                                    const EdgeModel& edge_model, const CloudMoments* moments) {
   detail::LapTimer timer;
   const RollingParams& params = recipe.rolling;
   GraspPlan plan;
-  detail::begin_plan(plan, Strategy::kRolling, points_cloud);
-  const Points points_pca = to_pca_frame(points_cloud, plan.pca);
+  detail::begin_plan(plan, Strategy::kRolling, points_cloud, moments);
+  // The edge model and the contact pass map each point into the PCA frame as
+  // they read it, as the flat grasp's contact pass does: a mapped copy of the
+  // cloud would be 12 bytes a point of new memory for every capture.
+  const Eigen::Isometry3f X_pca_cloud = plan.pca.X_cloud_pca.inverse().cast<float>();
   plan.timing.pca_ms = timer.lap_ms();
 
   plan.edge_pca =
-      resample(edge_model.outline(points_pca, params.hull_alpha_m), params.edge_resolution_m);
+      resample(edge_model.outline_in_pca(points_cloud, X_pca_cloud, params.hull_alpha_m),
+               params.edge_resolution_m);
   plan.timing.edge_ms = timer.lap_ms();
 
   // The initial placement is the array centred on the centroid: the PCA origin.
+  // One evaluator serves it and the search (it rasterises the edge once).
+  const RegretEvaluator regret_at(recipe.gripper, plan.edge_pca, params);
   plan.offset_initial_pca = Vec2::Zero();
-  plan.regret_initial =
-      compute_regret(recipe.gripper, plan.edge_pca, plan.offset_initial_pca, params);
-  const RegretOptimum optimum = place_cups_by_regret(recipe.gripper, plan.edge_pca, params);
+  plan.regret_initial = regret_at(plan.offset_initial_pca);
+  const RegretOptimum optimum = place_cups_by_regret(regret_at, plan.edge_pca, params);
   plan.offset_pca = optimum.offset_pca;
   plan.regret = optimum.regret;
   plan.regret_evaluations = optimum.evaluations;
   plan.timing.optimize_ms = timer.lap_ms();
 
   const ContactResult contact =
-      place_cups_on_surface(points_pca, Eigen::Isometry3f::Identity(), plan.pca.box_pca,
-                            recipe.gripper, plan.offset_pca, recipe.contact.press_depth_m);
+      place_cups_on_surface(points_cloud, X_pca_cloud, plan.pca.box_pca, recipe.gripper,
+                            plan.offset_pca, recipe.contact.press_depth_m);
   detail::set_grasp_from_contact(plan, contact, recipe);
 
   const double minus_x_gap = cup_edge_distance(recipe.gripper, 0, plan.offset_pca, plan.edge_pca);

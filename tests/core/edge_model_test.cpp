@@ -29,8 +29,9 @@ Recipe recipe_for(sim::SyntheticShape shape) {
 //  - the outlines overlap with IoU >= 0.99 and their perimeters agree within 2%
 //    (measured: IoU 0.994-0.998, perimeters within 0.3%);
 //  - the optimised cup positions agree within 5 mm on at least 80% of the clouds.
-// The last is a rate, not a rule for every cloud: 27 of 30 agree, and the three
-// that do not are placements the regret cannot tell apart. A loin's mirror
+// The last is a rate, not a rule for every cloud: 25 of 30 agree (27 when the
+// closing used OpenCV's 5x5 chamfer distance rather than the exact disc), and
+// those that do not are placements the regret cannot tell apart. A loin's mirror
 // placement at its other end has the same R to 2 digits; a back's R changes by
 // under 0.5% over 9 mm along x; and on one belly the best placement has a rim
 // point on the edge, where the two outlines, 2 mm apart, put it inside or out.
@@ -97,6 +98,38 @@ TEST(EdgeModel, AlphaBridgesGapsNarrowerThanTwiceAlpha) {
   const RasterEdgeModel model;
   EXPECT_GT(std::abs(signed_area(model.outline(points, 0.020))), 0.9 * 0.1 * 0.23);  // bridged
   EXPECT_LT(std::abs(signed_area(model.outline(points, 0.010))), 0.0105);            // one square
+}
+
+TEST(EdgeModel, OutlineInPcaIsTheOutlineOfTheMappedCloud) {
+  // The rolling lift hands the edge model the cloud and the map into the PCA
+  // frame instead of a mapped copy: both ways give the same polygon.
+  sim::SyntheticCloudOptions options;
+  options.shape = sim::SyntheticShape::kLShape;
+  options.seed = 4;
+  options.points = 20000;
+  options.X_cloud_piece =
+      Pose(Eigen::Translation3d(0.3, -0.2, 0.8) * Eigen::AngleAxisd(0.9, Vec3::UnitZ()) *
+           Eigen::AngleAxisd(0.1, Vec3::UnitX()));
+  const Points cloud = sim::generate_synthetic_cloud(options);
+  const PcaFrame frame = compute_pca_frame(cloud);
+  const Eigen::Isometry3f X_pca_cloud = frame.X_cloud_pca.inverse().cast<float>();
+  const Points points_pca = to_pca_frame(cloud, frame);
+  const RasterEdgeModel fast;
+  const Polygon2 mapped = fast.outline_in_pca(cloud, X_pca_cloud, 0.025);
+  const Polygon2 copied = fast.outline(points_pca, 0.025);
+  ASSERT_EQ(mapped.size(), copied.size());
+  for (std::size_t i = 0; i < mapped.size(); ++i) {
+    EXPECT_LT((mapped[i] - copied[i]).norm(), 1e-6) << i;
+  }
+  // The outline is in the PCA frame: centred on the centroid, not where the piece lies.
+  Eigen::AlignedBox2d box;
+  for (const Vec2& p : mapped) box.extend(p);
+  EXPECT_TRUE(box.contains(Vec2::Zero()));
+  // The reference model's default path maps a copy: the same hull.
+  const PclConcaveHullEdgeModel pcl_model;
+  EXPECT_NEAR(polygon_iou(pcl_model.outline_in_pca(cloud, X_pca_cloud, 0.025),
+                          pcl_model.outline(points_pca, 0.025)),
+              1.0, 1e-6);
 }
 
 TEST(EdgeModel, FactoryKnowsBothNames) {

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+
+#include "reference_regret.hpp"
 
 namespace pickcell {
 namespace {
@@ -88,6 +91,38 @@ TEST(Regret, CoordinateDescentLowersRegretAndHonoursTolerance) {
         compute_regret(g, edge, opt.offset_pca + (params.optimizer_step_m / 32) * d, params);
     EXPECT_GE(r.total, opt.regret.total);
   }
+}
+
+TEST(Regret, EvaluatorAgreesWithTheEquationsWrittenOut) {
+  // An L-shaped piece (concave) and offsets that put rim points inside, outside
+  // and within a few millimetres of the edge: the evaluator's raster inside test
+  // answers far from the edge and its crossing count near it.
+  const Polygon2 edge = resample(
+      {{-0.30, -0.15}, {0.30, -0.15}, {0.30, 0.08}, {0.12, 0.08}, {0.12, 0.15}, {-0.30, 0.15}},
+      0.01);
+  const GripperSpec g;
+  const RollingParams params;
+  const RegretEvaluator evaluator(g, edge, params);
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-0.12, 0.12);
+  int some_outside = 0;
+  int all_inside = 0;
+  for (int i = 0; i < 200; ++i) {
+    const Vec2 offset(u(rng), 0.5 * u(rng));
+    const Regret fast = evaluator(offset);
+    const Regret reference = test::reference_regret(g, edge, offset, params);
+    ASSERT_NEAR(fast.cups, reference.cups, 1e-5) << offset.transpose();
+    ASSERT_NEAR(fast.meat, reference.meat, 1e-5) << offset.transpose();
+    ASSERT_NEAR(fast.total, reference.total, 1e-5) << offset.transpose();
+    bool outside = false;
+    for (std::size_t c = 0; c < kCupCount; ++c) {
+      for (const Vec2& r : g.rim_points_tool(c)) outside = outside || !contains(edge, r + offset);
+    }
+    (outside ? some_outside : all_inside) += 1;
+  }
+  // Both kinds of placement were tried, so both inside tests were exercised.
+  EXPECT_GT(some_outside, 20);
+  EXPECT_GT(all_inside, 20);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include "pickcell/core/regret.hpp"
 #include "pickcell/drivers/sim/synthetic_cloud.hpp"
+#include "reference_regret.hpp"
 #include "test_clouds.hpp"
 
 namespace pickcell {
@@ -38,10 +39,20 @@ TEST_P(RollingLiftOnBellies, OptimumLowersRegretAndKeepsEveryRimPointOnTheMeat) 
           << "cup " << c << " rim point " << (r + plan.offset_pca).transpose();
     }
   }
-  // The plan's regret is what the regret function says at its offset.
-  const Regret again = compute_regret(g, plan.edge_pca, plan.offset_pca, recipe.rolling);
-  EXPECT_DOUBLE_EQ(again.total, plan.regret.total);
+  // The plan's regret is equations (1)-(3) at its offset, computed independently
+  // (double precision, polygon inside test); float distances agree to ~1e-6.
+  const Regret reference =
+      test::reference_regret(g, plan.edge_pca, plan.offset_pca, recipe.rolling);
+  EXPECT_NEAR(plan.regret.cups, reference.cups, 1e-5);
+  EXPECT_NEAR(plan.regret.meat, reference.meat, 1e-5);
+  EXPECT_NEAR(plan.regret.total, reference.total, 1e-5);
+  // The five starts find a placement at least as good as descending from the
+  // centroid alone (the paper's single start).
+  const RegretOptimum from_centroid =
+      minimize_regret(g, plan.edge_pca, Vec2::Zero(), recipe.rolling);
+  EXPECT_LE(plan.regret.total, from_centroid.regret.total + 1e-12);
   // The edge model is resampled every 10 mm of arc (chords are shorter at corners).
+  ASSERT_GE(plan.edge_pca.size(), 3u);
   double chords = 0.0;
   for (std::size_t i = 0; i < plan.edge_pca.size(); ++i) {
     const double chord = (plan.edge_pca[(i + 1) % plan.edge_pca.size()] - plan.edge_pca[i]).norm();

@@ -145,6 +145,31 @@ TEST(TrialClassifier, OneCupLostInTheLiftLeavesTheOthersCarrying) {
   EXPECT_EQ(classify_trial(synthetic_trial(one_lost, 9.0), th).outcome, TrialOutcome::kFML);
 }
 
+// A cup short of H1 but above the loss level H1 - h1: whether it held the
+// piece shows in when its level falls to the open-cup level.
+TEST(TrialClassifier, ACupShortOfTheSealLevelHeldIfItStayedOnThePieceThroughTheLift) {
+  const SignalThresholds th;  // H1 6 kPa, lost below 4 kPa
+  auto weak = [](double from_s) {
+    return [from_s](int c, double t) {
+      if (c != 2) return rise(t);
+      return t < 0.3 ? 0.0f : (t > from_s ? 300.0f : 5000.0f);
+    };
+  };
+  const Classification steady = classify_trial(synthetic_trial(weak(9.0), 4.1), th);
+  EXPECT_EQ(steady.outcome, TrialOutcome::kFL);  // never sealed, never carried
+  EXPECT_EQ(steady.cup, 2);
+  const Classification in_move = classify_trial(synthetic_trial(weak(2.2), 4.1), th);
+  EXPECT_EQ(in_move.outcome, TrialOutcome::kFM) << in_move.reason;
+  EXPECT_EQ(in_move.cup, 2);
+  EXPECT_EQ(in_move.phase, Phase::kMove);
+  EXPECT_NEAR(in_move.t_s, 2.2, 0.01);
+  // Off the meat in the lift: it never held.
+  EXPECT_EQ(classify_trial(synthetic_trial(weak(1.4), 4.1), th).outcome, TrialOutcome::kFL);
+  // Below the loss level all along: never sealed, whatever follows.
+  auto low = [](int c, double t) { return c == 2 ? (t > 2.2 ? 300.0f : 3000.0f) : rise(t); };
+  EXPECT_EQ(classify_trial(synthetic_trial(low, 4.1), th).outcome, TrialOutcome::kFL);
+}
+
 TEST(TrialClassifier, WithoutAnExpectedMassNoDoubleLiftIsJudged) {
   auto good = [](int, double t) { return rise(t); };
   TrialRecord r = synthetic_trial(good, 8.5);

@@ -43,5 +43,33 @@ TEST(Referee, NothingCountsOutsideAnOpenPick) {
   EXPECT_FALSE(referee.decided());
 }
 
+TEST(Referee, ACupLossIsFlUntilTheTransferBeginsAndFmAfter) {
+  Referee referee;
+  referee.open_pick();
+  EXPECT_FALSE(referee.in_transfer());
+  referee.record_cup_loss(1, 1.0, "load over holding");
+  EXPECT_EQ(referee.verdict().outcome, Outcome::kFL);
+  EXPECT_EQ(referee.verdict().cup, 1);
+
+  referee.open_pick();  // a new pick starts before the transfer
+  EXPECT_FALSE(referee.in_transfer());
+  referee.begin_transfer();
+  EXPECT_TRUE(referee.in_transfer());
+  referee.record_cup_loss(2, 3.0, "load over holding");
+  EXPECT_EQ(referee.verdict().outcome, Outcome::kFM);
+  EXPECT_EQ(referee.verdict().t_s, 3.0);
+  referee.open_pick();
+  EXPECT_FALSE(referee.in_transfer());
+}
+
+TEST(Referee, TheTransferIsTheFirstSidewaysTravel) {
+  EXPECT_FALSE(travels_sideways(Vec3(0.0, 0.0, 3e-4)));     // the vertical lift
+  EXPECT_FALSE(travels_sideways(Vec3(5e-5, 0.0, 3e-4)));    // along a tilted tool axis
+  EXPECT_FALSE(travels_sideways(Vec3::Zero()));             // a tilt about the middle cup
+  EXPECT_FALSE(travels_sideways(Vec3(1e-7, 0.0, 0.0)));     // standing still
+  EXPECT_TRUE(travels_sideways(Vec3(6e-6, 0.0, -1e-6)));    // the first tick of the move
+  EXPECT_TRUE(travels_sideways(Vec3(-2e-3, 1e-3, -5e-4)));  // the move to the belt
+}
+
 }  // namespace
 }  // namespace pickcell::sim

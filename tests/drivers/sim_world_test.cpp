@@ -101,9 +101,10 @@ TEST(SimSensitivity, HigherTransferAccelerationRaisesFm) {
   CycleSettings harsh;
   harsh.transfer.acceleration_m_per_s2 = 12.0;
   harsh.transfer.speed_m_per_s = 2.0;
-  const Recipe recipe = test::recipe("belly-rolling");
-  EXPECT_GT(test::run_sim(recipe, 150, 5, harsh).count("FM"),
-            test::run_sim(recipe, 150, 5, gentle).count("FM"));
+  const Recipe recipe = test::recipe("belly-flat");
+  EXPECT_GE(test::standard_errors_apart(test::run_sim(recipe, 300, 5, harsh),
+                                        test::run_sim(recipe, 300, 5, gentle), "FM"),
+            2.0);
 }
 
 /// Cuts the vacuum supply when the transfer starts.

@@ -40,6 +40,19 @@ double median(std::vector<float> values) {
   return *mid;
 }
 
+/// A cup's median level over the `window_s` before `end_s`; 0 without samples.
+double cup_level_before(const TrialRecord& record, std::size_t cup, double end_s, double window_s) {
+  std::vector<float> levels;
+  for (const VacuumSample& s : record.vacuum) {
+    if (s.cup == cup && s.t_s > end_s - window_s && s.t_s <= end_s) levels.push_back(s.vacuum_pa);
+  }
+  return median(std::move(levels));
+}
+
+/// The window a cup's settled level is read from (its median, against the
+/// sensor noise).
+constexpr double kLevelWindow_s = 0.05;
+
 /// One cup's seal over the trial, with hysteresis.
 struct CupSeal {
   bool sealed = false;  ///< reached H1 at some point
@@ -202,14 +215,41 @@ Classification classify_trial(const TrialRecord& record, const SignalThresholds&
       level_at_rise[v.cup] = v.vacuum_pa;
   }
   const double lost_below = thresholds.seal_pa - thresholds.seal_hysteresis_pa;
+  // A cup that stayed short of H1 but above the loss level through the lift,
+  // and fell below it only in the motion, was still on the piece at the end
+  // of the lift: a cup not holding it would have come off the meat as the
+  // piece rose, and read the open-cup level in the lift. It let go in the
+  // motion. A cup that never held keeps a steady level (or none) instead.
+  std::array<std::optional<double>, kCupCount> let_go_in_motion_s{};
+  for (std::size_t c = 0; c < kCupCount; ++c) {
+    if (seals[c].sealed_by_s && *seals[c].sealed_by_s <= lift->end_s) continue;
+    if (cup_level_before(record, c, lift->end_s, kLevelWindow_s) < lost_below) continue;
+    if (cup_level_before(record, c, place->end_s, kLevelWindow_s) >= lost_below) continue;
+    for (const VacuumSample& v : record.vacuum) {
+      if (v.cup == c && v.t_s > lift->end_s && v.t_s <= place->end_s && v.vacuum_pa < lost_below) {
+        let_go_in_motion_s[c] = v.t_s;
+        break;
+      }
+    }
+  }
   int never = -1;
   for (std::size_t c = 0; c < kCupCount; ++c) {
     const bool sealed_in_lift = seals[c].sealed_by_s && *seals[c].sealed_by_s <= lift->end_s;
     const bool sealed_in_time =
         sealed_in_lift && (*seals[c].sealed_by_s <= rose_s || level_at_rise[c] >= lost_below);
-    if (!sealed_in_time) {
+    if (!sealed_in_time && !let_go_in_motion_s[c]) {
       never = static_cast<int>(c);
       break;
+    }
+  }
+  // Such a cup's fall is a loss like a sealed cup's.
+  std::optional<double> first_loss;
+  if (first >= 0) first_loss = *seals[static_cast<std::size_t>(first)].lost_s;
+  int first_weak = -1;
+  for (std::size_t c = 0; c < kCupCount; ++c) {
+    if (let_go_in_motion_s[c] && (!first_loss || *let_go_in_motion_s[c] < *first_loss)) {
+      first_loss = let_go_in_motion_s[c];
+      first_weak = static_cast<int>(c);
     }
   }
   if (never >= 0 && first_loss_s > lift->end_s) {
@@ -227,6 +267,20 @@ Classification classify_trial(const TrialRecord& record, const SignalThresholds&
                         : "cup " + std::to_string(never + 1) +
                               " never reached the seal level: peak " + kpa(c.peak_pa) + " below " +
                               kpa(thresholds.seal_pa);
+    return result;
+  }
+  if (first_weak >= 0) {
+    const std::size_t c = static_cast<std::size_t>(first_weak);
+    result.outcome = TrialOutcome::kFM;
+    result.cup = first_weak;
+    result.phase = phase_at(*let_go_in_motion_s[c], *attach, *lift, *move);
+    result.t_s = *let_go_in_motion_s[c];
+    result.value = cup_level_before(record, c, lift->end_s, kLevelWindow_s);
+    result.confidence = confidence_near(result.value, lost_below, thresholds.seal_hysteresis_pa);
+    result.reason = "cup " + std::to_string(first_weak + 1) + " held at " + kpa(result.value) +
+                    ", short of " + kpa(thresholds.seal_pa) +
+                    ", through the lift and let go during the " +
+                    std::string(to_string(*result.phase));
     return result;
   }
   if (first >= 0) {

@@ -178,10 +178,7 @@ void SimWorld::fail_cup(std::size_t i, const std::string& why) {
   cup.strip.gripping = false;
   cup.lost = true;
   cup.leak_m2 = config_.hardware.open_leak_m2;
-  const bool lifted = lift_done_;
-  record(lifted ? TrialOutcome::kFM : TrialOutcome::kFL, static_cast<int>(i),
-         "cup " + std::to_string(i) + " lost vacuum " +
-             (lifted ? "during the motion" : "during the lift") + ": " + why);
+  referee_.record_cup_loss(static_cast<int>(i), t_s_, why);
 }
 
 void SimWorld::update_lift_loads(int holding) {
@@ -296,6 +293,12 @@ void SimWorld::take_samples() {
 
 void SimWorld::step() {
   t_s_ += sample_period_s();
+  // The tool's travel this tick: once it carries the lifted piece sideways,
+  // the lift is over and the transfer has begun.
+  const Vec3 tool_step = X_base_tool_.translation() - last_tool_position_m_;
+  last_tool_position_m_ = X_base_tool_.translation();
+  if (state_ != PieceState::kResting && holding_cups() > 0 && travels_sideways(tool_step))
+    referee_.begin_transfer();
   const auto centers = config_.gripper.cup_centers_tool();
   for (std::size_t i = 0; i < kCupCount; ++i)
     update_cup(i, X_base_tool_ * Vec3(centers[i].x(), centers[i].y(), 0.0));

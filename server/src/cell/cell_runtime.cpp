@@ -228,6 +228,9 @@ void CellRuntime::poll() {
 void CellRuntime::worker() {
   // Named, so that `top -H` and tests can tell the control loop from the I/O threads.
   pthread_setname_np(pthread_self(), kCycleThreadName);
+  // The planners' one-time start-up (and this thread's first-touch pages) is
+  // paid here, before the first capture, not by the first trial's plan time.
+  warm_up_planners();
   for (;;) {
     Job job;
     {

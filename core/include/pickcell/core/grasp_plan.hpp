@@ -41,9 +41,11 @@ struct Regret {
   double meat = 0.0;
 };
 
-/// Wall-clock time spent in each planning stage.
+/// Wall-clock time spent in each planning stage. total_ms is the whole plan:
+/// from plan_grasp, the cloud checks (sanitize_ms) and every stage.
 struct PlanTiming {
   double total_ms = 0.0;
+  double sanitize_ms = 0.0;
   double pca_ms = 0.0;
   double edge_ms = 0.0;
   double optimize_ms = 0.0;

@@ -29,4 +29,11 @@ struct CloudReport {
 /// or along one line.
 CloudReport sanitize_cloud(Points& points, const CloudLimits& limits = {});
 
+/// The number of points with a NaN or infinite coordinate.
+std::size_t count_nonfinite(const Points& points);
+
+/// sanitize_cloud's checks for a cloud without NaN/inf points, which it leaves
+/// as it is: throws InvalidInput if it has too few points or is degenerate.
+void check_cloud(const Points& points, const CloudLimits& limits = {});
+
 }  // namespace pickcell

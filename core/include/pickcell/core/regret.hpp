@@ -32,6 +32,7 @@ namespace pickcell {
 class RegretEvaluator {
  public:
   RegretEvaluator(const GripperSpec& gripper, const Polygon2& edge, const RollingParams& params);
+  const GripperSpec& gripper() const { return gripper_; }
   /// Regret of the cup array translated by `offset_pca` in the PCA plane.
   Regret operator()(const Vec2& offset_pca) const;
 
@@ -52,7 +53,6 @@ class RegretEvaluator {
   int mask_rows_ = 0;
   float mask_safe_distance_sq_ = 0.0f;
   mutable Eigen::ArrayXf edge_nearest_sq_;
-  mutable Eigen::ArrayXf scratch_;
 };
 
 /// Regret of the cup array translated by `offset_pca` in the PCA plane.
@@ -88,6 +88,10 @@ RegretOptimum minimize_regret(const GripperSpec& gripper, const Polygon2& edge,
 /// Comparing the basins makes that a decision on R itself. (A tie rule, taking
 /// the +x basin when two are within 3%, was tried and agreed less often.)
 RegretOptimum place_cups_by_regret(const GripperSpec& gripper, const Polygon2& edge,
+                                   const RollingParams& params);
+/// The same with an evaluator built for `edge` (the planner's, which it also
+/// asks for the initial placement's regret).
+RegretOptimum place_cups_by_regret(const RegretEvaluator& regret_at, const Polygon2& edge,
                                    const RollingParams& params);
 
 inline constexpr int kMaxRegretEvaluations = 5000;

@@ -1,5 +1,7 @@
 #include "pickcell/drivers/sim/meat/referee.hpp"
 
+#include <cmath>
+
 namespace pickcell::sim {
 
 std::string_view to_string(const std::optional<TrialOutcome>& outcome) {
@@ -10,9 +12,24 @@ std::string_view to_string(FmlCause cause) {
   return cause == FmlCause::kBox ? "box" : "piece_below";
 }
 
+bool travels_sideways(const Vec3& tool_step_m) {
+  // Less than a micrometre a tick is standing still (a pure tilt moves the
+  // tool's origin not at all).
+  constexpr double kStill_m = 1e-6;
+  const double horizontal = tool_step_m.head<2>().norm();
+  return horizontal > kStill_m && horizontal > std::abs(tool_step_m.z());
+}
+
 void Referee::open_pick() {
   truth_ = GroundTruth{};
   open_ = true;
+  in_transfer_ = false;
+}
+
+void Referee::record_cup_loss(int cup, double t_s, const std::string& why) {
+  record(in_transfer_ ? TrialOutcome::kFM : TrialOutcome::kFL, cup, t_s,
+         "cup " + std::to_string(cup) + " lost vacuum " +
+             (in_transfer_ ? "during the transfer" : "during the lift") + ": " + why);
 }
 
 void Referee::record(TrialOutcome outcome, int cup, double t_s, std::string reason) {

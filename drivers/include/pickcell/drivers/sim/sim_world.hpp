@@ -151,8 +151,9 @@ class SimWorld {
   std::vector<PayloadSample> payload_samples_;
   double payload_kg_ = 0.0;
   Referee referee_;
-  bool touched_with_vacuum_ = false;  ///< a cup met the piece with its valve open
-  bool lift_done_ = false;            ///< the piece has hung free lift_complete_m high
+  bool touched_with_vacuum_ = false;          ///< a cup met the piece with its valve open
+  bool lift_done_ = false;                    ///< the piece has hung free lift_complete_m high
+  Vec3 last_tool_position_m_ = Vec3::Zero();  ///< where the tool was at the last step
 };
 
 }  // namespace pickcell::sim

@@ -6,6 +6,7 @@
 #include <string>
 #include <string_view>
 
+#include "pickcell/core/geometry.hpp"
 #include "pickcell/core/trial_outcome.hpp"
 
 namespace pickcell::sim {
@@ -29,8 +30,19 @@ struct GroundTruth {
 /// The class's name, or "none" while undecided.
 std::string_view to_string(const std::optional<TrialOutcome>& outcome);
 
+/// Whether one tick's travel of the tool carries the piece sideways: more
+/// horizontal than vertical. The lift raises the piece along the tool's axis
+/// (or tilts it about the middle cup, which does not move); the move to the
+/// belt is the first travel that is mostly horizontal.
+bool travels_sideways(const Vec3& tool_step_m);
+
 /// Records the first failure of a pick (a double lift outranks a cup failure),
 /// or its success, while the pick is open.
+///
+/// A cup that lets go of the piece fails the lift (FL) until the transfer has
+/// begun, and the motion (FM) from then on: the transfer begins with the first
+/// sideways travel of the tool while it carries the piece, which is where a
+/// cell's lift ends and its move to the belt starts.
 class Referee {
  public:
   /// A new pick: the verdict open.
@@ -42,12 +54,18 @@ class Referee {
   const GroundTruth& verdict() const { return truth_; }
 
   void record(TrialOutcome outcome, int cup, double t_s, std::string reason);
+  /// The tool has started carrying the piece sideways (see travels_sideways).
+  void begin_transfer() { in_transfer_ = open_; }
+  bool in_transfer() const { return in_transfer_; }
+  /// A cup let go of the piece: FL before the transfer began, FM after.
+  void record_cup_loss(int cup, double t_s, const std::string& why);
   /// A second object came along (outranks a cup failure).
   void record_double_lift(FmlCause cause, double t_s, std::string reason);
 
  private:
   GroundTruth truth_;
   bool open_ = false;
+  bool in_transfer_ = false;
 };
 
 }  // namespace pickcell::sim
