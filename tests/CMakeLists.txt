@@ -46,6 +46,12 @@ pickcell_test(drivers_tests
   drivers/transfer_loads_test.cpp
   drivers/sim_world_test.cpp
 )
+# Table I over 1000 trials per recipe and seed: about a minute, labelled slow
+# (`ctest -LE slow` leaves it out).
+add_executable(sim_table_i_tests drivers/sim_table_i_test.cpp)
+target_link_libraries(sim_table_i_tests PRIVATE pickcell_drivers pickcell_test_support
+                                                pickcell_warnings GTest::gtest_main)
+gtest_discover_tests(sim_table_i_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS slow TIMEOUT 300)
 pickcell_test(db_tests
   db/access_store_test.cpp
   db/cycle_recovery_test.cpp

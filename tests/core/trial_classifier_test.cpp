@@ -204,9 +204,16 @@ TEST(TrialClassifier, RecallAndPrecisionPerClassAndRecipe) {
   for (const auto& [name, seed] : runs) {
     const Recipe recipe = test::recipe(name);
     sim::SimRig rig(recipe, seed);
+    // One pick before the scored ones: the cycle learns the stack's piece
+    // thickness from the drop between two captures, and a fresh process's
+    // first trial has no expected mass, so it cannot be judged a double lift
+    // (WithoutAnExpectedMassNoDoubleLiftIsJudged). A cell that has picked
+    // once has one.
+    rig.cycle.run_trial(recipe, kTrials);
     int confusion[5][5] = {};  // truth (S, FL, FM, FML, none) × classified
     for (int i = 0; i < kTrials; ++i) {
       const TrialRecord record = rig.cycle.run_trial(recipe, static_cast<std::uint64_t>(i));
+      EXPECT_GT(record.expected_mass_kg, 0.0) << name << " trial " << i;
       const auto truth = rig.cell.world().ground_truth().outcome;
       const int t = truth == sim::GroundTruth::Outcome::kS     ? 0
                     : truth == sim::GroundTruth::Outcome::kFL  ? 1

@@ -80,3 +80,24 @@ TEST(CupSeal, ARimOffTheSurfaceGivesTheOpenLeak) {
 
 }  // namespace
 }  // namespace pickcell::sim
+
+namespace pickcell::sim {
+namespace {
+
+// A peel at the lip takes from what it follows: ridges it followed with
+// little to spare open channels first.
+TEST(CupSeal, ALipThatFollowsLessOpensChannelsOverTheTallerRidges) {
+  const SimHardware hw;
+  std::array<double, kRimSamples> deviation{};
+  deviation.fill(0.5e-3);
+  deviation[3] = 2.8e-3;  // one ridge the lip follows with 0.2 mm to spare
+  const double segment = 0.01;
+  EXPECT_DOUBLE_EQ(channel_leak_m2(deviation, 3.0e-3, segment, hw), hw.micro_leak_m2);
+  const double peeled = channel_leak_m2(deviation, 2.0e-3, segment, hw);
+  EXPECT_NEAR(peeled, hw.micro_leak_m2 + 0.5 * 0.8e-3 * segment, 1e-12);
+  EXPECT_GT(channel_leak_m2(deviation, 0.2e-3, segment, hw), peeled * 10.0);
+  EXPECT_LE(channel_leak_m2(deviation, -1.0, segment, hw), hw.open_leak_m2);
+}
+
+}  // namespace
+}  // namespace pickcell::sim

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 
 #include "sim_runs.hpp"
@@ -86,25 +87,73 @@ TEST(SimSensitivity, MorePistonPressureRaisesFmlUnderTheFlatGrasp) {
   Recipe soft = test::recipe("belly-flat");
   Recipe hard = soft;
   hard.gripper.piston.pressure_pa = 3.0e5;
-  EXPECT_GT(test::run_sim(hard, 150, 3).count("FML"), test::run_sim(soft, 150, 3).count("FML") + 5);
+  EXPECT_GE(
+      test::standard_errors_apart(test::run_sim(hard, 200, 3), test::run_sim(soft, 200, 3), "FML"),
+      2.0);
 }
 
 TEST(SimSensitivity, CupsPartlyOffTheMeatLeak) {
   Recipe wide = test::recipe("belly-rolling");
   wide.gripper.spacing_m = 0.30;  // the outer cups reach past a 550 mm belly's ends
-  const auto counts = test::run_sim(wide, 40, 4);
-  EXPECT_GE(counts.rate("FL"), 0.8);
+  const auto wide_run = test::run_sim(wide, 60, 4);
+  EXPECT_GE(wide_run.rate("FL"), 0.8);
+  EXPECT_GE(test::standard_errors_apart(wide_run,
+                                        test::run_sim(test::recipe("belly-rolling"), 60, 4), "FL"),
+            2.0);
 }
 
+// The swing peels partly sealed lips the same way whichever strategy lifted
+// the piece: a harsher transfer raises FM under both.
 TEST(SimSensitivity, HigherTransferAccelerationRaisesFm) {
   CycleSettings gentle;
   CycleSettings harsh;
-  harsh.transfer.acceleration_m_per_s2 = 12.0;
-  harsh.transfer.speed_m_per_s = 2.0;
+  harsh.transfer.acceleration_m_per_s2 = 6.0;
+  for (const char* name : {"belly-flat", "belly-rolling"}) {
+    const Recipe recipe = test::recipe(name);
+    const auto high = test::run_sim(recipe, 200, 5, harsh);
+    const auto low = test::run_sim(recipe, 200, 5, gentle);
+    std::printf("%s: FM %d at 6 m/s2, %d at 3 m/s2 of 200\n", name, high.count("FM"),
+                low.count("FM"));
+    EXPECT_GE(test::standard_errors_apart(high, low, "FM"), 2.0) << name;
+  }
+}
+
+/// Runs the flat grasp on a world whose hardware differs from the default.
+test::OutcomeCounts run_flat_with(const sim::SimHardware& hardware, int trials,
+                                  std::uint64_t seed) {
   const Recipe recipe = test::recipe("belly-flat");
-  EXPECT_GE(test::standard_errors_apart(test::run_sim(recipe, 300, 5, harsh),
-                                        test::run_sim(recipe, 300, 5, gentle), "FM"),
-            2.0);
+  sim::SimConfig config = sim::SimRig::config_for(recipe, seed);
+  config.hardware = hardware;
+  sim::SimCell cell(config, 0.0);
+  cell.apply_recipe(recipe);
+  cell.start();
+  const RasterEdgeModel edge_model;
+  PickCycle cycle(cell.ports(), CycleSettings{}, edge_model);
+  test::OutcomeCounts counts;
+  for (int i = 0; i < trials; ++i) {
+    cycle.run_trial(recipe, static_cast<std::uint64_t>(i));
+    const sim::GroundTruth truth = cell.world().ground_truth();
+    counts.by_class[std::string(sim::to_string(truth.outcome))]++;
+    counts.fml_box += truth.fml_cause == sim::FmlCause::kBox ? 1 : 0;
+    ++counts.trials;
+  }
+  return counts;
+}
+
+// The box comes along rarely because its ribbed floor leaks, not because a
+// box never can: a floor that sealed like a piece would let it come along.
+TEST(SimSensitivity, ABoxFloorSealedLikeAPieceLetsTheBoxComeAlong) {
+  sim::SimHardware sealed_floor;
+  sealed_floor.box_floor_seal_share = 1.0;
+  const auto sealed = run_flat_with(sealed_floor, 300, 6);
+  const auto ribbed = run_flat_with(sim::SimHardware{}, 300, 6);
+  std::printf("box came along: %d of 300 on a sealed floor, %d on the ribbed one\n", sealed.fml_box,
+              ribbed.fml_box);
+  const double p = static_cast<double>(sealed.fml_box) / sealed.trials;
+  const double q = static_cast<double>(ribbed.fml_box) / ribbed.trials;
+  const double se = std::sqrt(p * (1 - p) / sealed.trials + q * (1 - q) / ribbed.trials);
+  EXPECT_GE(p - q, 2.0 * se);
+  EXPECT_LE(q, 0.01);
 }
 
 /// Cuts the vacuum supply when the transfer starts.
@@ -138,6 +187,7 @@ TEST(SimFaults, VacuumSupplyLossMidTransferDropsThePieceAndTheTrialSaysSo) {
       move_end = p.end_s;
     }
   }
+  ASSERT_GT(move_end, move_start);  // the move happened
   float start_level = 0.0f, end_level = 1e9f;
   for (const auto& s : record.vacuum) {
     if (s.cup != 1) continue;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 namespace pickcell::sim {
 namespace {
 
@@ -35,6 +37,36 @@ TEST(TransferLoads, AFlopperOrHeavierLoadSwingsHarderAndFewerCupsShareIt) {
             transfer_loads({4.0, 0.5}, a, 3, hw).per_cup_n * 5.0);
   EXPECT_NEAR(transfer_loads({4.0, 0.5}, a, 2, hw).per_cup_n,
               1.5 * transfer_loads({4.0, 0.5}, a, 3, hw).per_cup_n, 1e-9);
+}
+
+TEST(SwingShares, TheSheetBeyondEachEndCupSwingsAboutItsLip) {
+  const BoxStack box(BoxSpec{});
+  const MeatPiece& piece = box.top();
+  GripperSpec gripper;
+  const auto centers = gripper.cup_centers_tool();
+  std::size_t low = 0, high = 0, middle = 0;
+  for (std::size_t i = 0; i < kCupCount; ++i) {
+    if (centers[i].x() < centers[low].x()) low = i;
+    if (centers[i].x() > centers[high].x()) high = i;
+  }
+  while (middle == low || middle == high) ++middle;
+  // The outline's centre along the piece's own x: the grasp in the middle.
+  double lo = 1e9, hi = -1e9;
+  for (const Vec2& v : piece.shape.outline) {
+    lo = std::min(lo, v.x());
+    hi = std::max(hi, v.x());
+  }
+  auto over = [&](double along_m) {
+    return Pose(piece.X_base_piece * Eigen::Translation3d(0.5 * (lo + hi) + along_m, 0.0, 0.05));
+  };
+  const auto centred = swing_shares(piece, over(0.0), gripper);
+  EXPECT_NEAR(centred[low] + centred[high], 1.0, 1e-9);
+  EXPECT_EQ(centred[middle], 0.0);
+  EXPECT_NEAR(centred[low], centred[high], 0.2);
+  // Grasped near one end, the long sheet hangs beyond the other end cup.
+  const auto shifted = swing_shares(piece, over(0.1), gripper);
+  EXPECT_GT(shifted[low], 0.8);
+  EXPECT_GT(shifted[low], centred[low] + 0.25);
 }
 
 }  // namespace

@@ -83,11 +83,11 @@ void SimWorld::update_contact(std::size_t i, const Vec3& rim_center) {
   if (contact.compression_m <= 0.0) return open();
   cup.compression_m = contact.compression_m;
   cup.contact_force_n = contact_force_n(contact.compression_m, g, hw);
-  const SealLeak seal =
-      seal_leak(contact.profile, lip_compliance_m(cup.contact_force_n, cup.vacuum_pa, hw),
-                rim_segment_m(g.cup), hw);
+  cup.seal_compliance_m = lip_compliance_m(cup.contact_force_n, cup.vacuum_pa, hw);
+  const SealLeak seal = seal_leak(contact.profile, cup.seal_compliance_m, rim_segment_m(g.cup), hw);
   cup.leak_m2 = seal.leak_m2;
   cup.worst_excess_m = seal.worst_excess_m;
+  cup.rim_deviation_m = seal.deviation_m;
 }
 
 void SimWorld::update_cup(std::size_t i, const Vec3& rim_center) {
@@ -128,6 +128,7 @@ void SimWorld::begin_lift_when_rising() {
   }
   if (state_ == PieceState::kResting && holding > 0 && rise_sum > 0.0) {
     state_ = PieceState::kPeeling;
+    swing_share_ = swing_shares(box_.top(), X_base_tool_, config_.gripper);
     grasp_squeeze_n_ = 0.0;
     for (std::size_t i = 0; i < kCupCount; ++i) {
       grasp_squeeze_n_ += cups_[i].contact_force_n;
@@ -188,8 +189,9 @@ void SimWorld::update_lift_loads(int holding) {
   const double tilt = std::acos(std::clamp(X_base_tool_.rotation().col(2).z(), -1.0, 1.0));
   // The air-tight fraction grows with the squeeze of the pistons at the grasp.
   const double squeeze = grasp_squeeze_n_ / (kCupCount * reference_piston_force_n());
+  const double floor_seal = box_.below_top() == nullptr ? hw.box_floor_seal_share : 1.0;
   const LiftPiece lifted{piece.mass_kg, piece.area_m2,
-                         pocket_sealed_fraction(piece.underside_seal, squeeze),
+                         floor_seal * pocket_sealed_fraction(piece.underside_seal, squeeze),
                          product_physics(config_.product).floppiness};
   std::array<LiftStrip, kCupCount> strips;
   for (std::size_t i = 0; i < kCupCount; ++i) strips[i] = cups_[i].strip;
@@ -237,9 +239,19 @@ void SimWorld::update_transfer_loads(int holding) {
   const HangingLoad hanging{box_.top().mass_kg + below_kg,
                             product_physics(config_.product).floppiness};
   const TransferLoads loads = transfer_loads(hanging, acceleration_, holding, hw);
+  // The swinging sheet peels each lip open at its edge: a cup sealed with
+  // little to spare (a ridge the lip only just follows) opens a channel there.
   for (std::size_t i = 0; i < kCupCount; ++i) {
     Cup& cup = cups_[i];
     if (!cup.gripping) continue;
+    // Each lip peels under its share of the swing: the end cup with the most
+    // sheet hanging beyond it the most.
+    const double peel_opening_m = hw.lip_peel_per_n * loads.swing_n * swing_share_[i];
+    if (peel_opening_m > 0.0) {
+      cup.leak_m2 = std::max(
+          cup.leak_m2, channel_leak_m2(cup.rim_deviation_m, cup.seal_compliance_m - peel_opening_m,
+                                       rim_segment_m(config_.gripper.cup), hw));
+    }
     const double pull_off = cup_pull_off_n(cup.vacuum_pa, config_.gripper.cup, hw);
     if (loads.per_cup_n > pull_off && cup.valve) {
       fail_cup(i, "load " + std::to_string(static_cast<int>(loads.per_cup_n)) + " N over holding " +

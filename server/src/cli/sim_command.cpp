@@ -43,6 +43,7 @@ int run_sim(const SimOptions& options) {
       bool verbose;
       const SignalThresholds* classify;  ///< null: no classification
       std::map<std::string, int> counts{{"S", 0}, {"FL", 0}, {"FM", 0}, {"FML", 0}, {"none", 0}};
+      std::map<std::string, int> fml_causes{{"piece_below", 0}, {"box", 0}};
       std::map<std::string, int> classified{
           {"S", 0}, {"FL", 0}, {"FM", 0}, {"FML", 0}, {"aborted", 0}};
       std::map<std::string, std::map<std::string, int>> confusion;  // truth → classified
@@ -54,6 +55,7 @@ int run_sim(const SimOptions& options) {
         const sim::GroundTruth truth = world.ground_truth();
         const std::string truth_name(sim::to_string(truth.outcome));
         counts[truth_name]++;
+        if (truth.fml_cause) fml_causes[std::string(sim::to_string(*truth.fml_cause))]++;
         if (classify) {
           // Exactly what the server's trial writer does with a record.
           const std::string verdict(to_string(classify_trial(record, *classify).outcome));
@@ -87,6 +89,7 @@ int run_sim(const SimOptions& options) {
                               {"FML", counts["FML"]}}},
                             {"unfinished", counts["none"]},
                             {"mean_cycle_s", mean_cycle}};
+      out["fml_causes"] = tally.fml_causes;  // what came along in the FMLs
       if (options.classify) {
         out["classified"] = tally.classified;
         out["confusion"] = tally.confusion;

@@ -16,6 +16,16 @@ double rim_segment_m(const SuctionCupSpec& cup) {
   return std::numbers::pi * 0.25 * (cup.major_axis_m + cup.minor_axis_m) * 2.0 / kRimSamples;
 }
 
+double channel_leak_m2(const std::array<double, kRimSamples>& deviation_m, double compliance_m,
+                       double rim_segment_m, const SimHardware& hw) {
+  double leak = hw.micro_leak_m2;
+  for (const double deviation : deviation_m) {
+    const double excess = deviation - compliance_m;
+    if (excess > 0.0) leak += 0.5 * excess * rim_segment_m;  // a triangular channel under the lip
+  }
+  return std::min(leak, hw.open_leak_m2);
+}
+
 SealLeak seal_leak(const RimProfile& rim, double compliance_m, double rim_segment_m,
                    const SimHardware& hw) {
   // The bellows tilt to the least-squares plane of the surface under the rim.
@@ -31,18 +41,16 @@ SealLeak seal_leak(const RimProfile& rim, double compliance_m, double rim_segmen
   }
   Vec3 plane = Vec3::Zero();
   if (meat_points >= 3) plane = normal.ldlt().solve(rhs);
-  double leak = hw.micro_leak_m2;
-  double worst = 0.0;
+  SealLeak seal;
   for (int k = 0; k < kRimSamples; ++k) {
     const double fit = plane.x() + plane.y() * rim.points[k].x() + plane.z() * rim.points[k].y();
     // Off the meat, the lip hangs over the piece's edge: the gap is the drop to what is below.
-    const double deviation =
+    seal.deviation_m[k] =
         rim.on_meat[k] && meat_points >= 3 ? std::abs(rim.points[k].z() - fit) : rim.edge_drop_m;
-    const double excess = deviation - compliance_m;
-    if (excess > 0.0) leak += 0.5 * excess * rim_segment_m;  // a triangular channel under the lip
-    worst = std::max(worst, excess);
+    seal.worst_excess_m = std::max(seal.worst_excess_m, seal.deviation_m[k] - compliance_m);
   }
-  return {std::min(leak, hw.open_leak_m2), worst};
+  seal.leak_m2 = channel_leak_m2(seal.deviation_m, compliance_m, rim_segment_m, hw);
+  return seal;
 }
 
 }  // namespace pickcell::sim

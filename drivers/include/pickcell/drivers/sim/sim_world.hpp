@@ -32,6 +32,7 @@
 #include "pickcell/core/ports/vacuum_system.hpp"
 #include "pickcell/core/recipe.hpp"
 #include "pickcell/drivers/sim/meat/box_stack.hpp"
+#include "pickcell/drivers/sim/meat/cup_seal.hpp"
 #include "pickcell/drivers/sim/meat/lift_loads.hpp"
 #include "pickcell/drivers/sim/meat/referee.hpp"
 #include "pickcell/drivers/sim/meat/sim_hardware.hpp"
@@ -115,6 +116,10 @@ class SimWorld {
     double compression_at_grip = 0.0;
     LiftStrip strip;              ///< its strip of the piece during the lift
     double worst_excess_m = 0.0;  ///< tallest ridge beyond what the lip follows
+    /// The surface's stand-off at each rim point and the lip's compliance, as
+    /// last sealed: what a peel at the lip has to open.
+    std::array<double, kRimSamples> rim_deviation_m{};
+    double seal_compliance_m = 0.0;
     // The seal is recomputed only when the tool moved or the vacuum changed.
     Pose seal_tool_pose = Pose(Eigen::Translation3d(0.0, 0.0, 1e9));
     double seal_vacuum_pa = -1.0;
@@ -145,6 +150,8 @@ class SimWorld {
   bool lower_piece_attached_ = false;
   double carried_rise_m_ = 0.0;
   double grasp_squeeze_n_ = 0.0;
+  /// Each cup's share of the swinging sheet (swing_shares, at the lift's start).
+  std::array<double, kCupCount> swing_share_{};
   std::array<Cup, kCupCount> cups_{};
   std::vector<VacuumSample> samples_;
   BoundedQueue<VacuumSample>* live_tap_ = nullptr;

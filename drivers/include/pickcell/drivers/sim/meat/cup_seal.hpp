@@ -29,7 +29,14 @@ struct RimProfile {
 struct SealLeak {
   double leak_m2 = 0.0;         ///< total channel area, micro leak included, open leak at most
   double worst_excess_m = 0.0;  ///< tallest deviation beyond what the lip follows
+  /// How far the surface stands off the bellows' plane at each rim point (the
+  /// drop where the rim hangs past the edge): what a lip must follow there.
+  std::array<double, kRimSamples> deviation_m{};
 };
+
+/// The channels under a lip of the given compliance over rim deviations.
+double channel_leak_m2(const std::array<double, kRimSamples>& deviation_m, double compliance_m,
+                       double rim_segment_m, const SimHardware& hw);
 
 /// How high a ridge the lip follows: more when the cup is pressed harder, and
 /// as the vacuum draws the meat into the lip.

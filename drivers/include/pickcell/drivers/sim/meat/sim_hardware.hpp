@@ -20,7 +20,7 @@ struct SimHardware {
   double micro_leak_m2 = 2e-7;  ///< a perfect seal still leaks a little
   double open_leak_m2 = 4e-4;   ///< cup off the surface
   double bellows_stiffness_n_per_m = 3000.0;
-  double lip_compliance_m = 0.003;        ///< ridge height the lip follows unloaded
+  double lip_compliance_m = 0.0034;       ///< ridge height the lip follows unloaded
   double lip_compliance_per_n = 3.3e-5;   ///< more under contact force (3 mm at 92 N)
   double lip_compliance_per_pa = 3.3e-8;  ///< and as vacuum draws the meat in (2 mm at 60 kPa)
   double effective_area_fraction = 0.8;
@@ -36,6 +36,14 @@ struct SimHardware {
   double peel_share = 0.3;
   /// How much sealing each piece that lay on a lower piece adds to its pocket.
   double pressed_seal_gain = 1.0;
+  /// The box floor has drain ribs and is never pressed flat by pieces on it: a
+  /// piece's underside seals only this share against it of what it seals
+  /// against another piece, so the pocket to the floor leaks.
+  double box_floor_seal_share = 0.45;
+  /// How far the swinging sheet's peel lifts a lip at its edge, per newton of
+  /// swing load on the cup (1.5 mm at 100 N): a cup sealed with little to
+  /// spare opens a channel there.
+  double lip_peel_per_n = 1.5e-5;
   double sensor_noise_pa = 250.0;
   double payload_noise_kg = 0.03;
   /// A cup whose vacuum reaches this has drawn the meat onto its lip and

@@ -3,7 +3,11 @@
 // its weight under the vertical acceleration, and the swing of the overhanging
 // sheet under the horizontal one.
 
+#include <array>
+
 #include "pickcell/core/geometry.hpp"
+#include "pickcell/core/gripper.hpp"
+#include "pickcell/drivers/sim/meat/box_stack.hpp"
 #include "pickcell/drivers/sim/meat/sim_hardware.hpp"
 
 namespace pickcell::sim {
@@ -23,5 +27,13 @@ struct TransferLoads {
 
 TransferLoads transfer_loads(const HangingLoad& load, const Vec3& acceleration_m_per_s2,
                              int holding, const SimHardware& hw);
+
+/// How the swing of the sheet is shared among the cups: the sheet beyond an
+/// end cup (along the rod, past its rim) swings about that cup's lip, while
+/// the sheet between cups is carried on both sides. Each cup's share is its
+/// overhanging area over all the overhanging area (equal shares when nothing
+/// overhangs). The gripper is at `X_base_tool` over the piece as it lies.
+std::array<double, kCupCount> swing_shares(const MeatPiece& piece, const Pose& X_base_tool,
+                                           const GripperSpec& gripper);
 
 }  // namespace pickcell::sim
