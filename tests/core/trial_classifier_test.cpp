@@ -145,6 +145,31 @@ TEST(TrialClassifier, OneCupLostInTheLiftLeavesTheOthersCarrying) {
   EXPECT_EQ(classify_trial(synthetic_trial(one_lost, 9.0), th).outcome, TrialOutcome::kFML);
 }
 
+// A cup short of H1 but above the loss level H1 - h1: whether it held the
+// piece shows in when its level falls to the open-cup level.
+TEST(TrialClassifier, ACupShortOfTheSealLevelHeldIfItStayedOnThePieceThroughTheLift) {
+  const SignalThresholds th;  // H1 6 kPa, lost below 4 kPa
+  auto weak = [](double from_s) {
+    return [from_s](int c, double t) {
+      if (c != 2) return rise(t);
+      return t < 0.3 ? 0.0f : (t > from_s ? 300.0f : 5000.0f);
+    };
+  };
+  const Classification steady = classify_trial(synthetic_trial(weak(9.0), 4.1), th);
+  EXPECT_EQ(steady.outcome, TrialOutcome::kFL);  // never sealed, never carried
+  EXPECT_EQ(steady.cup, 2);
+  const Classification in_move = classify_trial(synthetic_trial(weak(2.2), 4.1), th);
+  EXPECT_EQ(in_move.outcome, TrialOutcome::kFM) << in_move.reason;
+  EXPECT_EQ(in_move.cup, 2);
+  EXPECT_EQ(in_move.phase, Phase::kMove);
+  EXPECT_NEAR(in_move.t_s, 2.2, 0.01);
+  // Off the meat in the lift: it never held.
+  EXPECT_EQ(classify_trial(synthetic_trial(weak(1.4), 4.1), th).outcome, TrialOutcome::kFL);
+  // Below the loss level all along: never sealed, whatever follows.
+  auto low = [](int c, double t) { return c == 2 ? (t > 2.2 ? 300.0f : 3000.0f) : rise(t); };
+  EXPECT_EQ(classify_trial(synthetic_trial(low, 4.1), th).outcome, TrialOutcome::kFL);
+}
+
 TEST(TrialClassifier, WithoutAnExpectedMassNoDoubleLiftIsJudged) {
   auto good = [](int, double t) { return rise(t); };
   TrialRecord r = synthetic_trial(good, 8.5);
@@ -179,9 +204,16 @@ TEST(TrialClassifier, RecallAndPrecisionPerClassAndRecipe) {
   for (const auto& [name, seed] : runs) {
     const Recipe recipe = test::recipe(name);
     sim::SimRig rig(recipe, seed);
+    // One pick before the scored ones: the cycle learns the stack's piece
+    // thickness from the drop between two captures, and a fresh process's
+    // first trial has no expected mass, so it cannot be judged a double lift
+    // (WithoutAnExpectedMassNoDoubleLiftIsJudged). A cell that has picked
+    // once has one.
+    rig.cycle.run_trial(recipe, kTrials);
     int confusion[5][5] = {};  // truth (S, FL, FM, FML, none) × classified
     for (int i = 0; i < kTrials; ++i) {
       const TrialRecord record = rig.cycle.run_trial(recipe, static_cast<std::uint64_t>(i));
+      EXPECT_GT(record.expected_mass_kg, 0.0) << name << " trial " << i;
       const auto truth = rig.cell.world().ground_truth().outcome;
       const int t = truth == sim::GroundTruth::Outcome::kS     ? 0
                     : truth == sim::GroundTruth::Outcome::kFL  ? 1

@@ -83,11 +83,11 @@ void SimWorld::update_contact(std::size_t i, const Vec3& rim_center) {
   if (contact.compression_m <= 0.0) return open();
   cup.compression_m = contact.compression_m;
   cup.contact_force_n = contact_force_n(contact.compression_m, g, hw);
-  const SealLeak seal =
-      seal_leak(contact.profile, lip_compliance_m(cup.contact_force_n, cup.vacuum_pa, hw),
-                rim_segment_m(g.cup), hw);
+  cup.seal_compliance_m = lip_compliance_m(cup.contact_force_n, cup.vacuum_pa, hw);
+  const SealLeak seal = seal_leak(contact.profile, cup.seal_compliance_m, rim_segment_m(g.cup), hw);
   cup.leak_m2 = seal.leak_m2;
   cup.worst_excess_m = seal.worst_excess_m;
+  cup.rim_deviation_m = seal.deviation_m;
 }
 
 void SimWorld::update_cup(std::size_t i, const Vec3& rim_center) {
@@ -128,6 +128,7 @@ void SimWorld::begin_lift_when_rising() {
   }
   if (state_ == PieceState::kResting && holding > 0 && rise_sum > 0.0) {
     state_ = PieceState::kPeeling;
+    swing_share_ = swing_shares(box_.top(), X_base_tool_, config_.gripper);
     grasp_squeeze_n_ = 0.0;
     for (std::size_t i = 0; i < kCupCount; ++i) {
       grasp_squeeze_n_ += cups_[i].contact_force_n;
@@ -178,10 +179,7 @@ void SimWorld::fail_cup(std::size_t i, const std::string& why) {
   cup.strip.gripping = false;
   cup.lost = true;
   cup.leak_m2 = config_.hardware.open_leak_m2;
-  const bool lifted = lift_done_;
-  record(lifted ? TrialOutcome::kFM : TrialOutcome::kFL, static_cast<int>(i),
-         "cup " + std::to_string(i) + " lost vacuum " +
-             (lifted ? "during the motion" : "during the lift") + ": " + why);
+  referee_.record_cup_loss(static_cast<int>(i), t_s_, why);
 }
 
 void SimWorld::update_lift_loads(int holding) {
@@ -191,8 +189,9 @@ void SimWorld::update_lift_loads(int holding) {
   const double tilt = std::acos(std::clamp(X_base_tool_.rotation().col(2).z(), -1.0, 1.0));
   // The air-tight fraction grows with the squeeze of the pistons at the grasp.
   const double squeeze = grasp_squeeze_n_ / (kCupCount * reference_piston_force_n());
+  const double floor_seal = box_.below_top() == nullptr ? hw.box_floor_seal_share : 1.0;
   const LiftPiece lifted{piece.mass_kg, piece.area_m2,
-                         pocket_sealed_fraction(piece.underside_seal, squeeze),
+                         floor_seal * pocket_sealed_fraction(piece.underside_seal, squeeze),
                          product_physics(config_.product).floppiness};
   std::array<LiftStrip, kCupCount> strips;
   for (std::size_t i = 0; i < kCupCount; ++i) strips[i] = cups_[i].strip;
@@ -240,9 +239,19 @@ void SimWorld::update_transfer_loads(int holding) {
   const HangingLoad hanging{box_.top().mass_kg + below_kg,
                             product_physics(config_.product).floppiness};
   const TransferLoads loads = transfer_loads(hanging, acceleration_, holding, hw);
+  // The swinging sheet peels each lip open at its edge: a cup sealed with
+  // little to spare (a ridge the lip only just follows) opens a channel there.
   for (std::size_t i = 0; i < kCupCount; ++i) {
     Cup& cup = cups_[i];
     if (!cup.gripping) continue;
+    // Each lip peels under its share of the swing: the end cup with the most
+    // sheet hanging beyond it the most.
+    const double peel_opening_m = hw.lip_peel_per_n * loads.swing_n * swing_share_[i];
+    if (peel_opening_m > 0.0) {
+      cup.leak_m2 = std::max(
+          cup.leak_m2, channel_leak_m2(cup.rim_deviation_m, cup.seal_compliance_m - peel_opening_m,
+                                       rim_segment_m(config_.gripper.cup), hw));
+    }
     const double pull_off = cup_pull_off_n(cup.vacuum_pa, config_.gripper.cup, hw);
     if (loads.per_cup_n > pull_off && cup.valve) {
       fail_cup(i, "load " + std::to_string(static_cast<int>(loads.per_cup_n)) + " N over holding " +
@@ -296,6 +305,12 @@ void SimWorld::take_samples() {
 
 void SimWorld::step() {
   t_s_ += sample_period_s();
+  // The tool's travel this tick: once it carries the lifted piece sideways,
+  // the lift is over and the transfer has begun.
+  const Vec3 tool_step = X_base_tool_.translation() - last_tool_position_m_;
+  last_tool_position_m_ = X_base_tool_.translation();
+  if (state_ != PieceState::kResting && holding_cups() > 0 && travels_sideways(tool_step))
+    referee_.begin_transfer();
   const auto centers = config_.gripper.cup_centers_tool();
   for (std::size_t i = 0; i < kCupCount; ++i)
     update_cup(i, X_base_tool_ * Vec3(centers[i].x(), centers[i].y(), 0.0));

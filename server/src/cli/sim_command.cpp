@@ -43,6 +43,7 @@ int run_sim(const SimOptions& options) {
       bool verbose;
       const SignalThresholds* classify;  ///< null: no classification
       std::map<std::string, int> counts{{"S", 0}, {"FL", 0}, {"FM", 0}, {"FML", 0}, {"none", 0}};
+      std::map<std::string, int> fml_causes{{"piece_below", 0}, {"box", 0}};
       std::map<std::string, int> classified{
           {"S", 0}, {"FL", 0}, {"FM", 0}, {"FML", 0}, {"aborted", 0}};
       std::map<std::string, std::map<std::string, int>> confusion;  // truth → classified
@@ -59,6 +60,7 @@ int run_sim(const SimOptions& options) {
         counts[truth_name]++;
         attempts[record.attempts()]++;
         if (truth.outcome == TrialOutcome::kS) succeeded_after[record.attempts()]++;
+        if (truth.fml_cause) fml_causes[std::string(sim::to_string(*truth.fml_cause))]++;
         if (classify) {
           // Exactly what the server's trial writer does with a record.
           const std::string verdict(to_string(classify_trial(record, *classify).outcome));
@@ -107,6 +109,7 @@ int run_sim(const SimOptions& options) {
       }
       out["attempts"] = attempts;
       out["succeeded_after"] = succeeded;
+      out["fml_causes"] = tally.fml_causes;  // what came along in the FMLs
       if (options.classify) {
         out["classified"] = tally.classified;
         out["confusion"] = tally.confusion;
