@@ -154,6 +154,29 @@ test("an operator runs three trials and follows them to the trial record", async
     await page.getByRole("img", { name: "Failure rates by class, stacked" }).first().waitFor();
     await page.screenshot({ path: join(shots, "statistics.png"), fullPage: true });
   });
+  await t.test("a regrasped trial lists its released attempts, and the statistics count attempts", async () => {
+    await adminApi("POST", "/cycles", { recipe: "belly-flat-regrasp", trials: 12 });
+    for (let i = 0; i < 1200; i++) {
+      const cell = await adminApi("GET", "/cell");
+      if (cell.state === "Complete") break;
+      await new Promise((r) => setTimeout(r, 50));
+    }
+    const { trials } = await adminApi("GET", "/trials?recipe=belly-flat-regrasp&limit=50");
+    assert.equal(trials.length, 12);
+    const regrasped = trials.find((t) => t.attempts > 1);
+    assert.ok(regrasped, "no trial of 12 needed a second attempt");
+    await page.goto(`${base}/#/trials/${regrasped.id}`);
+    const attempts = page.locator("#trial-attempts");
+    await attempts.waitFor();
+    assert.match(await attempts.textContent(), new RegExp(`Attempts: ${regrasped.attempts}`));
+    assert.equal(await attempts.locator("tbody tr").count(), regrasped.attempts - 1);
+    await page.getByRole("img", { name: "Recorded vacuum trace" }).waitFor();
+    await page.screenshot({ path: join(shots, "trial-regrasp.png"), fullPage: true });
+    await page.getByRole("link", { name: "Statistics" }).click();
+    const table = page.getByRole("table", { name: "Attempts by recipe" });
+    await table.waitFor();
+    assert.match(await table.textContent(), /belly-flat-regrasp/);
+  });
   await page.context().close();
 });
 
