@@ -30,6 +30,15 @@ if(PICKCELL_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Under ASan, Eigen stops trusting glibc's 16-byte malloc alignment and frees
+# its aligned vectors by its own offset scheme (Memory.h, __SANITIZE_ADDRESS__).
+# Debian's PCL is built without ASan and allocates the same point vectors with
+# plain malloc, so a cloud that PCL fills and our code frees would be freed
+# the wrong way. Keep Eigen's release-build choice in the sanitized builds.
+if(PICKCELL_SANITIZE OR PICKCELL_FUZZ)
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
 # Only the PCL modules we use: common (types), io (PCD/PLY), surface (ConcaveHull reference).

@@ -268,7 +268,13 @@ TEST_F(HostileInput, TenThousandHostileRequestsLeaveTheMemoryBounded) {
       "after, growth %.2f MB\n",
       refused, before / 1e6, after / 1e6, (after - before) / 1e6);
   EXPECT_EQ(refused, 10000);
+#if defined(__SANITIZE_ADDRESS__)
+  // ASan holds freed blocks in its quarantine (256 MB) and adds shadow pages:
+  // the RSS bound is checked in the release build, not here.
+  std::printf("RSS bound not checked under AddressSanitizer\n");
+#else
   EXPECT_LT(after - before, 20e6);
+#endif
   expect_alive("the hostile mix");
 }
 
