@@ -73,6 +73,14 @@ void PickCycle::request_abort() {
   ports_.robot.stop();
 }
 
+void PickCycle::release_cups() {
+  for (std::size_t c = 0; c < ports_.vacuum.cup_count(); ++c) {
+    ports_.vacuum.set_valve(c, false);
+    ports_.vacuum.blow_off(c);
+  }
+  ports_.clock.wait_for(settings_.blow_off_s);
+}
+
 void PickCycle::clear_requests() {
   abort_ = false;
   stop_ = false;
@@ -198,11 +206,7 @@ TrialRecord PickCycle::run_trial(const Recipe& recipe, std::uint64_t index,
     // when the tool rises, or the piece would come up half held.
     {
       PhaseScope phase(Phase::kRelease, record, ports_, observer);
-      for (std::size_t c = 0; c < ports_.vacuum.cup_count(); ++c) {
-        ports_.vacuum.set_valve(c, false);
-        ports_.vacuum.blow_off(c);
-      }
-      ports_.clock.wait_for(settings_.blow_off_s);
+      release_cups();
     }
     {
       // Back to where the trial started, out of the camera's view, for the new capture.
@@ -259,11 +263,7 @@ TrialRecord PickCycle::run_trial(const Recipe& recipe, std::uint64_t index,
   if (status != PortStatus::kOk) return motion_failed(status);
   {
     PhaseScope phase(Phase::kRelease, record, ports_, observer);
-    for (std::size_t c = 0; c < ports_.vacuum.cup_count(); ++c) {
-      ports_.vacuum.set_valve(c, false);
-      ports_.vacuum.blow_off(c);
-    }
-    ports_.clock.wait_for(settings_.blow_off_s);
+    release_cups();
   }
   {
     PhaseScope phase(Phase::kReturn, record, ports_, observer);

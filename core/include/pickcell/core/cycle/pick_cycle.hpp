@@ -70,6 +70,9 @@ class PickCycle {
   bool stop_requested() const { return stop_.load(); }
 
  private:
+  /// Every valve off with a blow-off, then the blow-off time: the piece is let go.
+  void release_cups();
+
   CellPorts ports_;
   CycleSettings settings_;
   const EdgeModel& edge_model_;
