@@ -28,6 +28,7 @@ add_library(pickcell_drivers
   src/ur/rtde_protocol.cpp
   src/ur/script_sender.cpp
   src/ur/tcp_link.cpp
+  src/ur/ur_io_vacuum.cpp
   src/ur/ur_robot_arm.cpp
   src/sim/meat/box_stack.cpp
   src/sim/meat/camera_render.cpp

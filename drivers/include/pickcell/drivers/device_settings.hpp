@@ -27,6 +27,8 @@
 #include "pickcell/drivers/genicam/genicam_color_camera.hpp"
 #include "pickcell/drivers/iolink_modbus/iolink_vacuum.hpp"
 #include "pickcell/drivers/smart_cup_serial/serial_chamber_sensor.hpp"
+#include "pickcell/drivers/ur/ur_io_vacuum.hpp"
+#include "pickcell/drivers/ur/ur_robot_arm.hpp"
 
 namespace pickcell::drivers {
 
@@ -35,13 +37,18 @@ struct DeviceSettings {
   std::map<std::string, std::string> kinds{{"robot", "sim"},      {"vacuum", "sim"},
                                            {"camera", "sim"},     {"color_camera", "sim"},
                                            {"cup_sensor", "sim"}, {"conveyor", "sim"}};
+  std::optional<ur::UrArmConfig> robot;  ///< "kind": "ur"
   std::optional<IolinkModbusConfig> vacuum;
+  /// "vacuum": {"kind": "ur-io"}: needs the robot to be a "ur" (its RTDE link).
+  std::optional<ur::UrIoVacuumConfig> ur_io_vacuum;
   std::optional<FolderCameraConfig> camera;
   std::optional<GenicamCameraConfig> color_camera;
   std::optional<SmartCupSerialConfig> cup_sensor;
 
   /// Whether any device is a real one.
-  bool any_real() const { return vacuum || camera || color_camera || cup_sensor; }
+  bool any_real() const {
+    return robot || vacuum || ur_io_vacuum || camera || color_camera || cup_sensor;
+  }
 };
 
 /// Parses the `drivers` object found at JSON pointer `at`. Throws InvalidInput
