@@ -77,6 +77,8 @@ add_executable(device_driver_tests
   drivers/ur/script_sender_test.cpp
   drivers/ur/fake_ur_controller_test.cpp
   drivers/ur/ur_robot_arm_test.cpp
+  drivers/ur/ur_io_vacuum_test.cpp
+  drivers/device_settings_test.cpp
 )
 target_link_libraries(device_driver_tests PRIVATE pickcell_drivers pickcell_fakes pickcell_warnings
                                                   GTest::gtest_main)

@@ -63,18 +63,25 @@ bool contains(const std::vector<std::string>& names, const std::string& name) {
 
 }  // namespace
 
+void validate(const FolderCameraConfig& c) {
+  if (c.folder.empty()) throw InvalidInput("folder is required", "/folder");
+  if (!(c.cluster_tolerance_m >= 1e-4 && c.cluster_tolerance_m <= 0.2))
+    throw InvalidInput("cluster_tolerance_m must be 0.0001 to 0.2", "/cluster_tolerance_m");
+  if (c.min_piece_points < 3 || c.min_piece_points > 10'000'000)
+    throw InvalidInput("min_piece_points must be 3 to 10000000", "/min_piece_points");
+  if (!(c.capture_timeout_s >= 0.01 && c.capture_timeout_s <= 60.0))
+    throw InvalidInput("capture_timeout_s must be 0.01 to 60", "/capture_timeout_s");
+  if (!((c.box_base_m.max() - c.box_base_m.min()).minCoeff() > 0.0))
+    throw InvalidInput("the box's max must be above its min on every axis", "/box_base_m");
+  if (!(c.settle_s >= 0.0 && c.settle_s <= 5.0))
+    throw InvalidInput("settle_s must be 0 to 5", "/settle_s");
+  if (c.max_file_bytes < 1)
+    throw InvalidInput("max_file_bytes must be positive", "/max_file_bytes");
+}
+
 FolderCloudCamera::FolderCloudCamera(FolderCameraConfig config, const CellClock& clock)
     : Camera("camera"), config_(std::move(config)), clock_(clock) {
-  if (config_.folder.empty()) throw InvalidInput("folder is empty", "/folder");
-  if (!(config_.cluster_tolerance_m > 0.0 && config_.cluster_tolerance_m < 0.2))
-    throw InvalidInput("cluster_tolerance_m must be above 0 and below 0.2", "/cluster_tolerance_m");
-  if (config_.min_piece_points < 3)
-    throw InvalidInput("min_piece_points must be at least 3", "/min_piece_points");
-  if (!(config_.capture_timeout_s > 0.0 && config_.capture_timeout_s <= 60.0))
-    throw InvalidInput("capture_timeout_s must be above 0 and at most 60", "/capture_timeout_s");
-  if (config_.box_base_m.isEmpty()) throw InvalidInput("the box is empty", "/box_base_m");
-  if (!(config_.settle_s >= 0.0 && config_.settle_s <= 5.0))
-    throw InvalidInput("settle_s must be 0 to 5", "/settle_s");
+  validate(config_);
 }
 
 FolderCloudCamera::~FolderCloudCamera() { close_watch(); }

@@ -150,20 +150,35 @@ class GenicamColorCamera::Device {
   bool acquiring_ = false;
 };
 
-GenicamColorCamera::GenicamColorCamera(GenicamCameraConfig config, const CellClock& clock)
-    : ColorCamera("color_camera"), config_(std::move(config)), clock_(clock) {
-  if (config_.device.empty()) throw InvalidInput("device is empty", "/device");
-  if (!genicam::supported_pixel_format(config_.pixel_format))
+void validate(const GenicamCameraConfig& c) {
+  if (c.device.empty()) throw InvalidInput("device is required", "/device");
+  if (!genicam::supported_pixel_format(c.pixel_format))
     throw InvalidInput(
-        "pixel format " + config_.pixel_format +
+        "pixel format " + c.pixel_format +
             " is not one of RGB8, BGR8, Mono8, BayerRG8, BayerBG8, BayerGR8, BayerGB8",
         "/pixel_format");
-  if (!(config_.frame_rate_hz > 0.0 && config_.frame_rate_hz <= 1000.0))
-    throw InvalidInput("frame_rate_hz must be above 0 and at most 1000", "/frame_rate_hz");
-  if (!(config_.capture_timeout_s > 0.0 && config_.capture_timeout_s <= 60.0))
-    throw InvalidInput("capture_timeout_s must be above 0 and at most 60", "/capture_timeout_s");
-  if (config_.buffers < 2 || config_.buffers > 64)
-    throw InvalidInput("buffers must be 2 to 64", "/buffers");
+  if (!(c.exposure_us >= 1.0 && c.exposure_us <= 1e7))
+    throw InvalidInput("exposure_us must be 1 to 10000000", "/exposure_us");
+  if (!(c.frame_rate_hz >= 0.01 && c.frame_rate_hz <= 1000.0))
+    throw InvalidInput("frame_rate_hz must be 0.01 to 1000", "/frame_rate_hz");
+  if (!(c.capture_timeout_s >= 0.01 && c.capture_timeout_s <= 60.0))
+    throw InvalidInput("capture_timeout_s must be 0.01 to 60", "/capture_timeout_s");
+  if (c.buffers < 2 || c.buffers > 64) throw InvalidInput("buffers must be 2 to 64", "/buffers");
+  if (!(c.calibration.plane_z_m >= -10.0 && c.calibration.plane_z_m <= 10.0))
+    throw InvalidInput("plane_z_m must be -10 to 10", "/calibration/plane_z_m");
+  for (int r = 0; r < 2; ++r)
+    for (int col = 0; col < 3; ++col) {
+      const double x = c.calibration.pixel_to_base_m(r, col);
+      if (!(x >= -100.0 && x <= 100.0))
+        throw InvalidInput(
+            "pixel_to_base_m's entries must be -100 to 100",
+            "/calibration/pixel_to_base_m/" + std::to_string(r) + "/" + std::to_string(col));
+    }
+}
+
+GenicamColorCamera::GenicamColorCamera(GenicamCameraConfig config, const CellClock& clock)
+    : ColorCamera("color_camera"), config_(std::move(config)), clock_(clock) {
+  validate(config_);
 }
 
 GenicamColorCamera::~GenicamColorCamera() = default;

@@ -31,9 +31,7 @@ double seconds(Steady::duration d) { return std::chrono::duration<double>(d).cou
 /// stores; the cycle's read() takes the latest sample under a short lock.
 class SerialChamberSensor::Link {
  public:
-  Link(const SmartCupSerialConfig& config)
-      : config_(config),
-        port_(config.device, config.baud) {
+  Link(const SmartCupSerialConfig& config) : config_(config), port_(config.device, config.baud) {
     atmosphere_.assign(config.chambers, config.atmosphere_pa);
     // A stream left running by an earlier session, and whatever it queued,
     // must not read as this session's first samples.
@@ -162,14 +160,26 @@ class SerialChamberSensor::Link {
   SerialLinkCounters counters_;
 };
 
+void validate(const SmartCupSerialConfig& c) {
+  if (c.device.empty()) throw InvalidInput("device is required", "/device");
+  serial::speed_of(c.baud);  // the termios speeds: a bad baud is a config error
+  if (c.chambers < 1 || c.chambers > 16)
+    throw InvalidInput("chambers must be 1 to 16", "/chambers");
+  if (!(c.atmosphere_pa >= 50000.0 && c.atmosphere_pa <= 120000.0))
+    throw InvalidInput("atmosphere_pa must be 50000 to 120000", "/atmosphere_pa");
+  if (c.zero_samples < 1 || c.zero_samples > 10000)
+    throw InvalidInput("zero_samples must be 1 to 10000", "/zero_samples");
+  if (!(c.stale_after_s >= 0.001 && c.stale_after_s <= 10.0))
+    throw InvalidInput("stale_after_s must be 0.001 to 10", "/stale_after_s");
+  if (!(c.first_sample_timeout_s >= 0.01 && c.first_sample_timeout_s <= 60.0))
+    throw InvalidInput("first_sample_timeout_s must be 0.01 to 60", "/first_sample_timeout_s");
+  if (!(c.sample_rate_hz >= 1.0 && c.sample_rate_hz <= 100000.0))
+    throw InvalidInput("sample_rate_hz must be 1 to 100000", "/sample_rate_hz");
+}
+
 SerialChamberSensor::SerialChamberSensor(SmartCupSerialConfig config, const CellClock& clock)
     : ChamberSensor("cup_sensor"), config_(std::move(config)), clock_(clock) {
-  if (config_.chambers < 1 || config_.chambers > 16)
-    throw InvalidInput("chambers must be 1 to 16", "/chambers");
-  if (!(config_.stale_after_s > 0.0) || !(config_.first_sample_timeout_s > 0.0))
-    throw InvalidInput("stale_after_s and first_sample_timeout_s must be positive",
-                       "/stale_after_s");
-  serial::speed_of(config_.baud);  // refuse a bad baud at setup, not at configure
+  validate(config_);
 }
 
 SerialChamberSensor::~SerialChamberSensor() = default;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <deque>
+#include <map>
 #include <mutex>
 #include <thread>
 
@@ -102,10 +103,77 @@ const std::vector<std::string>& rtde_output_names() {
   return names;
 }
 
+/// Every consumer's queue and callback. The queues and the callbacks have a
+/// lock each: remove() waits out a running callback, while drain() never waits
+/// for one.
+class RtdeClient::Fanout {
+ public:
+  explicit Fanout(std::size_t capacity) : capacity_(capacity) { queues_[kDefaultConsumer]; }
+
+  ConsumerId add(std::function<void(const UrState&)> on_package) {
+    std::scoped_lock lock(callback_mutex_, queue_mutex_);
+    const ConsumerId id = next_id_++;
+    queues_[id];
+    if (on_package) callbacks_[id] = std::move(on_package);
+    return id;
+  }
+
+  void remove(ConsumerId id) {
+    if (id == kDefaultConsumer) return;
+    std::scoped_lock lock(callback_mutex_, queue_mutex_);
+    callbacks_.erase(id);
+    queues_.erase(id);
+  }
+
+  /// The reader thread's: queue `s` for every consumer, then run the callbacks.
+  void publish(const UrState& s) {
+    {
+      std::lock_guard lock(queue_mutex_);
+      for (auto& [id, q] : queues_) {
+        if (q.states.size() >= capacity_) {
+          q.states.pop_front();
+          ++q.dropped;
+        }
+        q.states.push_back(s);
+      }
+    }
+    std::lock_guard lock(callback_mutex_);
+    for (auto& [id, callback] : callbacks_) callback(s);
+  }
+
+  std::size_t drain(ConsumerId id, std::vector<UrState>& out) {
+    std::lock_guard lock(queue_mutex_);
+    const auto it = queues_.find(id);
+    if (it == queues_.end()) return 0;
+    const std::size_t n = it->second.states.size();
+    out.insert(out.end(), it->second.states.begin(), it->second.states.end());
+    it->second.states.clear();
+    return n;
+  }
+
+  std::uint64_t dropped(ConsumerId id) const {
+    std::lock_guard lock(queue_mutex_);
+    const auto it = queues_.find(id);
+    return it == queues_.end() ? 0 : it->second.dropped;
+  }
+
+ private:
+  struct Queue {
+    std::deque<UrState> states;
+    std::uint64_t dropped = 0;
+  };
+  const std::size_t capacity_;
+  std::mutex callback_mutex_;  // taken before queue_mutex_ where both are
+  mutable std::mutex queue_mutex_;
+  std::map<ConsumerId, Queue> queues_;
+  std::map<ConsumerId, std::function<void(const UrState&)>> callbacks_;
+  ConsumerId next_id_ = kDefaultConsumer + 1;
+};
+
 /// The connection: the handshake on the caller's thread, then the reader.
 class RtdeClient::Link {
  public:
-  explicit Link(const RtdeConfig& config) : config_(config) {}
+  Link(const RtdeConfig& config, Fanout& fanout) : config_(config), fanout_(fanout) {}
   ~Link() { close(); }
 
   void handshake() {
@@ -156,6 +224,22 @@ class RtdeClient::Link {
   }
 
   void start() {
+    // After a pause the reader thread owns the socket: it takes the reply.
+    if (reader_.joinable()) {
+      if (lost_) throw IoError(lost_reason());
+      std::unique_lock lock(mutex_);
+      start_reply_.reset();
+      lock.unlock();
+      send(rtde::encode_empty(rtde::PackageType::kStart));
+      lock.lock();
+      if (!cv_.wait_for(lock, std::chrono::duration<double>(config_.reply_timeout_s),
+                        [this] { return start_reply_.has_value() || lost_.load(); }))
+        throw IoError("no reply to the RTDE start request");
+      if (lost_) throw IoError(lost_reason_);
+      if (!*start_reply_) throw IoError("the controller refused to start the RTDE stream");
+      streaming_ = true;
+      return;
+    }
     send(rtde::encode_empty(rtde::PackageType::kStart));
     const auto accepted = rtde::decode_accepted(await(rtde::PackageType::kStart));
     if (!accepted) throw IoError("malformed reply to the RTDE start request");
@@ -225,14 +309,6 @@ class RtdeClient::Link {
     return latest_;
   }
   std::uint64_t received() const { return received_; }
-  std::size_t drain(std::vector<UrState>& out) {
-    std::lock_guard lock(mutex_);
-    const std::size_t n = queue_.size();
-    out.insert(out.end(), queue_.begin(), queue_.end());
-    queue_.clear();
-    return n;
-  }
-  std::uint64_t dropped() const { return dropped_; }
   bool lost() const { return lost_; }
   std::string lost_reason() const {
     std::lock_guard lock(mutex_);
@@ -409,15 +485,13 @@ class RtdeClient::Link {
         }
         UrState s = state_from(d->values);
         s.arrival = now;
-        std::lock_guard lock(mutex_);
-        s.sequence = received_;
-        latest_ = s;
-        if (queue_.size() >= config_.queue_capacity) {
-          queue_.pop_front();
-          ++dropped_;
+        {
+          std::lock_guard lock(mutex_);
+          s.sequence = received_;
+          latest_ = s;
+          ++received_;
         }
-        queue_.push_back(s);
-        ++received_;
+        fanout_.publish(s);
         feed_now_ = true;
         return true;
       }
@@ -425,6 +499,13 @@ class RtdeClient::Link {
         const auto accepted = rtde::decode_accepted(p.payload);
         std::lock_guard lock(mutex_);
         pause_reply_ = accepted.value_or(false);
+        cv_.notify_all();
+        return true;
+      }
+      case rtde::PackageType::kStart: {
+        const auto accepted = rtde::decode_accepted(p.payload);
+        std::lock_guard lock(mutex_);
+        start_reply_ = accepted.value_or(false);
         cv_.notify_all();
         return true;
       }
@@ -437,6 +518,7 @@ class RtdeClient::Link {
   }
 
   const RtdeConfig& config_;
+  Fanout& fanout_;
   TcpLink tcp_;
   rtde::PackageDecoder decoder_;
   std::array<std::uint8_t, 4096> buffer_{};
@@ -458,22 +540,24 @@ class RtdeClient::Link {
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::optional<UrState> latest_;
-  std::deque<UrState> queue_;
-  std::atomic<std::uint64_t> dropped_{0};
   std::atomic<std::uint64_t> received_{0};
   std::optional<bool> pause_reply_;
+  std::optional<bool> start_reply_;
   std::string lost_reason_;
   std::string text_;
 };
 
-RtdeClient::RtdeClient(RtdeConfig config) : config_(std::move(config)) { validate(config_); }
+RtdeClient::RtdeClient(RtdeConfig config) : config_(std::move(config)) {
+  validate(config_);
+  fanout_ = std::make_unique<Fanout>(config_.queue_capacity);
+}
 
 RtdeClient::~RtdeClient() { disconnect(); }
 
 void RtdeClient::connect() {
   if (link_ && !link_->lost()) throw StateError("the RTDE client is already connected");
   disconnect();
-  auto link = std::make_unique<Link>(config_);
+  auto link = std::make_unique<Link>(config_, *fanout_);
   link->handshake();  // throws; the half-open link closes with `link`
   link_ = std::move(link);
 }
@@ -497,9 +581,23 @@ std::optional<UrState> RtdeClient::latest() const { return link_ ? link_->latest
 
 std::uint64_t RtdeClient::packages_received() const { return link_ ? link_->received() : 0; }
 
-std::size_t RtdeClient::drain(std::vector<UrState>& out) { return link_ ? link_->drain(out) : 0; }
+std::size_t RtdeClient::drain(std::vector<UrState>& out) {
+  return fanout_->drain(kDefaultConsumer, out);
+}
 
-std::uint64_t RtdeClient::packages_dropped() const { return link_ ? link_->dropped() : 0; }
+std::uint64_t RtdeClient::packages_dropped() const { return fanout_->dropped(kDefaultConsumer); }
+
+RtdeClient::ConsumerId RtdeClient::add_consumer(std::function<void(const UrState&)> on_package) {
+  return fanout_->add(std::move(on_package));
+}
+
+void RtdeClient::remove_consumer(ConsumerId id) { fanout_->remove(id); }
+
+std::size_t RtdeClient::drain(ConsumerId id, std::vector<UrState>& out) {
+  return fanout_->drain(id, out);
+}
+
+std::uint64_t RtdeClient::packages_dropped(ConsumerId id) const { return fanout_->dropped(id); }
 
 bool RtdeClient::lost() const { return link_ && link_->lost(); }
 

@@ -49,11 +49,47 @@ std::string safety_words(std::int32_t mode) {
   }
 }
 
-double seconds(Clock::time_point t) {
-  return std::chrono::duration<double>(t.time_since_epoch()).count();
+std::function<double()> steady_since_now() {
+  return [start = Clock::now()] {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+  };
 }
 
 }  // namespace
+
+void validate(const DashboardConfig& c) {
+  if (c.host.empty()) throw InvalidInput("the robot's host is empty", "/host");
+  if (c.port < 1 || c.port > 65535)
+    throw InvalidInput("dashboard_port must be 1..65535", "/dashboard_port");
+  if (!(c.timeout_s > 0.0 && c.timeout_s <= 60.0))
+    throw InvalidInput("dashboard_timeout_s must be in (0, 60]", "/dashboard_timeout_s");
+}
+
+void validate(const ScriptConfig& c) {
+  if (c.host.empty()) throw InvalidInput("the robot's host is empty", "/host");
+  if (c.port < 1 || c.port > 65535)
+    throw InvalidInput("script_port must be 1..65535", "/script_port");
+  if (!(c.timeout_s > 0.0 && c.timeout_s <= 60.0))
+    throw InvalidInput("script_timeout_s must be in (0, 60]", "/script_timeout_s");
+}
+
+void validate(const UrArmConfig& c) {
+  validate(c.rtde);
+  validate(c.dashboard);
+  validate(c.script);
+  if (c.rtde.int_registers < 1 || c.rtde.double_registers < 8)
+    throw InvalidInput("the control script needs 1 int and 8 double registers", "/int_registers");
+  if (!(c.gripper_mass_kg >= 0.0 && c.gripper_mass_kg < 50.0))
+    throw InvalidInput("gripper_mass_kg must be in [0, 50)", "/gripper_mass_kg");
+  if (!(c.watchdog_hz >= 1.0 && c.watchdog_hz <= c.rtde.frequency_hz / 2.0))
+    throw InvalidInput("watchdog_hz must be in [1, frequency_hz / 2]", "/watchdog_hz");
+  if (!(c.position_tolerance_m > 0.0 && c.position_tolerance_m <= 0.1))
+    throw InvalidInput("position_tolerance_m must be in (0, 0.1]", "/position_tolerance_m");
+  if (!(c.move_timeout_s > 0.0 && c.move_timeout_s <= 600.0))
+    throw InvalidInput("move_timeout_s must be in (0, 600]", "/move_timeout_s");
+  if (!(c.start_timeout_s > 0.0 && c.start_timeout_s <= 60.0))
+    throw InvalidInput("start_timeout_s must be in (0, 60]", "/start_timeout_s");
+}
 
 Pose pose_from_rtde(const std::array<double, 6>& v) {
   Pose X = Pose::Identity();
@@ -72,19 +108,19 @@ std::array<double, 6> rtde_from_pose(const Pose& X) {
 }
 
 UrRobotArm::UrRobotArm(UrArmConfig config, std::string name)
+    : UrRobotArm(std::move(config), steady_since_now(), std::move(name)) {}
+
+UrRobotArm::UrRobotArm(UrArmConfig config, std::function<double()> now_s, std::string name)
     : RobotArm(std::move(name)),
-      config_(std::move(config)),
+      config_((validate(config), std::move(config))),
+      now_s_(now_s ? std::move(now_s) : steady_since_now()),
       rtde_(config_.rtde),
-      dashboard_(config_.dashboard) {
-  if (config_.rtde.int_registers < 1 || config_.rtde.double_registers < 8)
-    throw InvalidInput("the control script needs 1 int and 8 double registers", "/rtde");
-  if (!(config_.gripper_mass_kg >= 0.0 && config_.gripper_mass_kg < 50.0))
-    throw InvalidInput("gripper_mass_kg must be in [0, 50)", "/gripper_mass_kg");
-  if (!(config_.watchdog_hz >= 1.0 && config_.watchdog_hz <= config_.rtde.frequency_hz / 2.0))
-    throw InvalidInput("watchdog_hz must be in [1, frequency_hz / 2]", "/watchdog_hz");
-  if (!(config_.move_timeout_s > 0.0) || !(config_.start_timeout_s > 0.0) ||
-      !(config_.position_tolerance_m > 0.0))
-    throw InvalidInput("timeouts and the tolerance must be positive", "/move_timeout_s");
+      dashboard_(config_.dashboard) {}
+
+double UrRobotArm::cell_time_s(Clock::time_point arrival) const {
+  // The cell clock is steady: the package's age on the steady clock is its age
+  // in cell time.
+  return now_s_() - std::chrono::duration<double>(Clock::now() - arrival).count();
 }
 
 UrRobotArm::~UrRobotArm() = default;
@@ -107,8 +143,6 @@ void UrRobotArm::on_configure() {
 }
 
 void UrRobotArm::on_activate() {
-  // Before start(): its reader thread may take packages before start() returns.
-  t0_s_ = seconds(Clock::now());
   rtde_.start();
   // The arm holds where it is until the first command: the image starts at the
   // current pose with sequence 0.
@@ -194,7 +228,7 @@ void UrRobotArm::drain_payload(std::vector<PayloadSample>& out) {
   rtde_.drain(states);
   for (const UrState& s : states)
     out.push_back(
-        {seconds(s.arrival) - t0_s_,
+        {cell_time_s(s.arrival),
          static_cast<float>(std::max(0.0, -s.actual_tcp_force[2] / kG - config_.gripper_mass_kg))});
 }
 

@@ -251,6 +251,24 @@ void FakeUrController::set_digital_inputs(std::uint64_t bits) {
   std::lock_guard lock(mutex_);
   digital_in_ = bits;
 }
+void FakeUrController::add_ejector(int valve_output, int blow_off_output, int analog,
+                                   double vacuum_v, double tau_s) {
+  if (analog < 0 || analog > 2 || !(tau_s > 0.0)) throw std::invalid_argument("add_ejector");
+  std::lock_guard lock(mutex_);
+  ejectors_.push_back({valve_output, blow_off_output, analog, vacuum_v, tau_s, 0.0, 0.0});
+}
+void FakeUrController::inject_leak(int analog, double volts_per_s) {
+  std::lock_guard lock(mutex_);
+  for (Ejector& e : ejectors_)
+    if (e.analog == analog) {
+      e.leak_v_per_s = volts_per_s;
+      e.leak_since_s = now_s();
+    }
+}
+std::array<double, 3> FakeUrController::analog_inputs() const {
+  std::lock_guard lock(mutex_);
+  return analog_;
+}
 void FakeUrController::inject_protective_stop() {
   std::lock_guard lock(mutex_);
   safety_mode_ = 3;
@@ -624,6 +642,21 @@ void FakeUrController::step_model(double now) {
   std::lock_guard lock(mutex_);
   const double dt = last_step_s_ < 0.0 ? 0.0 : now - last_step_s_;
   last_step_s_ = now;
+  // The ejectors: first-order toward the level their outputs ask for.
+  for (const Ejector& e : ejectors_) {
+    const bool valve = (digital_out_ >> e.valve) & 1u;
+    const bool blow = (digital_out_ >> e.blow_off) & 1u;
+    double target = 0.0;
+    double tau = e.tau_s;
+    if (blow) {
+      tau = e.tau_s / 5.0;
+    } else if (valve) {
+      const double leaked = e.leak_v_per_s > 0.0 ? e.leak_v_per_s * (now - e.leak_since_s) : 0.0;
+      target = std::max(0.0, e.vacuum_v - leaked);
+    }
+    double& v = analog_[static_cast<std::size_t>(e.analog)];
+    v += (target - v) * (1.0 - std::exp(-dt / tau));
+  }
   // The control script's rtde_set_watchdog: no command package in time stops it.
   if (watchdog_s_ > 0.0 && program_state_ == "PLAYING" && last_command_s_ > 0.0 &&
       now - last_command_s_ > watchdog_s_) {

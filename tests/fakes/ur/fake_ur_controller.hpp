@@ -13,8 +13,11 @@
 // sequence number (the control script's progress). A script with
 // rtde_set_watchdog("input_int_register_24", HZ, ...) arms a watchdog that
 // stops the program when command packages stop coming. The digital outputs follow the masked writes
-// of an input recipe. Tests inject a protective stop and dropped connections, refuse the protocol
-// version, mark inputs IN_USE, or set the version.
+// of an input recipe. Ejectors on those outputs drive the analog inputs (a
+// vacuum sensor's voltage): up toward the vacuum level while the valve is on,
+// down when it is off, faster while blowing off; a leak lowers the level. Tests inject a protective
+// stop and dropped connections, refuse the protocol version, mark inputs IN_USE, or set the
+// version.
 //
 // It takes what real clients send: trailing commas in name lists, and several
 // input recipes per connection, numbered 1, 2, 3...
@@ -61,6 +64,18 @@ class FakeUrController {
   void set_tcp_force(const std::array<double, 6>& wrench);
   void set_analog_inputs(double standard0, double standard1, double tool0);
   void set_digital_inputs(std::uint64_t bits);
+  /// An ejector: while digital output `valve_output` is on and `blow_off_output`
+  /// off, analog input `analog` (0 standard_analog_input0, 1
+  /// standard_analog_input1, 2 tool_analog_input0) rises toward `vacuum_v` with
+  /// time constant `tau_s`; with both off it decays toward 0 with `tau_s`, and
+  /// with blow-off on five times faster. The model owns that input from now on.
+  void add_ejector(int valve_output, int blow_off_output, int analog, double vacuum_v,
+                   double tau_s);
+  /// A leak at the ejector on `analog`: its vacuum level falls by `volts_per_s`
+  /// from now on (a piece slipping off the cup), down to 0.
+  void inject_leak(int analog, double volts_per_s);
+  /// The analog inputs as the model has them now.
+  std::array<double, 3> analog_inputs() const;
   /// A protective stop: safety mode 3, the program paused, the arm still.
   void inject_protective_stop();
   /// What the operator does at the pendant (the fake's clients cannot).
@@ -147,6 +162,16 @@ class FakeUrController {
   std::array<double, 6> pose_{0.3, 0.0, 0.4, 0.0, 3.14159, 0.0};
   std::array<double, 6> force_{};
   std::array<double, 3> analog_{};
+  struct Ejector {
+    int valve = 0;
+    int blow_off = 0;
+    int analog = 0;
+    double vacuum_v = 0.0;
+    double tau_s = 0.01;
+    double leak_v_per_s = 0.0;
+    double leak_since_s = 0.0;
+  };
+  std::vector<Ejector> ejectors_;
   std::uint64_t digital_in_ = 0;
   std::uint64_t digital_out_ = 0;
   std::vector<std::int32_t> int_registers_ = std::vector<std::int32_t>(48, 0);

@@ -4,6 +4,9 @@
 // `kind` and that kind's settings:
 //
 //   "drivers": {
+//     "robot":        {"kind": "ur", "host": "192.168.1.10", "rtde_port": 30004,
+//                      "dashboard_port": 29999, "script_port": 30003, "frequency_hz": 500,
+//                      "gripper_mass_kg": 0.8},
 //     "vacuum":       {"kind": "iolink-modbus", "host": "192.168.1.20", "port": 502, "unit": 1,
 //                      "ports": [1, 2, 3], "device": "schmalz-scpsi"},
 //     "camera":       {"kind": "folder", "folder": "/var/lib/scans",
@@ -15,8 +18,15 @@
 //     "cup_sensor":   {"kind": "smart-cup-serial", "device": "/dev/ttyACM0", "baud": 115200}
 //   }
 //
+// or, on the robot's own I/O (needs the "ur" robot):
+//     "vacuum":       {"kind": "ur-io", "valves": [0, 1, 2], "blow_off": [3, 4, 5],
+//                      "sensors": ["standard_analog_input0", "standard_analog_input1",
+//                                  "tool_analog_input0"],
+//                      "volts_to_pa": [-20000, 0], "blow_off_s": 0.1}
+//
 // Unknown devices, kinds and fields are refused with their JSON pointer. The
-// robot is "sim" until its driver lands (issue 13 §2).
+// parser reads the types; each config's validate() checks the ranges, and its
+// pointer comes back below the device's.
 
 #include <map>
 #include <nlohmann/json_fwd.hpp>

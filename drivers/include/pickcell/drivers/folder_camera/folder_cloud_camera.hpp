@@ -40,6 +40,10 @@ struct FolderCameraConfig {
   std::uintmax_t max_file_bytes = 256u << 20;
 };
 
+/// Throws InvalidInput naming the field (JSON pointer below the device) of the
+/// first bad setting.
+void validate(const FolderCameraConfig& config);
+
 struct FolderCameraCounters {
   std::uint64_t captures = 0;
   std::uint64_t rejected_files = 0;  ///< not a valid cloud, or too large

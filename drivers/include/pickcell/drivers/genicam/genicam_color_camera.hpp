@@ -27,6 +27,10 @@ struct GenicamCameraConfig {
   PlaneCalibration calibration;
 };
 
+/// Throws InvalidInput naming the field (JSON pointer below the device) of the
+/// first bad setting.
+void validate(const GenicamCameraConfig& config);
+
 /// Counters for the console and `drivers check`.
 struct GenicamCounters {
   std::uint64_t frames = 0;      ///< complete frames received

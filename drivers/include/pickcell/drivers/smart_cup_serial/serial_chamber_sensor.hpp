@@ -40,6 +40,10 @@ struct SmartCupSerialConfig {
   double sample_rate_hz = 100.0;        ///< what the firmware is set to send
 };
 
+/// Throws InvalidInput naming the field (JSON pointer below the device) of the
+/// first bad setting; a baud that is not a termios speed is one.
+void validate(const SmartCupSerialConfig& config);
+
 /// Counters for the console and `drivers check`.
 struct SerialLinkCounters {
   std::uint64_t lines = 0;     ///< valid samples

@@ -9,13 +9,17 @@
 // control script reads (input_int_register_24.., input_double_register_24..)
 // and the digital outputs with their masks. start() asks the controller to
 // stream; from then on a thread of the client's own reads the data packages
-// and keeps the latest, with its arrival time. A connection that closes, fails
+// and keeps the latest, with its arrival time. Every package goes to each
+// consumer's own bounded queue (the arm's payload drain is the default one; the
+// ur-io vacuum adds its own), so two consumers each get every package, and a
+// consumer that falls behind loses its own oldest ones only. A connection that closes, fails
 // or goes quiet longer than `stale_after_s` makes the client lost, with the
 // reason; write calls then return a status, they do not throw.
 
 #include <array>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -122,6 +126,11 @@ struct UrDigitalOutputs {
 
 class RtdeClient {
  public:
+  /// A consumer of every data package (see add_consumer()).
+  using ConsumerId = std::size_t;
+  /// The consumer drain(out) serves.
+  static constexpr ConsumerId kDefaultConsumer = 0;
+
   explicit RtdeClient(RtdeConfig config);
   ~RtdeClient();
   RtdeClient(const RtdeClient&) = delete;
@@ -152,6 +161,18 @@ class RtdeClient {
   std::size_t drain(std::vector<UrState>& out);
   /// Packages dropped from the drain queue because nobody drained it in time.
   std::uint64_t packages_dropped() const;
+
+  /// A second (third...) consumer of every package from now on, with a queue
+  /// of its own (queue_capacity, dropping its oldest). `on_package`, if given,
+  /// runs on the reader thread for each package as it arrives: it must not
+  /// block (a live gauge's push) and may write digital outputs. Consumers
+  /// outlive reconnects.
+  ConsumerId add_consumer(std::function<void(const UrState&)> on_package = {});
+  /// Once this returns, `id`'s on_package never runs again.
+  void remove_consumer(ConsumerId id);
+  /// drain() for consumer `id`; 0 for an unknown id.
+  std::size_t drain(ConsumerId id, std::vector<UrState>& out);
+  std::uint64_t packages_dropped(ConsumerId id) const;
   /// Set once the link is lost (closed, failed, quiet, or garbage), with why.
   bool lost() const;
   std::string lost_reason() const;
@@ -167,7 +188,9 @@ class RtdeClient {
 
  private:
   class Link;
+  class Fanout;
   RtdeConfig config_;
+  std::unique_ptr<Fanout> fanout_;  // before link_: the link's reader publishes into it
   std::unique_ptr<Link> link_;
 };
 

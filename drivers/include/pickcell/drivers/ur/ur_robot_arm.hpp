@@ -18,6 +18,8 @@
 // when the server is killed. deactivate() stops it through the dashboard.
 
 #include <atomic>
+#include <chrono>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -40,9 +42,21 @@ struct UrArmConfig {
   double start_timeout_s = 3.0;        ///< for the script to be playing after activate()
 };
 
+/// Throws InvalidInput naming the field (JSON pointer below the device) of the
+/// first bad setting: the RTDE, dashboard and script settings' own checks,
+/// then the arm's.
+void validate(const UrArmConfig& config);
+void validate(const DashboardConfig& config);
+void validate(const ScriptConfig& config);
+
 class UrRobotArm : public RobotArm {
  public:
+  /// Time-stamps samples in seconds since construction (a SteadyCellClock made
+  /// now). Throws InvalidInput (validate()).
   explicit UrRobotArm(UrArmConfig config, std::string name = "robot");
+  /// Time-stamps samples on the cell clock `now_s` (steady; called from the
+  /// RTDE reader thread too, so it must be safe there).
+  UrRobotArm(UrArmConfig config, std::function<double()> now_s, std::string name = "robot");
   ~UrRobotArm() override;
 
   PortStatus move_through(const std::vector<Pose>& X_base_tool,
@@ -58,8 +72,13 @@ class UrRobotArm : public RobotArm {
 
   /// The safety stop in force, in plain words ("protective stop"), or empty.
   std::string safety_stop() const;
-  /// The RTDE client (for `drivers check` and the ur-io vacuum).
+  /// The RTDE client (for `drivers check` and the ur-io vacuum, which adds
+  /// its own consumer of the stream and writes the digital outputs).
   const RtdeClient& rtde() const { return rtde_; }
+  RtdeClient& rtde() { return rtde_; }
+  const UrArmConfig& config() const { return config_; }
+  /// A package's arrival on the cell clock.
+  double cell_time_s(std::chrono::steady_clock::time_point arrival) const;
 
  protected:
   void on_configure() override;
@@ -70,13 +89,13 @@ class UrRobotArm : public RobotArm {
   /// kOk while moving is allowed; otherwise why not.
   PortStatus check_state();
   UrArmConfig config_;
+  std::function<double()> now_s_;
   RtdeClient rtde_;
   DashboardClient dashboard_;
   std::atomic<bool> stop_{false};
   std::atomic<bool> moving_{false};
   std::atomic<std::int32_t> sequence_{0};
   std::mutex drain_mutex_;
-  double t0_s_ = 0.0;
 };
 
 /// The pose of an RTDE vector (x, y, z, rx, ry, rz; axis-angle), and back.
