@@ -10,6 +10,7 @@
 #include "cli_run.hpp"
 #include "fakes/iolink/fake_iolink_master.hpp"
 #include "fakes/smart_cup/fake_smart_cup_firmware.hpp"
+#include "fakes/ur/fake_ur_controller.hpp"
 #include "pickcell/core/errors.hpp"
 #include "pickcell/server/server_config.hpp"
 
@@ -98,6 +99,101 @@ TEST(DriversCheck, ABadDriversSectionIsRefusedByPointerWithExit2) {
   EXPECT_NE(run.output.find("/drivers/vacuum/ports/1"), std::string::npos) << run.output;
   std::filesystem::remove(bad_kind);
   std::filesystem::remove(bad_field);
+}
+
+nlohmann::json ur_drivers(const fakes::FakeUrController& fake) {
+  return {{"robot",
+           {{"kind", "ur"},
+            {"host", "127.0.0.1"},
+            {"rtde_port", fake.rtde_port()},
+            {"dashboard_port", fake.dashboard_port()},
+            {"script_port", fake.script_port()},
+            {"frequency_hz", 125}}},
+          {"vacuum",
+           {{"kind", "ur-io"},
+            {"valves", {0, 1, 8}},
+            {"blow_off", {3, 4, 9}},
+            {"sensors", {"standard_analog_input0", "standard_analog_input1", "tool_analog_input0"}},
+            {"volts_to_pa", {1000, 0}}}}};
+}
+
+TEST(DriversCheck, AUrArmAndItsIoVacuumSayWhatTheControllerReports) {
+  fakes::FakeUrController fake;
+  fake.set_analog_inputs(1.0, 2.5, 0.25);
+  const auto path = write_config({{"drivers", ur_drivers(fake)}}, "ur");
+  const auto run = run_cli("drivers check --config " + path.string() + " --json", "timeout 60 ");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  std::map<std::string, nlohmann::json> by_device;
+  for (const auto& f : nlohmann::json::parse(run.output)) by_device[f["device"]] = f;
+  const nlohmann::json robot = by_device.at("robot");
+  EXPECT_TRUE(robot["ok"].get<bool>()) << robot;
+  EXPECT_EQ(robot["kind"], "ur");
+  const nlohmann::json& facts = robot["facts"];
+  EXPECT_EQ(facts["controller_version"], "5.11.0.0");
+  EXPECT_EQ(facts["robot_mode"], "RUNNING");
+  EXPECT_EQ(facts["safety_mode"], "NORMAL");
+  EXPECT_EQ(facts["remote_control"], true);
+  EXPECT_EQ(facts["program_state"], "STOPPED");
+  EXPECT_NEAR(facts["rtde_rate_hz"].get<double>(), 125.0, 25.0);
+  const nlohmann::json vacuum = by_device.at("vacuum");
+  EXPECT_TRUE(vacuum["ok"].get<bool>()) << vacuum;
+  EXPECT_NE(vacuum["detail"].get<std::string>().find("1.00 / 2.50 / 0.25 kPa"), std::string::npos)
+      << vacuum;
+  EXPECT_EQ(vacuum["facts"]["vacuum_pa"][1].get<double>(), 2500.0);
+  // Read only: no script ran, no output was written, no program was started.
+  EXPECT_TRUE(fake.scripts().empty());
+  EXPECT_EQ(fake.digital_outputs(), 0u);
+  EXPECT_EQ(fake.program_state_word(), "STOPPED");
+  std::filesystem::remove(path);
+}
+
+TEST(DriversCheck, AProtectiveStopOrLocalControlFailsTheCheckWithWhatToDo) {
+  fakes::FakeUrController fake;
+  fake.inject_protective_stop();
+  fake.set_remote_control(false);
+  const auto path = write_config({{"drivers", ur_drivers(fake)}}, "ur-stop");
+  const auto run = run_cli("drivers check --config " + path.string(), "timeout 60 ");
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find("FAILED"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("protective stop"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("remote control at the teach pendant"), std::string::npos)
+      << run.output;
+  EXPECT_NE(run.output.find("URControl 5.11.0.0"), std::string::npos) << run.output;
+  std::filesystem::remove(path);
+}
+
+TEST(DriversCheck, AnUnreachableUrArmFailsItsVacuumToo) {
+  int closed_port = 0;
+  {
+    fakes::FakeUrController gone;
+    closed_port = gone.dashboard_port();
+  }
+  nlohmann::json drivers = ur_drivers(fakes::FakeUrController{});
+  drivers["robot"]["dashboard_port"] = closed_port;
+  const auto path = write_config({{"drivers", drivers}}, "ur-gone");
+  const auto run = run_cli("drivers check --config " + path.string() + " --json", "timeout 60 ");
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  for (const auto& f : nlohmann::json::parse(run.output))
+    if (f["device"] == "robot" || f["device"] == "vacuum") {
+      EXPECT_FALSE(f["ok"].get<bool>()) << f;
+    }
+  std::filesystem::remove(path);
+}
+
+TEST(DriversCheck, AUrIoVacuumWithoutAUrArmOrABadBaudIsAConfigError) {
+  nlohmann::json drivers = ur_drivers(fakes::FakeUrController{});
+  drivers["robot"] = "sim";
+  const auto no_arm = write_config({{"drivers", drivers}}, "ur-io-sim");
+  auto run = run_cli("drivers check --config " + no_arm.string());
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("/drivers/vacuum/kind"), std::string::npos) << run.output;
+  const auto baud = write_config(
+      {{"drivers", {{"cup_sensor", {{"kind", "smart-cup-serial"}, {"baud", 12345}}}}}}, "baud");
+  run = run_cli("drivers check --config " + baud.string());
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("/drivers/cup_sensor/baud"), std::string::npos) << run.output;
+  std::filesystem::remove(no_arm);
+  std::filesystem::remove(baud);
 }
 
 TEST(DriversCheck, TheServerRefusesARealDeviceItCannotRunYet) {

@@ -1,12 +1,14 @@
 // `pickcell drivers check --config F`: the commissioning tool. Connects to
 // every real device the config names, takes one reading from each, prints what
 // it found, and exits 1 if any device failed (2 for a config it cannot use).
-// It never moves anything: valves stay closed and no robot is commanded.
+// It never moves anything: valves stay closed and no robot is commanded (a UR
+// arm is read over the dashboard and RTDE only; no script is sent).
 
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -25,6 +27,7 @@ struct Finding {
   std::string kind;
   bool ok = true;
   std::string detail;
+  nlohmann::json facts;  ///< what --json adds besides the detail (null: nothing)
 };
 
 std::string kpa_list(const std::vector<float>& pa) {
@@ -36,10 +39,113 @@ std::string kpa_list(const std::vector<float>& pa) {
   return out.str();
 }
 
+/// How long the RTDE rate is measured over.
+constexpr double kRtdeWindowS = 0.5;
+
+std::string_view program_word(drivers::ur::DashboardProgramState s) {
+  switch (s) {
+    case drivers::ur::DashboardProgramState::kPlaying:
+      return "PLAYING";
+    case drivers::ur::DashboardProgramState::kPaused:
+      return "PAUSED";
+    case drivers::ur::DashboardProgramState::kStopped:
+      return "STOPPED";
+  }
+  return "STOPPED";
+}
+
+/// The UR arm over its dashboard and RTDE, and the ur-io vacuum's analog
+/// inputs from the same stream. Reads only: no script, no output written.
+void check_ur(const drivers::DeviceSettings& s, std::vector<Finding>& out) {
+  namespace ur = drivers::ur;
+  const ur::UrArmConfig& c = *s.robot;
+  Finding robot{"robot", "ur", true, "", nlohmann::json::object()};
+  std::optional<Finding> vacuum;
+  if (s.ur_io_vacuum) vacuum = Finding{"vacuum", "ur-io", false, "", nlohmann::json::object()};
+  std::vector<std::string> problems;
+  try {
+    ur::DashboardClient dashboard(c.dashboard);
+    dashboard.connect();
+    const ur::DashboardRobotMode mode = dashboard.robot_mode();
+    const ur::DashboardSafetyStatus safety = dashboard.safety_status();
+    const ur::DashboardProgram program = dashboard.program_state();
+    const bool remote = dashboard.is_in_remote_control();
+    dashboard.disconnect();
+    robot.facts["robot_mode"] = std::string(to_string(mode));
+    robot.facts["safety_mode"] = std::string(to_string(safety));
+    robot.facts["remote_control"] = remote;
+    robot.facts["program_state"] = std::string(program_word(program.state));
+    if (mode != ur::DashboardRobotMode::kRunning)
+      problems.push_back("the arm is " + std::string(to_string(mode)) +
+                         ": power it on and release the brakes at the teach pendant");
+    if (safety != ur::DashboardSafetyStatus::kNormal &&
+        safety != ur::DashboardSafetyStatus::kReduced)
+      problems.push_back("the arm is in " + std::string(plain_words(safety)) +
+                         ": clear it at the teach pendant after inspecting the cell");
+    if (!remote)
+      problems.push_back(
+          "the arm is in local control: switch it to remote control at the "
+          "teach pendant");
+
+    ur::RtdeClient rtde(c.rtde);
+    rtde.connect();
+    const ur::UrControllerVersion v = rtde.controller_version();
+    const std::string version = std::to_string(v.major) + "." + std::to_string(v.minor) + "." +
+                                std::to_string(v.bugfix) + "." + std::to_string(v.build);
+    robot.facts["controller_version"] = version;
+    rtde.start();
+    std::this_thread::sleep_for(std::chrono::duration<double>(kRtdeWindowS));
+    std::vector<ur::UrState> states;
+    rtde.drain(states);
+    (void)rtde.pause();
+    const bool lost = rtde.lost();
+    const std::string lost_reason = rtde.lost_reason();
+    rtde.disconnect();
+    if (lost) throw IoError("RTDE link lost: " + lost_reason);
+    if (states.size() < 2) throw IoError("the controller streamed no RTDE data");
+    const double span_s =
+        std::chrono::duration<double>(states.back().arrival - states.front().arrival).count();
+    const double rate_hz = span_s > 0.0 ? static_cast<double>(states.size() - 1) / span_s : 0.0;
+    robot.facts["rtde_rate_hz"] = rate_hz;
+    robot.facts["rtde_rate_set_hz"] = c.rtde.frequency_hz;
+    if (rate_hz < 0.9 * c.rtde.frequency_hz)
+      problems.push_back("RTDE streams at " + std::to_string(static_cast<int>(rate_hz)) +
+                         " Hz, not the " + std::to_string(static_cast<int>(c.rtde.frequency_hz)) +
+                         " Hz set");
+    char rate[32];
+    std::snprintf(rate, sizeof rate, "%.1f", rate_hz);
+    robot.detail = "URControl " + version + " at " + c.rtde.host + "; robot mode " +
+                   std::string(to_string(mode)) + ", safety " + std::string(to_string(safety)) +
+                   ", " + (remote ? "remote" : "local") + " control, program " +
+                   std::string(program_word(program.state)) + "; RTDE " + rate + " Hz measured (" +
+                   std::to_string(static_cast<int>(c.rtde.frequency_hz)) + " Hz set)";
+    if (vacuum) {
+      const std::vector<float> pa = ur::cup_vacuum_pa(*s.ur_io_vacuum, states.back());
+      vacuum->ok = true;
+      vacuum->facts["vacuum_pa"] = pa;
+      vacuum->facts["sensors"] = s.ur_io_vacuum->sensors;
+      vacuum->detail = std::to_string(pa.size()) + " cups on the arm's analog inputs at " + rate +
+                       " Hz; vacuum " + kpa_list(pa) + " (valves left closed)";
+    }
+  } catch (const Error& e) {
+    problems.push_back(e.what());
+    if (vacuum)
+      vacuum->detail = std::string("no reading: the robot's RTDE link failed (") + e.what() + ")";
+  }
+  if (!problems.empty()) {
+    robot.ok = false;
+    std::string why;
+    for (const std::string& p : problems) why += (why.empty() ? "" : "; ") + p;
+    robot.detail = why + (robot.detail.empty() ? "" : " [" + robot.detail + "]");
+  }
+  out.push_back(std::move(robot));
+  if (vacuum) out.push_back(std::move(*vacuum));
+}
+
 /// Configures and activates `component`, runs `probe`, and always deactivates.
 template <typename C, typename Probe>
 Finding check(const std::string& device, const std::string& kind, C& component, Probe probe) {
-  Finding f{device, kind, true, ""};
+  Finding f{device, kind, true, "", nullptr};
   try {
     component.configure();
     component.activate();
@@ -60,7 +166,8 @@ std::vector<Finding> check_devices(const drivers::DeviceSettings& s) {
   drivers::SteadyCellClock clock;
   std::vector<Finding> out;
   for (const auto& [device, kind] : s.kinds)
-    if (kind == "sim") out.push_back({device, kind, true, "simulated"});
+    if (kind == "sim") out.push_back({device, kind, true, "simulated", nullptr});
+  if (s.robot) check_ur(s, out);
   if (s.vacuum) {
     drivers::IolinkVacuum vacuum(*s.vacuum, [&clock] { return clock.now_s(); });
     out.push_back(check("vacuum", "iolink-modbus", vacuum, [&] {
@@ -129,7 +236,10 @@ int run_check(const CheckOptions& options) {
   for (const Finding& f : findings) {
     all_ok = all_ok && f.ok;
     if (options.json) {
-      out.push_back({{"device", f.device}, {"kind", f.kind}, {"ok", f.ok}, {"detail", f.detail}});
+      nlohmann::json j = {
+          {"device", f.device}, {"kind", f.kind}, {"ok", f.ok}, {"detail", f.detail}};
+      if (!f.facts.is_null()) j["facts"] = f.facts;
+      out.push_back(std::move(j));
     } else {
       std::printf("%-13s %-17s %-6s %s\n", f.device.c_str(), f.kind.c_str(), f.ok ? "ok" : "FAILED",
                   f.detail.c_str());
