@@ -23,7 +23,7 @@ struct OutputVar {
   VarType type;
 };
 // The recipe's order is the order of the values in every data package.
-constexpr std::array<OutputVar, 14> kOutputs{{
+constexpr std::array<OutputVar, 15> kOutputs{{
     {"actual_TCP_pose", VarType::kVector6d},
     {"actual_q", VarType::kVector6d},
     {"actual_TCP_force", VarType::kVector6d},
@@ -38,6 +38,7 @@ constexpr std::array<OutputVar, 14> kOutputs{{
     {"standard_analog_input1", VarType::kDouble},
     {"tool_analog_input0", VarType::kDouble},
     {"output_int_register_24", VarType::kInt32},
+    {"output_int_register_25", VarType::kInt32},
 }};
 
 constexpr int kFirstRegister = 24;  // 0..23 belong to fieldbuses and PolyScope's own use
@@ -65,6 +66,7 @@ UrState state_from(const std::vector<rtde::Value>& v) {
   s.standard_analog_input1 = std::get<double>(v[11]);
   s.tool_analog_input0 = std::get<double>(v[12]);
   s.progress_register = std::get<std::int32_t>(v[13]);
+  s.phase_register = std::get<std::int32_t>(v[14]);
   return s;
 }
 

@@ -77,8 +77,8 @@ void validate(const UrArmConfig& c) {
   validate(c.rtde);
   validate(c.dashboard);
   validate(c.script);
-  if (c.rtde.int_registers < 1 || c.rtde.double_registers < 8)
-    throw InvalidInput("the control script needs 1 int and 8 double registers", "/int_registers");
+  if (c.rtde.int_registers < kPickIntRegisters || c.rtde.double_registers < kPickDoubleRegisters)
+    throw InvalidInput("the control script needs 3 int and 20 double registers", "/int_registers");
   if (!(c.gripper_mass_kg >= 0.0 && c.gripper_mass_kg < 50.0))
     throw InvalidInput("gripper_mass_kg must be in [0, 50)", "/gripper_mass_kg");
   if (!(c.watchdog_hz >= 1.0 && c.watchdog_hz <= c.rtde.frequency_hz / 2.0))
@@ -195,7 +195,7 @@ PortStatus UrRobotArm::move_through(const std::vector<Pose>& X_base_tool,
     const std::array<double, 6> v = rtde_from_pose(X);
     const std::int32_t seq = ++sequence_;
     const PortStatus w = rtde_.write_registers(
-        {seq},
+        {seq, kMoveCommand},
         {v[0], v[1], v[2], v[3], v[4], v[5], limits.speed_m_per_s, limits.acceleration_m_per_s2});
     if (w != PortStatus::kOk) return check_state() == PortStatus::kFault ? PortStatus::kFault : w;
     const auto deadline = Clock::now() + std::chrono::duration<double>(config_.move_timeout_s);
@@ -239,7 +239,73 @@ void UrRobotArm::stop() {
   const auto s = rtde_.latest();
   if (!s) return;
   const std::array<double, 6>& v = s->actual_tcp_pose;
-  rtde_.write_registers({++sequence_}, {v[0], v[1], v[2], v[3], v[4], v[5], 0.25, 1.0});
+  rtde_.write_registers({++sequence_, kMoveCommand},
+                        {v[0], v[1], v[2], v[3], v[4], v[5], 0.25, 1.0});
+}
+
+PortStatus UrRobotArm::pick(const UrPickCommand& c,
+                            const std::function<void(UrPickPhase)>& on_phase) {
+  if (c.vacuum_output < 0 || c.vacuum_output > 15)
+    throw InvalidInput("the vacuum output must be 0..15", "/vacuum_output");
+  if (!active()) return PortStatus::kNotActive;
+  stop_ = false;
+  moving_ = true;
+  struct Idle {
+    std::atomic<bool>& moving;
+    ~Idle() { moving = false; }
+  } idle{moving_};
+  if (const PortStatus s = check_state(); s != PortStatus::kOk) return s;
+  const std::array<double, 6> g = rtde_from_pose(c.grasp);
+  const std::array<double, 6> p = rtde_from_pose(c.place);
+  const Vec3 a = c.approach.translation();
+  const Vec3 l = c.lift.translation();
+  const std::int32_t seq = ++sequence_;
+  const PortStatus w =
+      rtde_.write_registers({seq, kPickCommand, c.vacuum_output}, {g[0],
+                                                                   g[1],
+                                                                   g[2],
+                                                                   g[3],
+                                                                   g[4],
+                                                                   g[5],
+                                                                   c.limits.speed_m_per_s,
+                                                                   c.limits.acceleration_m_per_s2,
+                                                                   a.x(),
+                                                                   a.y(),
+                                                                   a.z(),
+                                                                   l.x(),
+                                                                   l.y(),
+                                                                   l.z(),
+                                                                   p[0],
+                                                                   p[1],
+                                                                   p[2],
+                                                                   p[3],
+                                                                   p[4],
+                                                                   p[5]});
+  if (w != PortStatus::kOk) return check_state() == PortStatus::kFault ? PortStatus::kFault : w;
+  // Four segments, each with its own timeout.
+  const auto deadline = Clock::now() + std::chrono::duration<double>(4.0 * config_.move_timeout_s);
+  UrPickPhase seen = UrPickPhase::kNone;
+  while (true) {
+    if (stop_) return PortStatus::kStopped;
+    if (const PortStatus s = check_state(); s != PortStatus::kOk) return s;
+    const auto st = rtde_.latest();
+    if (st) {
+      const auto phase = static_cast<UrPickPhase>(st->phase_register);
+      if (phase != seen && phase != UrPickPhase::kNone) {
+        seen = phase;
+        if (on_phase) on_phase(phase);
+      }
+      if (st->progress_register == seq) return PortStatus::kOk;
+    }
+    if (Clock::now() > deadline) return PortStatus::kTimeout;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+}
+
+UrPickPhase UrRobotArm::pick_phase() const {
+  const auto s = rtde_.latest();
+  if (!s || s->phase_register < 0 || s->phase_register > 4) return UrPickPhase::kNone;
+  return static_cast<UrPickPhase>(s->phase_register);
 }
 
 RobotState UrRobotArm::robot_state() const {

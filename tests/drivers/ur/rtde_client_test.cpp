@@ -351,7 +351,7 @@ TEST(RtdeClient, MisuseAndBadSettingsThrow) {
   EXPECT_THROW(client.start(), StateError);
   EXPECT_EQ(client.write_registers({1}, {}), PortStatus::kNotActive);
   EXPECT_EQ(client.pause(), PortStatus::kNotActive);
-  EXPECT_EQ(rtde_output_names().size(), 14u);
+  EXPECT_EQ(rtde_output_names().size(), 15u);
 }
 
 }  // namespace

@@ -212,5 +212,79 @@ TEST(UrRobotArm, TheWatchdogStopsTheScriptWhenPickcellGoesAway) {
   EXPECT_FALSE(sent_forbidden(fake));
 }
 
+TEST(UrRobotArm, OnePickIsOneCommandTheScriptRunsWithItsVacuumOutput) {
+  FakeUrController fake;
+  UrRobotArm arm(config_for(fake));
+  arm.configure();
+  arm.activate();
+  ASSERT_NE(fake.scripts()[0].find("set_configurable_digital_out(n - 8, on)"), std::string::npos);
+  // Every package, to see the vacuum output while the script runs the pick.
+  const auto states = arm.rtde().add_consumer();
+  UrPickCommand pick;
+  pick.approach = at(0.4, 0.1, 0.35);
+  pick.grasp = at(0.4, 0.1, 0.3);
+  pick.lift = at(0.4, 0.1, 0.4);
+  pick.place = at(0.2, -0.2, 0.4);
+  pick.vacuum_output = 10;  // configurable output 2
+  pick.limits.speed_m_per_s = 2.0;
+  std::vector<UrPickPhase> phases;
+  const std::uint64_t commands_before = fake.int_registers()[24];
+  ASSERT_EQ(arm.pick(pick, [&](UrPickPhase p) { phases.push_back(p); }), PortStatus::kOk);
+  EXPECT_EQ(phases, (std::vector<UrPickPhase>{UrPickPhase::kApproach, UrPickPhase::kGrasp,
+                                              UrPickPhase::kLift, UrPickPhase::kPlace}));
+  EXPECT_EQ(fake.int_registers()[24],
+            static_cast<std::int32_t>(commands_before + 1));  // one command
+  EXPECT_EQ(fake.int_registers()[26], 10);
+  EXPECT_TRUE(arm.tool_pose().isApprox(pick.place, 1e-9));
+  EXPECT_EQ(arm.pick_phase(), UrPickPhase::kNone);
+  std::vector<UrState> seen;
+  arm.rtde().drain(states, seen);
+  ASSERT_FALSE(seen.empty());
+  bool vacuum_during_lift = false, vacuum_before_grasp = false;
+  for (const UrState& s : seen) {
+    const bool on = (s.digital_output_bits >> 10) & 1u;
+    if (s.phase_register == 3 && on) vacuum_during_lift = true;
+    if (s.phase_register == 1 && on) vacuum_before_grasp = true;
+  }
+  EXPECT_TRUE(vacuum_during_lift);
+  EXPECT_FALSE(vacuum_before_grasp);
+  EXPECT_EQ(fake.digital_outputs(), 0u);  // released at the place
+  // A primitive move after it is a move again, not a second pick.
+  MotionLimits fast;
+  fast.speed_m_per_s = 2.0;
+  ASSERT_EQ(arm.move_through({at(0.3, 0.0, 0.4)}, fast), PortStatus::kOk);
+  EXPECT_EQ(fake.int_registers()[25], 0);
+  EXPECT_TRUE(arm.tool_pose().isApprox(at(0.3, 0.0, 0.4), 1e-9));
+  EXPECT_THROW(
+      {
+        UrPickCommand bad = pick;
+        bad.vacuum_output = 16;
+        arm.pick(bad);
+      },
+      InvalidInput);
+}
+
+TEST(UrRobotArm, AProtectiveStopMidPickEndsItWithThatStatus) {
+  FakeUrController fake;
+  UrRobotArm arm(config_for(fake));
+  arm.configure();
+  arm.activate();
+  UrPickCommand pick;
+  // From the fake's start at (0.3, 0, 0.4): 40 mm to the place, then 0.5 m at
+  // 0.05 m/s, far longer than the test.
+  pick.approach = at(0.3, 0.0, 0.39);
+  pick.grasp = at(0.3, 0.0, 0.38);
+  pick.lift = at(0.3, 0.0, 0.4);
+  pick.place = at(0.8, 0.0, 0.4);
+  pick.limits.speed_m_per_s = 0.05;
+  auto run = std::async(std::launch::async, [&] { return arm.pick(pick); });
+  ASSERT_TRUE(eventually([&] { return arm.pick_phase() == UrPickPhase::kPlace; }));
+  fake.inject_protective_stop();
+  ASSERT_EQ(run.wait_for(3s), std::future_status::ready);
+  EXPECT_EQ(run.get(), PortStatus::kProtectiveStop);
+  EXPECT_EQ(arm.safety_stop(), "protective stop");
+  EXPECT_LT(fake.tcp_pose()[0], 0.8);
+}
+
 }  // namespace
 }  // namespace pickcell::drivers::ur

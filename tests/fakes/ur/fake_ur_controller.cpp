@@ -664,22 +664,41 @@ void FakeUrController::step_model(double now) {
     ++watchdog_fired_;
   }
   if (program_state_ != "PLAYING" || safety_mode_ != 1 || robot_mode_ != 7) return;
-  if (int_registers_[24] == 0 || output_int_registers_[24] == int_registers_[24]) return;
-  const double speed = double_registers_[30] > 0.0 ? double_registers_[30] : 0.25;
-  std::array<double, 6> target{};
-  for (int k = 0; k < 6; ++k)
-    target[static_cast<std::size_t>(k)] = double_registers_[24 + static_cast<std::size_t>(k)];
+  const std::int32_t seq = int_registers_[24];
+  if (seq == 0 || output_int_registers_[24] == seq) return;
+  const auto reg = [&](int i) { return double_registers_[static_cast<std::size_t>(i)]; };
+  // A pick (input_int_register_25 == 1) runs four segments as the control
+  // script does, with output_int_register_25 naming the one running.
+  const bool pick = int_registers_[25] == 1;
+  std::int32_t& phase = output_int_registers_[25];
+  if (pick && phase == 0) phase = 1;
+  std::array<double, 6> target{reg(24), reg(25), reg(26), reg(27), reg(28), reg(29)};
+  if (pick && phase == 1) target = {reg(32), reg(33), reg(34), reg(27), reg(28), reg(29)};
+  if (pick && phase == 3) target = {reg(35), reg(36), reg(37), reg(27), reg(28), reg(29)};
+  if (pick && phase == 4) target = {reg(38), reg(39), reg(40), reg(41), reg(42), reg(43)};
+  const double speed = reg(30) > 0.0 ? reg(30) : 0.25;
   const double dist =
       std::sqrt(std::pow(target[0] - pose_[0], 2) + std::pow(target[1] - pose_[1], 2) +
                 std::pow(target[2] - pose_[2], 2));
   const double step = speed * dt;
-  if (dist <= step || dist == 0.0) {
-    pose_ = target;
-    output_int_registers_[24] = int_registers_[24];  // the script's progress
+  if (dist > step && dist != 0.0) {
+    const double f = step / dist;
+    for (std::size_t k = 0; k < 6; ++k) pose_[k] += f * (target[k] - pose_[k]);
     return;
   }
-  const double f = step / dist;
-  for (std::size_t k = 0; k < 6; ++k) pose_[k] += f * (target[k] - pose_[k]);
+  pose_ = target;
+  if (pick) {
+    const int out = int_registers_[26];
+    const std::uint64_t bit = (out >= 0 && out < 16) ? (std::uint64_t{1} << out) : 0;
+    if (phase == 2) digital_out_ |= bit;   // set_vacuum(out, True) at the grasp
+    if (phase == 4) digital_out_ &= ~bit;  // and off at the place
+    if (phase < 4) {
+      ++phase;
+      return;
+    }
+    phase = 0;
+  }
+  output_int_registers_[24] = seq;  // the script's progress
 }
 
 void FakeUrController::serve_dashboard(LineClient& c) {

@@ -10,7 +10,11 @@
 // input_int_register_24 is the command's sequence number (0: no target),
 // input_double_register_24..29 the target pose, input_double_register_30 the
 // speed in m/s (0: 0.25 m/s); reaching it sets output_int_register_24 to the
-// sequence number (the control script's progress). A script with
+// sequence number (the control script's progress). With input_int_register_25
+// at 1 the command is a whole pick, as the control script runs it: approach
+// (doubles 32..34), grasp (24..29), digital output input_int_register_26 on,
+// lift (35..37), place (38..43), the output off, with output_int_register_25
+// naming the segment running. A script with
 // rtde_set_watchdog("input_int_register_24", HZ, ...) arms a watchdog that
 // stops the program when command packages stop coming. The digital outputs follow the masked writes
 // of an input recipe. Ejectors on those outputs drive the analog inputs (a

@@ -4,8 +4,8 @@
 // connect() runs the handshake on the caller's thread: it negotiates protocol
 // version 2, reads the controller version, sets up the output recipe (the
 // robot's pose, joints, force, modes, safety and I/O bits, analog inputs) at
-// the configured rate (and output_int_register_24, the control script's
-// progress), and two input recipes: the command registers the
+// the configured rate (and output_int_register_24 and 25, the control
+// script's progress), and two input recipes: the command registers the
 // control script reads (input_int_register_24.., input_double_register_24..)
 // and the digital outputs with their masks. start() asks the controller to
 // stream; from then on a thread of the client's own reads the data packages
@@ -78,6 +78,8 @@ struct UrState {
   /// output_int_register_24: the control script's progress (the last command
   /// sequence number it completed).
   std::int32_t progress_register = 0;
+  /// output_int_register_25: the phase of the pick the script runs (0 none).
+  std::int32_t phase_register = 0;
   /// Packages received before this one (0 for the first).
   std::uint64_t sequence = 0;
   std::chrono::steady_clock::time_point arrival;

@@ -32,7 +32,12 @@
 namespace pickcell::drivers::ur {
 
 struct UrArmConfig {
-  RtdeConfig rtde;
+  /// The control script's registers: a pick needs 3 ints and 20 doubles.
+  RtdeConfig rtde = [] {
+    RtdeConfig r;
+    r.double_registers = 20;
+    return r;
+  }();
   DashboardConfig dashboard;
   ScriptConfig script;
   double gripper_mass_kg = 0.0;        ///< subtracted from the payload estimate
@@ -48,6 +53,20 @@ struct UrArmConfig {
 void validate(const UrArmConfig& config);
 void validate(const DashboardConfig& config);
 void validate(const ScriptConfig& config);
+
+/// One whole pick, run by the control script (the operational command level):
+/// approach, grasp, switch the vacuum output on, lift, place, switch it off.
+struct UrPickCommand {
+  Pose approach = Pose::Identity();  ///< its position; the grasp's orientation
+  Pose grasp = Pose::Identity();
+  Pose lift = Pose::Identity();  ///< its position; the grasp's orientation
+  Pose place = Pose::Identity();
+  int vacuum_output = 0;  ///< digital output 0..15, on at the grasp, off at the place
+  MotionLimits limits;
+};
+
+/// The phase of a pick the control script reports (output_int_register_25).
+enum class UrPickPhase { kNone = 0, kApproach = 1, kGrasp = 2, kLift = 3, kPlace = 4 };
 
 class UrRobotArm : public RobotArm {
  public:
@@ -69,6 +88,17 @@ class UrRobotArm : public RobotArm {
   void drain_payload(std::vector<PayloadSample>& out) override;
   void stop() override;
   RobotState robot_state() const override;
+
+  /// One whole pick as one command: the script runs the four segments and
+  /// the vacuum output, and reports the phase; this waits until it is done,
+  /// calling `on_phase` (on this thread) for each phase it sees. Ends as
+  /// move_through() does: kProtectiveStop, kStopped, kTimeout (move_timeout_s
+  /// per segment), kFault with Error on a lost link. Throws InvalidInput for
+  /// an output outside 0..15.
+  PortStatus pick(const UrPickCommand& command,
+                  const std::function<void(UrPickPhase)>& on_phase = {});
+  /// The phase the script reports now.
+  UrPickPhase pick_phase() const;
 
   /// The safety stop in force, in plain words ("protective stop"), or empty.
   std::string safety_stop() const;
