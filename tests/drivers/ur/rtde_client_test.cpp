@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -160,6 +161,50 @@ TEST(RtdeClient, AFullDrainQueueDropsTheOldest) {
   EXPECT_EQ(client.packages_dropped(), client.packages_received() - 8);
   EXPECT_EQ(got.back().sequence, client.packages_received() - 1);
   EXPECT_EQ(client.drain(got), 0u);
+}
+
+TEST(RtdeClient, EveryConsumerGetsEveryPackageAndDropsOnlyItsOwnOldest) {
+  FakeUrController fake;
+  RtdeConfig c = config_for(fake, 500.0);
+  c.queue_capacity = 32;  // 64 ms at 500 Hz: the drain loop keeps up on a shared machine
+  RtdeClient client(c);
+  std::atomic<std::uint64_t> called{0};
+  const auto second = client.add_consumer([&](const UrState&) { ++called; });
+  const auto third = client.add_consumer();
+  client.connect();
+  client.start();
+  std::vector<UrState> first, seconds;
+  // The default consumer and the second are drained often; the third never.
+  while (client.packages_received() < 80) {
+    client.drain(first);
+    client.drain(second, seconds);
+    std::this_thread::sleep_for(2ms);
+  }
+  ASSERT_EQ(client.pause(), PortStatus::kOk);
+  std::this_thread::sleep_for(20ms);
+  client.drain(first);
+  client.drain(second, seconds);
+  std::vector<UrState> thirds;
+  EXPECT_EQ(client.drain(third, thirds), 32u);
+  const std::uint64_t n = client.packages_received();
+  ASSERT_EQ(first.size(), n);
+  ASSERT_EQ(seconds.size(), n);
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_EQ(first[i].sequence, i);
+    EXPECT_EQ(seconds[i].sequence, i);
+  }
+  EXPECT_EQ(called.load(), n);
+  EXPECT_EQ(client.packages_dropped(), 0u);
+  EXPECT_EQ(client.packages_dropped(second), 0u);
+  EXPECT_EQ(client.packages_dropped(third), n - 32);
+  EXPECT_EQ(thirds.back().sequence, n - 1);
+  // Removed, a consumer's callback never runs again; a restart after the
+  // pause streams again (the reader thread takes the reply).
+  client.remove_consumer(second);
+  client.start();
+  ASSERT_TRUE(eventually([&] { return client.packages_received() >= n + 10; }));
+  EXPECT_EQ(called.load(), n);
+  EXPECT_EQ(client.drain(second, seconds), 0u);
 }
 
 TEST(RtdeClient, NotFoundNamesTheVariable) {

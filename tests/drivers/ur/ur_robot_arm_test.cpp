@@ -173,6 +173,21 @@ TEST(UrRobotArm, ConfigureAgainAfterAFailedActivate) {
   EXPECT_NO_THROW(arm.configure());
 }
 
+TEST(UrRobotArm, DeactivateAndActivateAgainStreamsAndMoves) {
+  FakeUrController fake;
+  UrRobotArm arm(config_for(fake));
+  arm.configure();
+  arm.activate();
+  arm.deactivate();
+  EXPECT_EQ(fake.program_state_word(), "STOPPED");
+  arm.activate();
+  EXPECT_EQ(fake.scripts().size(), 2u);
+  MotionLimits fast;
+  fast.speed_m_per_s = 2.0;
+  EXPECT_EQ(arm.move_through({at(0.3, 0.1, 0.35)}, fast), PortStatus::kOk);
+  EXPECT_TRUE(arm.tool_pose().isApprox(at(0.3, 0.1, 0.35), 1e-9));
+}
+
 TEST(UrRobotArm, StopEndsAMoveAndHoldsThePose) {
   FakeUrController fake;
   UrRobotArm arm(config_for(fake));

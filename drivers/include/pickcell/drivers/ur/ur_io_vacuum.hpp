@@ -12,8 +12,9 @@
 // need the arm streaming (active). A blow-off is a pulse: blow_off() writes
 // valve off and blow-off on and returns; a timer thread of the vacuum's own
 // ends the pulse after blow_off_s. A lost RTDE link puts the vacuum in Error
-// with the reason; the outputs then stay as the controller holds them (wire
-// the ejectors to drop vacuum when the program stops, see the README).
+// with the reason; the outputs then stay as the controller holds them, so a
+// plant sets the controller to reset them when the program stops (PolyScope's
+// I/O setup: the outputs' "action on program stop").
 
 #include <array>
 #include <atomic>
