@@ -49,6 +49,11 @@ std::string safety_words(std::int32_t mode) {
   }
 }
 
+double steady_s(Clock::time_point t) {
+  return std::chrono::duration<double>(t.time_since_epoch()).count();
+}
+
+/// A SteadyCellClock started now.
 std::function<double()> steady_since_now() {
   return [start = Clock::now()] {
     return std::chrono::duration<double>(Clock::now() - start).count();
@@ -113,14 +118,14 @@ UrRobotArm::UrRobotArm(UrArmConfig config, std::string name)
 UrRobotArm::UrRobotArm(UrArmConfig config, std::function<double()> now_s, std::string name)
     : RobotArm(std::move(name)),
       config_((validate(config), std::move(config))),
-      now_s_(now_s ? std::move(now_s) : steady_since_now()),
       rtde_(config_.rtde),
-      dashboard_(config_.dashboard) {}
+      dashboard_(config_.dashboard) {
+  if (!now_s) now_s = steady_since_now();
+  cell_minus_steady_s_ = now_s() - steady_s(Clock::now());
+}
 
 double UrRobotArm::cell_time_s(Clock::time_point arrival) const {
-  // The cell clock is steady: the package's age on the steady clock is its age
-  // in cell time.
-  return now_s_() - std::chrono::duration<double>(Clock::now() - arrival).count();
+  return steady_s(arrival) + cell_minus_steady_s_;
 }
 
 UrRobotArm::~UrRobotArm() = default;

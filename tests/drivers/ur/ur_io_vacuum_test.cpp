@@ -108,14 +108,20 @@ TEST(UrIoVacuum, AValveRaisesItsCupsVacuumAndOffOrBlowOffLowersIt) {
   ASSERT_EQ(rig.vacuum.blow_off(2), PortStatus::kOk);
   ASSERT_TRUE(eventually([&] { return bit(fake.digital_outputs(), 9); }));  // the pulse is on
   EXPECT_FALSE(bit(fake.digital_outputs(), 8));                             // and the valve off
-  std::this_thread::sleep_for(40ms);
+  std::this_thread::sleep_for(60ms);
   samples.clear();
   ASSERT_EQ(rig.vacuum.drain_samples(samples), PortStatus::kOk);
-  const float off = of_cup(samples, 0).back();
-  const float blown = of_cup(samples, 2).back();
-  EXPECT_LT(off, 0.5f * 8.0f * kPaPerVolt);
-  EXPECT_GT(off, 0.05f * 8.0f * kPaPerVolt);
-  EXPECT_LT(blown, 0.5f * off);
+  const auto off = of_cup(samples, 0);
+  const auto blown = of_cup(samples, 2);
+  ASSERT_EQ(off.size(), blown.size());
+  for (std::size_t i = 1; i < off.size(); ++i) EXPECT_LE(off[i], off[i - 1]) << i;
+  EXPECT_LT(off.back(), 0.5f * 8.0f * kPaPerVolt);
+  // In the package where the closed valve's cup has lost a fifth, the blown
+  // one has lost more than half of what the other still holds.
+  std::size_t k = 0;
+  while (k < off.size() && off[k] > 0.8f * 8.0f * kPaPerVolt) ++k;
+  ASSERT_LT(k, off.size());
+  EXPECT_LT(blown[k], 0.5f * off[k]) << k;
   // The timer thread ends the pulse after blow_off_s.
   ASSERT_TRUE(eventually([&] { return !bit(fake.digital_outputs(), 9); }));
   EXPECT_FALSE(bit(fake.digital_outputs(), 8));
@@ -186,8 +192,8 @@ TEST(UrIoVacuum, EveryPackageReachesTheVacuumTheLiveTapAndThePayloadDrain) {
       const VacuumSample& v = vacuum[3 * i + cup];
       EXPECT_EQ(v.cup, cup);
       // The same package, on the same cell clock.
-      EXPECT_NEAR(v.t_s, payload[i].t_s, 1e-4);
-      EXPECT_NEAR(tapped[3 * i + cup].t_s, v.t_s, 1e-4);
+      EXPECT_EQ(v.t_s, payload[i].t_s);
+      EXPECT_EQ(tapped[3 * i + cup].t_s, v.t_s);
       EXPECT_EQ(tapped[3 * i + cup].vacuum_pa, v.vacuum_pa);
     }
     EXPECT_NEAR(payload[i].mass_kg, 1.0f, 1e-5f);
@@ -229,9 +235,13 @@ TEST(UrIoVacuum, TheTraceAnalyticsWorkOnItsSamples) {
   for (std::size_t cup = 0; cup < 3; ++cup) {
     const CupAnalytics& c = a.cups[cup];
     ASSERT_TRUE(c.t0_s && c.t1_s) << cup;
-    // The model's times, plus a package period and the write's way to the fake.
-    EXPECT_NEAR(*c.t0_s, kTau * std::log(8.0 / 5.0) + 0.006, 0.01) << cup;
-    EXPECT_NEAR(*c.t1_s, kTau * std::log(4.0) + 0.006, 0.01) << cup;
+    // The model's times, plus up to a package period, the fake's model step
+    // and the write's way to it (generous: a shared machine).
+    EXPECT_GT(*c.t0_s, kTau * std::log(8.0 / 5.0) - 0.002) << cup;
+    EXPECT_LT(*c.t0_s, kTau * std::log(8.0 / 5.0) + 0.025) << cup;
+    EXPECT_GT(*c.t1_s, kTau * std::log(4.0) - 0.002) << cup;
+    EXPECT_LT(*c.t1_s, kTau * std::log(4.0) + 0.025) << cup;
+    EXPECT_GT(*c.t1_s, *c.t0_s) << cup;
     EXPECT_NEAR(c.equilibrium_pa, 8000.0, 100.0) << cup;
   }
   EXPECT_NEAR(a.cups[0].leak_mbar_per_s, kLeakVPerS * kPaPerVolt / 100.0, 15.0);

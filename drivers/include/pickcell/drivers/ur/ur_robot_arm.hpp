@@ -73,8 +73,9 @@ class UrRobotArm : public RobotArm {
   /// Time-stamps samples in seconds since construction (a SteadyCellClock made
   /// now). Throws InvalidInput (validate()).
   explicit UrRobotArm(UrArmConfig config, std::string name = "robot");
-  /// Time-stamps samples on the cell clock `now_s` (steady; called from the
-  /// RTDE reader thread too, so it must be safe there).
+  /// Time-stamps samples on the cell clock `now_s`, which must tick with the
+  /// steady clock (SteadyCellClock does): it is read once, here, to align the
+  /// two, so every consumer of a package gets the same time for it.
   UrRobotArm(UrArmConfig config, std::function<double()> now_s, std::string name = "robot");
   ~UrRobotArm() override;
 
@@ -119,7 +120,7 @@ class UrRobotArm : public RobotArm {
   /// kOk while moving is allowed; otherwise why not.
   PortStatus check_state();
   UrArmConfig config_;
-  std::function<double()> now_s_;
+  double cell_minus_steady_s_ = 0.0;  ///< cell time minus steady time, in s
   RtdeClient rtde_;
   DashboardClient dashboard_;
   std::atomic<bool> stop_{false};
