@@ -1,11 +1,14 @@
 // RTDE streaming against the fake UR controller on loopback: packages received
 // against the count the rate promises over the run, and the jitter of their
-// arrival times (|interval - period|, p50 and p99), as the client sees them.
+// arrival times (|interval - period|, p50 and p99), as the client sees them,
+// with a second consumer of the stream (the ur-io vacuum's queue and live-tap
+// callback) beside the default one (the arm's payload drain).
 //   build/release/tests/bench/rtde_bench [--hz 500] [--seconds 10]
 // Loopback and a shared machine: the numbers bound what the client and the
 // fake add, not what a real controller's network does.
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -53,6 +56,8 @@ int main(int argc, char** argv) {
   config.frequency_hz = hz;
   config.queue_capacity = static_cast<std::size_t>(hz * seconds) + 1000;
   drivers::ur::RtdeClient client(config);
+  std::atomic<std::uint64_t> tapped{0};
+  const auto vacuum = client.add_consumer([&](const drivers::ur::UrState&) { ++tapped; });
   client.connect();
   client.start();
   std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
@@ -60,6 +65,8 @@ int main(int argc, char** argv) {
   client.pause();
   std::vector<drivers::ur::UrState> states;
   client.drain(states);
+  std::vector<drivers::ur::UrState> vacuum_states;
+  client.drain(vacuum, vacuum_states);
   if (states.size() < 2 || client.lost()) {
     std::printf("rtde_bench: stream failed (%zu packages, %s)\n", states.size(),
                 client.lost_reason().c_str());
@@ -90,6 +97,11 @@ int main(int argc, char** argv) {
       in_window, expected, 100.0 * static_cast<double>(in_window) / expected,
       static_cast<unsigned long long>(sent),
       static_cast<unsigned long long>(client.packages_dropped()));
+  std::printf(
+      "  second consumer (the ur-io vacuum's): %zu packages, dropped %llu, its callback ran %llu "
+      "times; the default one: %zu\n",
+      vacuum_states.size(), static_cast<unsigned long long>(client.packages_dropped(vacuum)),
+      static_cast<unsigned long long>(tapped.load()), states.size());
   std::printf("  interval: p50 %.1f us, p99 %.1f us, max %.1f us (period %.1f us)\n",
               percentile(interval_us, 0.5), percentile(interval_us, 0.99),
               percentile(interval_us, 1.0), 1e6 / hz);
