@@ -6,6 +6,7 @@
 #include <deque>
 #include <map>
 #include <mutex>
+#include <shared_mutex>
 #include <thread>
 
 #include "pickcell/core/errors.hpp"
@@ -556,32 +557,64 @@ RtdeClient::RtdeClient(RtdeConfig config) : config_(std::move(config)) {
 
 RtdeClient::~RtdeClient() { disconnect(); }
 
+// link_ is swapped under an exclusive lock and used under a shared one, so a
+// vacuum's timer thread may write while the arm reconnects. A link is
+// destroyed (its reader joined) outside the lock, so a reader thread's
+// callback that calls the client cannot deadlock against disconnect().
+
 void RtdeClient::connect() {
-  if (link_ && !link_->lost()) throw StateError("the RTDE client is already connected");
+  {
+    std::shared_lock lock(link_mutex_);
+    if (link_ && !link_->lost()) throw StateError("the RTDE client is already connected");
+  }
   disconnect();
   auto link = std::make_unique<Link>(config_, *fanout_);
   link->handshake();  // throws; the half-open link closes with `link`
-  link_ = std::move(link);
+  std::unique_lock lock(link_mutex_);
+  link_.swap(link);
+  lock.unlock();
+  // `link` holds what another connect() may have put there meanwhile; it goes here.
 }
 
 void RtdeClient::start() {
+  std::shared_lock lock(link_mutex_);
   if (!link_) throw StateError("the RTDE client is not connected");
   link_->start();
 }
 
-PortStatus RtdeClient::pause() { return link_ ? link_->pause() : PortStatus::kNotActive; }
+PortStatus RtdeClient::pause() {
+  std::shared_lock lock(link_mutex_);
+  return link_ ? link_->pause() : PortStatus::kNotActive;
+}
 
-void RtdeClient::disconnect() { link_.reset(); }
+void RtdeClient::disconnect() {
+  std::unique_ptr<Link> gone;
+  {
+    std::unique_lock lock(link_mutex_);
+    gone.swap(link_);
+  }
+  gone.reset();
+}
 
-bool RtdeClient::connected() const { return link_ && !link_->lost(); }
+bool RtdeClient::connected() const {
+  std::shared_lock lock(link_mutex_);
+  return link_ && !link_->lost();
+}
 
 UrControllerVersion RtdeClient::controller_version() const {
+  std::shared_lock lock(link_mutex_);
   return link_ ? link_->version() : UrControllerVersion{};
 }
 
-std::optional<UrState> RtdeClient::latest() const { return link_ ? link_->latest() : std::nullopt; }
+std::optional<UrState> RtdeClient::latest() const {
+  std::shared_lock lock(link_mutex_);
+  return link_ ? link_->latest() : std::nullopt;
+}
 
-std::uint64_t RtdeClient::packages_received() const { return link_ ? link_->received() : 0; }
+std::uint64_t RtdeClient::packages_received() const {
+  std::shared_lock lock(link_mutex_);
+  return link_ ? link_->received() : 0;
+}
 
 std::size_t RtdeClient::drain(std::vector<UrState>& out) {
   return fanout_->drain(kDefaultConsumer, out);
@@ -601,18 +634,29 @@ std::size_t RtdeClient::drain(ConsumerId id, std::vector<UrState>& out) {
 
 std::uint64_t RtdeClient::packages_dropped(ConsumerId id) const { return fanout_->dropped(id); }
 
-bool RtdeClient::lost() const { return link_ && link_->lost(); }
+bool RtdeClient::lost() const {
+  std::shared_lock lock(link_mutex_);
+  return link_ && link_->lost();
+}
 
-std::string RtdeClient::lost_reason() const { return link_ ? link_->lost_reason() : std::string{}; }
+std::string RtdeClient::lost_reason() const {
+  std::shared_lock lock(link_mutex_);
+  return link_ ? link_->lost_reason() : std::string{};
+}
 
-std::string RtdeClient::last_text_message() const { return link_ ? link_->text() : std::string{}; }
+std::string RtdeClient::last_text_message() const {
+  std::shared_lock lock(link_mutex_);
+  return link_ ? link_->text() : std::string{};
+}
 
 PortStatus RtdeClient::write_registers(const std::vector<std::int32_t>& ints,
                                        const std::vector<double>& doubles) {
+  std::shared_lock lock(link_mutex_);
   return link_ ? link_->write_registers(ints, doubles) : PortStatus::kNotActive;
 }
 
 PortStatus RtdeClient::write_digital_outputs(const UrDigitalOutputs& outputs) {
+  std::shared_lock lock(link_mutex_);
   return link_ ? link_->write_digital_outputs(outputs) : PortStatus::kNotActive;
 }
 

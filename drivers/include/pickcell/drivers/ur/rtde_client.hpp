@@ -22,6 +22,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <shared_mutex>
 #include <string>
 #include <vector>
 
@@ -167,8 +168,8 @@ class RtdeClient {
   /// A second (third...) consumer of every package from now on, with a queue
   /// of its own (queue_capacity, dropping its oldest). `on_package`, if given,
   /// runs on the reader thread for each package as it arrives: it must not
-  /// block (a live gauge's push) and may write digital outputs. Consumers
-  /// outlive reconnects.
+  /// block (a live gauge's push). Consumers outlive reconnects. The client's
+  /// calls are safe from any thread, also while another reconnects.
   ConsumerId add_consumer(std::function<void(const UrState&)> on_package = {});
   /// Once this returns, `id`'s on_package never runs again.
   void remove_consumer(ConsumerId id);
@@ -193,6 +194,7 @@ class RtdeClient {
   class Fanout;
   RtdeConfig config_;
   std::unique_ptr<Fanout> fanout_;  // before link_: the link's reader publishes into it
+  mutable std::shared_mutex link_mutex_;
   std::unique_ptr<Link> link_;
 };
 
