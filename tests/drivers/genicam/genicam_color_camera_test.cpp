@@ -122,11 +122,22 @@ TEST_F(FakeGigECamera, SettingsTheCameraDoesNotOfferAreRefusedByPointer) {
     EXPECT_EQ(e.field(), "/pixel_format");
     EXPECT_NE(std::string(e.what()).find("RGB8"), std::string::npos) << e.what();  // what it offers
   }
-  GenicamCameraConfig bright = config();
-  bright.exposure_us = 1e12;
-  GenicamColorCamera b(bright, clock_);
+  // 5 us is a valid setting (validate()), but below the fake camera's 10 us.
+  GenicamCameraConfig quick = config();
+  quick.exposure_us = 5.0;
+  GenicamColorCamera b(quick, clock_);
   try {
     b.configure();
+    FAIL() << "an exposure of 5 us was accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_EQ(e.field(), "/exposure_us");
+    EXPECT_NE(std::string(e.what()).find("range"), std::string::npos) << e.what();
+  }
+  // One no camera has is refused before any camera is opened.
+  GenicamCameraConfig bright = config();
+  bright.exposure_us = 1e12;
+  try {
+    GenicamColorCamera never(bright, clock_);
     FAIL() << "an exposure of 1e12 us was accepted";
   } catch (const InvalidInput& e) {
     EXPECT_EQ(e.field(), "/exposure_us");
