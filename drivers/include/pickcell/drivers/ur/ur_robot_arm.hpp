@@ -8,7 +8,9 @@
 // never powers the arm on, releases brakes or unlocks a stop: when the arm is
 // not ready, configure throws and says what to do at the teach pendant.
 // activate() starts the stream and sends the control script; move_through()
-// sends one register command per waypoint and waits for the script's progress.
+// sends one register command per waypoint and waits for the script's progress
+// (the primitive level); pick() sends a whole pick as one command (the
+// operational level).
 // A protective, safeguard or emergency stop ends move_through with
 // kProtectiveStop (safety_stop() names it); a lost RTDE link puts the
 // component in Error with the reason.
@@ -93,8 +95,8 @@ class UrRobotArm : public RobotArm {
   /// One whole pick as one command: the script runs the four segments and
   /// the vacuum output, and reports the phase; this waits until it is done,
   /// calling `on_phase` (on this thread) for each phase it sees. Ends as
-  /// move_through() does: kProtectiveStop, kStopped, kTimeout (move_timeout_s
-  /// per segment), kFault with Error on a lost link. Throws InvalidInput for
+  /// move_through() does: kProtectiveStop, kStopped, kTimeout (after four
+  /// times move_timeout_s), kFault with Error on a lost link. Throws InvalidInput for
   /// an output outside 0..15.
   PortStatus pick(const UrPickCommand& command,
                   const std::function<void(UrPickPhase)>& on_phase = {});
