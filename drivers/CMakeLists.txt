@@ -11,6 +11,7 @@ pkg_check_modules(ARAVIS REQUIRED IMPORTED_TARGET GLOBAL aravis-0.8)
 add_library(pickcell_drivers
   src/device_settings.cpp
   src/file/cloud_file.cpp
+  src/file/grey_image_file.cpp
   src/file/pcd_header.cpp
   src/file/ply_header.cpp
   src/folder_camera/folder_cloud_camera.cpp
@@ -55,5 +56,5 @@ target_include_directories(pickcell_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/i
 target_include_directories(pickcell_drivers SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(pickcell_drivers
   PUBLIC pickcell_core
-  PRIVATE pickcell_warnings Threads::Threads PkgConfig::MODBUS PkgConfig::ARAVIS ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES}
+  PRIVATE pickcell_warnings Threads::Threads PkgConfig::MODBUS PkgConfig::ARAVIS opencv_imgcodecs ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES}
           ${PCL_SEARCH_LIBRARIES} ${PCL_KDTREE_LIBRARIES})

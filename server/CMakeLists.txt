@@ -35,6 +35,7 @@ add_library(pickcell_server
   src/cli/serve_command.cpp
   src/cli/sim_command.cpp
   src/cli/synth_command.cpp
+  src/cli/vision_command.cpp
   src/http/connection_slots.cpp
   src/http/http_session.cpp
   src/http/io_pool.cpp

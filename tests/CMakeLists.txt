@@ -99,6 +99,7 @@ pickcell_test(db_tests
 )
 pickcell_test(server_tests
   server/plan_cli_test.cpp
+  server/vision_cli_test.cpp
   server/pcb_sim_cli_test.cpp
   server/cycle_recovery_api_test.cpp
   server/db_check_test.cpp
@@ -135,6 +136,17 @@ set_tests_properties(browser_console PROPERTIES
   TIMEOUT 300)
 
 add_subdirectory(bench)
+
+# The food cell's core (core/food): vision and grasp vectors, core only.
+add_executable(food_core_tests
+  core/food/grasp_vector_test.cpp
+  core/food/grey_threshold_test.cpp
+  core/food/inertia_vector_test.cpp
+  core/food/product_blobs_test.cpp
+  core/food/product_finder_test.cpp
+)
+target_link_libraries(food_core_tests PRIVATE pickcell_core pickcell_warnings GTest::gtest_main)
+gtest_discover_tests(food_core_tests DISCOVERY_TIMEOUT 60)
 
 # The PCB cell's core and sim (core/pcb, drivers/sim/pcb): they link only core
 # and drivers, so they build without the server.

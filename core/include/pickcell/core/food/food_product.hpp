@@ -1,0 +1,48 @@
+#pragma once
+// The food cell's products as models (the food paper's oval chicken burger and
+// trapezoidal fish portion, and a fish fillet and a chicken breast of our own):
+// the outline of a product of given dimensions, in its own frame, in metres.
+//
+// Product frame: x along the product's length, y across it, z down into the
+// belt, so a product lying top up has the handedness of a camera image (x
+// right, y down). Every outline is symmetric about its x axis.
+
+#include <string>
+#include <string_view>
+
+#include "pickcell/core/geometry.hpp"
+
+namespace pickcell::food {
+
+enum class FoodProduct {
+  kBurger,         ///< an ellipse: length the major axis, width the minor
+  kTrapezoid,      ///< length h, width the base b, narrow the short side b1
+  kFillet,         ///< a fish fillet: a blunt head tapering to a thin tail
+  kChickenBreast,  ///< a teardrop, rounder and wider than the fillet
+};
+
+std::string_view to_string(FoodProduct product);
+/// "burger", "trapezoid", "fillet", "chicken_breast"; throws InvalidInput
+/// naming the accepted names.
+FoodProduct food_product_from_string(std::string_view name);
+
+/// A product's dimensions (m); `narrow_m` is the trapezoid's b1 only.
+struct FoodDims {
+  double length_m = 0.0;
+  double width_m = 0.0;
+  double narrow_m = 0.0;
+};
+
+/// The paper's standard sizes (burger 11.2 × 7.5 cm; trapezoid h 13.15 cm,
+/// b 7.8 cm, b1 3 cm) and ours (fillet 19 × 6.2 cm, breast 15 × 9.5 cm).
+FoodDims standard_dims(FoodProduct product);
+
+/// The outline (counter-clockwise in the product frame, `points` vertices for
+/// the curved ones) centred on its bounding box. Throws InvalidInput for
+/// non-positive dimensions or a b1 not below b.
+Polygon2 product_outline(FoodProduct product, const FoodDims& dims, int points = 96);
+
+/// Area of a simple polygon (m² for an outline in metres).
+double polygon_area(const Polygon2& polygon);
+
+}  // namespace pickcell::food

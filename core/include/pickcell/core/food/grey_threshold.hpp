@@ -1,0 +1,38 @@
+#pragma once
+// Double-bound thresholding (the food paper, "Binary imaging"): a pixel is 1
+// when its grey level lies between a lower and an upper bound. The bounds come
+// from the recipe, or from the image's histogram: the product's mode, bounded
+// by the valleys either side of it.
+
+#include <array>
+#include <opencv2/core.hpp>
+#include <optional>
+
+namespace pickcell::food {
+
+/// Inclusive grey-level bounds of the product's pixels.
+struct GreyBounds {
+  int lower = 0;
+  int upper = 255;
+};
+
+/// 255 where lower <= grey <= upper, else 0 (CV_8U, the size of `grey`).
+/// Throws InvalidInput unless `grey` is a non-empty CV_8UC1 image and
+/// 0 <= lower <= upper <= 255.
+cv::Mat binarize(const cv::Mat& grey, GreyBounds bounds);
+
+/// A 256-bin grey-level histogram.
+using GreyHistogram = std::array<double, 256>;
+
+/// The histogram of `grey` (CV_8UC1); of its border pixels only when
+/// `border_only` (what the background looks like: products cut by the border
+/// are few against the belt all round).
+GreyHistogram grey_histogram(const cv::Mat& grey, bool border_only = false);
+
+/// The product's bounds from the histogram: the background is the mode the
+/// border pixels fall in; the product is the highest other mode, and its
+/// bounds are the valleys either side (the histogram's end where no valley
+/// lies beyond). Nothing when the image has no second mode.
+std::optional<GreyBounds> bounds_from_histogram(const cv::Mat& grey);
+
+}  // namespace pickcell::food

@@ -1,0 +1,56 @@
+#pragma once
+// The food cell's vision, one frame at a time: double-bound threshold, the
+// connected regions, those of a plausible size for the product, and on each
+// its inertia vector and the grasp vector that follows from it (eq. 1).
+
+#include <optional>
+#include <vector>
+
+#include "pickcell/core/food/food_product.hpp"
+#include "pickcell/core/food/grasp_vector.hpp"
+#include "pickcell/core/food/grey_threshold.hpp"
+#include "pickcell/core/food/product_blobs.hpp"
+
+namespace pickcell::food {
+
+/// What the vision needs to know besides the image.
+struct VisionSettings {
+  FoodProduct product = FoodProduct::kBurger;
+  /// The recipe's bounds; found from the histogram when absent.
+  std::optional<GreyBounds> bounds;
+  double px_per_m = 2000.0;  ///< the image scale on the belt plane
+  /// A region is the product when its area is this share of the standard
+  /// product's: smaller is debris or a fragment, larger is products touching.
+  double min_area_share = 0.5;
+  double max_area_share = 1.6;
+};
+
+/// Throws InvalidInput naming the first bad setting.
+void validate(const VisionSettings& settings);
+
+/// One product found in a frame.
+struct FoundProduct {
+  PlanarVector inertia_px;  ///< V_I^C, pixels, angle from +x towards +y
+  PlanarVector grasp_px;    ///< V_g^C
+  double area_px = 0.0;
+  bool touches_border = false;  ///< cut by the border: measure it in the next frame
+  Polygon2 contour_px;
+};
+
+struct VisionResult {
+  GreyBounds bounds;  ///< the bounds used, given or found
+  std::vector<FoundProduct> products;
+};
+
+/// The off-line stage for a product: its standard outline's grasp, with the
+/// first finger across the product (+90° from V_I), where a size change
+/// shows up as the imbalance of the paper's Figs. 15 and 16.
+ProductGrasp standard_grasp(FoodProduct product);
+
+/// Finds the products in a grey frame (CV_8UC1). Throws InvalidInput when the
+/// image is not a grey one, or when no bounds are given and the histogram
+/// has no product mode.
+VisionResult find_products(const cv::Mat& grey, const VisionSettings& settings,
+                           const ProductGrasp& grasp);
+
+}  // namespace pickcell::food

@@ -1,0 +1,113 @@
+#include "pickcell/core/food/food_product.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <utility>
+
+#include "pickcell/core/errors.hpp"
+
+namespace pickcell::food {
+namespace {
+
+constexpr std::array<std::pair<FoodProduct, std::string_view>, 4> kNames{{
+    {FoodProduct::kBurger, "burger"},
+    {FoodProduct::kTrapezoid, "trapezoid"},
+    {FoodProduct::kFillet, "fillet"},
+    {FoodProduct::kChickenBreast, "chicken_breast"},
+}};
+
+/// A spindle symmetric about x: half-width w(t) ∝ sin(πt)^sharpness ·
+/// (1 − taper·t) along t ∈ [0, 1] from the head (−x) to the tail (+x),
+/// scaled so that its widest point is `width`.
+Polygon2 spindle(double length, double width, double sharpness, double taper, int points) {
+  const int half = std::max(8, points / 2);
+  std::vector<double> w(half + 1);
+  for (int i = 0; i <= half; ++i) {
+    const double t = static_cast<double>(i) / half;
+    w[i] = std::pow(std::sin(M_PI * t), sharpness) * (1.0 - taper * t);
+  }
+  const double widest = *std::max_element(w.begin(), w.end());
+  Polygon2 outline;
+  // Counter-clockwise (x right, y down seen from above: y up in the math
+  // sense): the lower edge head to tail, then the upper edge back.
+  for (int i = 0; i <= half; ++i) {
+    const double t = static_cast<double>(i) / half;
+    outline.emplace_back((t - 0.5) * length, -0.5 * width * w[i] / widest);
+  }
+  for (int i = half - 1; i >= 1; --i) {
+    const double t = static_cast<double>(i) / half;
+    outline.emplace_back((t - 0.5) * length, 0.5 * width * w[i] / widest);
+  }
+  return outline;
+}
+
+}  // namespace
+
+std::string_view to_string(FoodProduct product) {
+  for (const auto& [p, name] : kNames)
+    if (p == product) return name;
+  return "unknown";
+}
+
+FoodProduct food_product_from_string(std::string_view name) {
+  for (const auto& [p, n] : kNames)
+    if (n == name) return p;
+  throw InvalidInput("unknown product \"" + std::string(name) +
+                     "\"; use burger, trapezoid, fillet or chicken_breast");
+}
+
+FoodDims standard_dims(FoodProduct product) {
+  switch (product) {
+    case FoodProduct::kBurger:
+      return {0.112, 0.075, 0.0};
+    case FoodProduct::kTrapezoid:
+      return {0.1315, 0.078, 0.030};
+    case FoodProduct::kFillet:
+      return {0.19, 0.062, 0.0};
+    case FoodProduct::kChickenBreast:
+      return {0.15, 0.095, 0.0};
+  }
+  return {};
+}
+
+Polygon2 product_outline(FoodProduct product, const FoodDims& d, int points) {
+  if (!(d.length_m > 0.0) || !(d.width_m > 0.0) || !std::isfinite(d.length_m) ||
+      !std::isfinite(d.width_m))
+    throw InvalidInput("a product's length and width must be positive");
+  if (points < 16 || points > 4096) throw InvalidInput("an outline has 16 to 4096 points");
+  switch (product) {
+    case FoodProduct::kBurger: {
+      Polygon2 outline;
+      for (int i = 0; i < points; ++i) {
+        const double a = 2.0 * M_PI * i / points;
+        outline.emplace_back(0.5 * d.length_m * std::cos(a), 0.5 * d.width_m * std::sin(a));
+      }
+      return outline;
+    }
+    case FoodProduct::kTrapezoid: {
+      if (!(d.narrow_m > 0.0) || !(d.narrow_m < d.width_m))
+        throw InvalidInput("a trapezoid's b1 must be positive and below b");
+      // Base b at x = −h/2, the short side b1 at x = +h/2.
+      const double h = 0.5 * d.length_m, b = 0.5 * d.width_m, b1 = 0.5 * d.narrow_m;
+      return {{-h, -b}, {h, -b1}, {h, b1}, {-h, b}};
+    }
+    case FoodProduct::kFillet:
+      return spindle(d.length_m, d.width_m, 0.7, 0.6, points);
+    case FoodProduct::kChickenBreast:
+      return spindle(d.length_m, d.width_m, 0.45, 0.35, points);
+  }
+  throw InvalidInput("unknown product");
+}
+
+double polygon_area(const Polygon2& polygon) {
+  double twice = 0.0;
+  for (std::size_t i = 0, n = polygon.size(); i < n; ++i) {
+    const Vec2& a = polygon[i];
+    const Vec2& b = polygon[(i + 1) % n];
+    twice += a.x() * b.y() - b.x() * a.y();
+  }
+  return 0.5 * std::abs(twice);
+}
+
+}  // namespace pickcell::food

@@ -1,0 +1,119 @@
+#include "pickcell/core/food/grey_threshold.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "pickcell/core/errors.hpp"
+
+namespace pickcell::food {
+namespace {
+
+void check_grey(const cv::Mat& grey) {
+  if (grey.empty() || grey.type() != CV_8UC1)
+    throw InvalidInput("the image must be a non-empty 8-bit grey image");
+}
+
+/// Three passes of a 9-bin box: about a Gaussian of 4.5 grey levels, enough
+/// to merge the comb of a textured product's histogram into one mode.
+GreyHistogram smoothed(const GreyHistogram& h) {
+  GreyHistogram a = h, b{};
+  constexpr int kHalf = 4;
+  for (int pass = 0; pass < 3; ++pass) {
+    for (int i = 0; i < 256; ++i) {
+      double sum = 0.0;
+      int n = 0;
+      for (int j = std::max(0, i - kHalf); j <= std::min(255, i + kHalf); ++j, ++n) sum += a[j];
+      b[i] = sum / n;
+    }
+    a = b;
+  }
+  return a;
+}
+
+/// Local maxima holding at least 1% of the image's pixels within ±8 levels,
+/// separated by a valley at most half the lower of the two (else merged).
+std::vector<int> modes(const GreyHistogram& h, double total) {
+  std::vector<int> peaks;
+  for (int i = 0; i < 256; ++i) {
+    const double left = i > 0 ? h[i - 1] : -1.0;
+    const double right = i < 255 ? h[i + 1] : -1.0;
+    if (h[i] <= left || h[i] < right) continue;
+    double mass = 0.0;
+    for (int j = std::max(0, i - 8); j <= std::min(255, i + 8); ++j) mass += h[j];
+    if (mass >= 0.01 * total) peaks.push_back(i);
+  }
+  std::vector<int> kept;
+  for (int p : peaks) {
+    if (!kept.empty()) {
+      const int q = kept.back();
+      const double valley = *std::min_element(h.begin() + q, h.begin() + p + 1);
+      if (valley > 0.5 * std::min(h[p], h[q])) {
+        if (h[p] > h[q]) kept.back() = p;
+        continue;
+      }
+    }
+    kept.push_back(p);
+  }
+  return kept;
+}
+
+int valley_between(const GreyHistogram& h, int a, int b) {
+  return static_cast<int>(std::min_element(h.begin() + a, h.begin() + b + 1) - h.begin());
+}
+
+}  // namespace
+
+cv::Mat binarize(const cv::Mat& grey, GreyBounds bounds) {
+  check_grey(grey);
+  if (bounds.lower < 0 || bounds.upper > 255 || bounds.lower > bounds.upper)
+    throw InvalidInput("the grey bounds must satisfy 0 <= lower <= upper <= 255");
+  cv::Mat binary;
+  cv::inRange(grey, cv::Scalar(bounds.lower), cv::Scalar(bounds.upper), binary);
+  return binary;
+}
+
+GreyHistogram grey_histogram(const cv::Mat& grey, bool border_only) {
+  check_grey(grey);
+  GreyHistogram h{};
+  const int rows = grey.rows, cols = grey.cols;
+  for (int y = 0; y < rows; ++y) {
+    const std::uint8_t* row = grey.ptr<std::uint8_t>(y);
+    if (!border_only || y == 0 || y == rows - 1) {
+      for (int x = 0; x < cols; ++x) ++h[row[x]];
+    } else {
+      ++h[row[0]];
+      if (cols > 1) ++h[row[cols - 1]];
+    }
+  }
+  return h;
+}
+
+std::optional<GreyBounds> bounds_from_histogram(const cv::Mat& grey) {
+  const GreyHistogram h = smoothed(grey_histogram(grey));
+  const GreyHistogram border = grey_histogram(grey, true);
+  const double total = static_cast<double>(grey.total());
+  const std::vector<int> peaks = modes(h, total);
+  if (peaks.size() < 2) return std::nullopt;
+
+  const int border_mode =
+      static_cast<int>(std::max_element(border.begin(), border.end()) - border.begin());
+  // The background: the mode nearest the border pixels' commonest level.
+  std::size_t background = 0;
+  for (std::size_t i = 1; i < peaks.size(); ++i) {
+    if (std::abs(peaks[i] - border_mode) < std::abs(peaks[background] - border_mode))
+      background = i;
+  }
+  std::size_t product = background == 0 ? 1 : 0;
+  for (std::size_t i = 0; i < peaks.size(); ++i) {
+    if (i != background && h[peaks[i]] > h[peaks[product]]) product = i;
+  }
+  GreyBounds bounds;
+  bounds.lower = product == 0 ? 0 : valley_between(h, peaks[product - 1], peaks[product]);
+  bounds.upper =
+      product + 1 == peaks.size() ? 255 : valley_between(h, peaks[product], peaks[product + 1]);
+  return bounds;
+}
+
+}  // namespace pickcell::food

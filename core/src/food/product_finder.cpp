@@ -1,0 +1,56 @@
+#include "pickcell/core/food/product_finder.hpp"
+
+#include <cmath>
+
+#include "pickcell/core/errors.hpp"
+
+namespace pickcell::food {
+
+void validate(const VisionSettings& s) {
+  if (!(s.px_per_m >= 100.0 && s.px_per_m <= 1e5))
+    throw InvalidInput("the image scale must be 0.1 to 100 px/mm", "/px_per_m");
+  if (!(s.min_area_share > 0.0 && s.min_area_share < 1.0))
+    throw InvalidInput("min_area_share must be between 0 and 1", "/min_area_share");
+  if (!(s.max_area_share > 1.0 && s.max_area_share <= 10.0))
+    throw InvalidInput("max_area_share must be above 1 and at most 10", "/max_area_share");
+  if (s.bounds &&
+      (s.bounds->lower < 0 || s.bounds->upper > 255 || s.bounds->lower > s.bounds->upper))
+    throw InvalidInput("the grey bounds must satisfy 0 <= lower <= upper <= 255", "/bounds");
+}
+
+ProductGrasp standard_grasp(FoodProduct product) {
+  return offline_grasp(product_outline(product, standard_dims(product)), 0.5 * M_PI);
+}
+
+VisionResult find_products(const cv::Mat& grey, const VisionSettings& settings,
+                           const ProductGrasp& grasp) {
+  validate(settings);
+  VisionResult result;
+  if (settings.bounds) {
+    result.bounds = *settings.bounds;
+  } else {
+    const auto found = bounds_from_histogram(grey);
+    if (!found)
+      throw InvalidInput(
+          "the image's histogram has no product mode apart from the background; "
+          "give the grey bounds");
+    result.bounds = *found;
+  }
+  const cv::Mat binary = binarize(grey, result.bounds);
+  const double standard_px =
+      polygon_area(product_outline(settings.product, standard_dims(settings.product))) *
+      settings.px_per_m * settings.px_per_m;
+  for (Blob& blob : find_blobs(binary, settings.min_area_share * standard_px)) {
+    if (blob.area_px > settings.max_area_share * standard_px) continue;
+    FoundProduct p;
+    p.inertia_px = inertia_vector(blob.moments);
+    p.grasp_px = online_grasp(p.inertia_px, grasp, settings.px_per_m);
+    p.area_px = blob.area_px;
+    p.touches_border = blob.touches_border;
+    p.contour_px = std::move(blob.contour_px);
+    result.products.push_back(std::move(p));
+  }
+  return result;
+}
+
+}  // namespace pickcell::food

@@ -1,0 +1,89 @@
+// The food cell's vision on one 640 × 480 frame with 5 products: double-bound
+// threshold, components, moments, inertia and grasp vectors (the issue's
+// target: 1 ms or less; the paper's host took 0.9 s). The in-process
+// reference is the threshold pass alone, the least any such vision must do.
+// After the table it prints the frame time against the target and the reference.
+
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+
+#include "../core/food/food_images.hpp"
+#include "pickcell/core/food/product_finder.hpp"
+#include "run_times.hpp"
+
+namespace {
+
+using namespace pickcell;
+using namespace pickcell::food;
+
+constexpr double kPxPerM = 1500.0;
+
+/// Five burgers on a light table, textured, at seeded poses.
+const cv::Mat& frame() {
+  static const cv::Mat grey = [] {
+    cv::Mat g = test::light_table();
+    const Polygon2 burger =
+        product_outline(FoodProduct::kBurger, standard_dims(FoodProduct::kBurger));
+    const double poses[5][3] = {
+        {110, 100, 0.3}, {320, 110, 1.9}, {530, 120, 0.9}, {200, 340, 2.6}, {450, 350, 4.1}};
+    for (const auto& p : poses)
+      test::fill(g, test::placed(burger, kPxPerM, {p[0], p[1]}, p[2]), 70);
+    test::add_noise(g, 8.0, 9);
+    return g;
+  }();
+  return grey;
+}
+
+VisionSettings settings(bool histogram) {
+  VisionSettings s;
+  s.product = FoodProduct::kBurger;
+  s.px_per_m = kPxPerM;
+  if (!histogram) s.bounds = GreyBounds{0, 140};
+  return s;
+}
+
+void run_frame(benchmark::State& state, bool histogram) {
+  const VisionSettings s = settings(histogram);
+  const ProductGrasp grasp = standard_grasp(FoodProduct::kBurger);
+  std::size_t found = 0;
+  for (auto _ : state) {
+    const VisionResult r = find_products(frame(), s, grasp);
+    found = r.products.size();
+    benchmark::DoNotOptimize(r.products.data());
+  }
+  if (found != 5) state.SkipWithError("the frame's five products were not all found");
+  state.counters["products"] = static_cast<double>(found);
+}
+
+void BM_VisionFrame(benchmark::State& state) { run_frame(state, false); }
+void BM_VisionFrame_histogram(benchmark::State& state) { run_frame(state, true); }
+BENCHMARK(BM_VisionFrame)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_VisionFrame_histogram)->Unit(benchmark::kMicrosecond);
+
+/// The reference: the double-bound threshold over the frame, nothing else.
+void BM_ThresholdPass(benchmark::State& state) {
+  for (auto _ : state) {
+    const cv::Mat b = binarize(frame(), {0, 140});
+    benchmark::DoNotOptimize(b.data);
+  }
+}
+BENCHMARK(BM_ThresholdPass)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  pickcell::bench::RunTimes times;
+  benchmark::RunSpecifiedBenchmarks(&times);
+  const double* ref = times.seconds("BM_ThresholdPass");
+  for (const char* name : {"BM_VisionFrame", "BM_VisionFrame_histogram"}) {
+    const double* s = times.seconds(name);
+    if (!s) continue;
+    std::printf("%-26s %8.1f us  = %5.3f of the 1 ms target", name, *s * 1e6, *s / 1e-3);
+    if (ref && *ref > 0.0) std::printf(", %5.1f x the threshold pass alone", *s / *ref);
+    std::printf("\n");
+  }
+  benchmark::Shutdown();
+  return 0;
+}

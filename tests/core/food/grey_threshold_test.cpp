@@ -1,0 +1,87 @@
+#include "pickcell/core/food/grey_threshold.hpp"
+
+#include <gtest/gtest.h>
+
+#include "food_images.hpp"
+#include "pickcell/core/errors.hpp"
+
+namespace pickcell::food {
+namespace {
+
+using test::add_noise;
+using test::fill;
+using test::placed;
+
+TEST(GreyThreshold, BinarizesBetweenBothBoundsInclusive) {
+  cv::Mat grey(1, 5, CV_8UC1);
+  const std::uint8_t levels[] = {9, 10, 50, 90, 91};
+  for (int i = 0; i < 5; ++i) grey.at<std::uint8_t>(0, i) = levels[i];
+  const cv::Mat binary = binarize(grey, {10, 90});
+  EXPECT_EQ(binary.at<std::uint8_t>(0, 0), 0);
+  EXPECT_EQ(binary.at<std::uint8_t>(0, 1), 255);
+  EXPECT_EQ(binary.at<std::uint8_t>(0, 2), 255);
+  EXPECT_EQ(binary.at<std::uint8_t>(0, 3), 255);
+  EXPECT_EQ(binary.at<std::uint8_t>(0, 4), 0);
+}
+
+TEST(GreyThreshold, RefusesColourImagesAndCrossedBounds) {
+  EXPECT_THROW(binarize(cv::Mat(4, 4, CV_8UC3), {0, 10}), InvalidInput);
+  EXPECT_THROW(binarize(cv::Mat(), {0, 10}), InvalidInput);
+  EXPECT_THROW(binarize(cv::Mat(4, 4, CV_8UC1), {20, 10}), InvalidInput);
+  EXPECT_THROW(binarize(cv::Mat(4, 4, CV_8UC1), {-1, 10}), InvalidInput);
+  EXPECT_THROW(bounds_from_histogram(cv::Mat(4, 4, CV_16UC1)), InvalidInput);
+}
+
+TEST(GreyThreshold, OneModeHasNoProductBounds) {
+  cv::Mat grey(120, 160, CV_8UC1, cv::Scalar(180));
+  add_noise(grey, 6.0, 3);
+  EXPECT_FALSE(bounds_from_histogram(grey).has_value());
+}
+
+/// The pixels the bounds keep against the ones drawn as product.
+double agreement(const cv::Mat& binary, const cv::Mat& truth) {
+  cv::Mat both, either;
+  cv::bitwise_and(binary, truth, both);
+  cv::bitwise_or(binary, truth, either);
+  return static_cast<double>(cv::countNonZero(both)) / cv::countNonZero(either);
+}
+
+TEST(GreyThreshold, HistogramBoundsSeparateDarkProductsOnALightTable) {
+  cv::Mat grey = test::light_table(), truth = cv::Mat::zeros(grey.size(), CV_8UC1);
+  const Polygon2 burger =
+      product_outline(FoodProduct::kBurger, standard_dims(FoodProduct::kBurger));
+  for (const auto& [x, y, a] : {std::tuple{150.0, 140.0, 0.3}, {420.0, 300.0, 2.0}}) {
+    fill(grey, placed(burger, 1500.0, {x, y}, a), 70);
+    fill(truth, placed(burger, 1500.0, {x, y}, a), 255);
+  }
+  add_noise(grey, 8.0, 11);
+  const auto bounds = bounds_from_histogram(grey);
+  ASSERT_TRUE(bounds.has_value());
+  EXPECT_LT(bounds->lower, 50);
+  EXPECT_GT(bounds->upper, 90);
+  EXPECT_LT(bounds->upper, 200);
+  EXPECT_GT(agreement(binarize(grey, *bounds), truth), 0.97);
+}
+
+TEST(GreyThreshold, HistogramBoundsHoldOnALowContrastBeltWithAGradient) {
+  // Fluorescent light on a light belt: the background brightens from 150 to
+  // 200 across the frame, the product sits at 105 with a coarse texture.
+  cv::Mat grey(480, 640, CV_8UC1), truth = cv::Mat::zeros(480, 640, CV_8UC1);
+  for (int x = 0; x < grey.cols; ++x) grey.col(x).setTo(150 + 50 * x / grey.cols);
+  const Polygon2 fish =
+      product_outline(FoodProduct::kTrapezoid, standard_dims(FoodProduct::kTrapezoid));
+  for (const auto& [x, y, a] : {std::tuple{200.0, 200.0, 1.0}, {470.0, 260.0, 4.0}}) {
+    fill(grey, placed(fish, 1500.0, {x, y}, a), 105);
+    fill(truth, placed(fish, 1500.0, {x, y}, a), 255);
+  }
+  add_noise(grey, 9.0, 5);
+  const auto bounds = bounds_from_histogram(grey);
+  ASSERT_TRUE(bounds.has_value());
+  EXPECT_LT(bounds->lower, 85);
+  EXPECT_GT(bounds->upper, 125);
+  EXPECT_LT(bounds->upper, 150);
+  EXPECT_GT(agreement(binarize(grey, *bounds), truth), 0.95);
+}
+
+}  // namespace
+}  // namespace pickcell::food

@@ -1,0 +1,94 @@
+// `pickcell vision` on image files, run as an engineer would.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "cli_run.hpp"
+#include "core/food/food_images.hpp"
+#include "pickcell/drivers/file/grey_image_file.hpp"
+#include "temp_dir_test.hpp"
+
+namespace pickcell {
+namespace {
+
+using test::CliRun;
+using ::testing::HasSubstr;
+constexpr double kDeg = M_PI / 180.0;
+
+class VisionCli : public test::TempDirTest {};
+
+TEST_F(VisionCli, PrintsEachProductsVectorsAsJson) {
+  // Two fish portions at 2 px/mm (the default scale), one cut by the border.
+  const Polygon2 fish = food::product_outline(food::FoodProduct::kTrapezoid,
+                                              food::standard_dims(food::FoodProduct::kTrapezoid));
+  cv::Mat grey = food::test::light_table();
+  food::test::fill(grey, food::test::placed(fish, 2000.0, {250, 220}, 120 * kDeg), 80);
+  food::test::fill(grey, food::test::placed(fish, 2000.0, {610, 300}, 10 * kDeg), 80);
+  food::test::add_noise(grey, 6.0, 4);
+  const auto image = file("fish.png");
+  file::write_png(image, grey);
+
+  const CliRun r =
+      test::run_cli("vision --image " + image.string() + " --product trapezoid --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  ASSERT_EQ(j["thresholds"].size(), 2u);
+  EXPECT_LT(j["thresholds"][0].get<int>(), 80);
+  EXPECT_GT(j["thresholds"][1].get<int>(), 80);
+  ASSERT_EQ(j["products"].size(), 2u);
+  int whole = 0;
+  for (const auto& p : j["products"]) {
+    if (p["touches_border"].get<bool>()) continue;
+    ++whole;
+    // Towards the narrow end: 120° from +x towards +y (image y down).
+    EXPECT_NEAR(p["axis_deg"].get<double>(), 120.0, 1.0);
+    EXPECT_NEAR(p["grasp_deg"].get<double>(), 210.0, 1.0);
+    EXPECT_GT(p["area_px"].get<double>(), 0.9 * food::polygon_area(fish) * 4e6);
+    for (const char* key : {"centroid_px", "grasp_px"}) ASSERT_EQ(p[key].size(), 2u) << key;
+  }
+  EXPECT_EQ(whole, 1);
+}
+
+TEST_F(VisionCli, GivenBoundsAreUsedAndReported) {
+  cv::Mat grey = food::test::light_table(320, 240);
+  const CliRun r = test::run_cli("vision --image " + [&] {
+    const auto image = file("empty.png");
+    file::write_png(image, grey);
+    return image.string();
+  }() + " --product burger --lower 10 --upper 90 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["thresholds"], nlohmann::json::array({10, 90}));
+  EXPECT_TRUE(j["products"].empty());
+}
+
+TEST_F(VisionCli, BadImagesAndOptionsExitWithTwo) {
+  std::ofstream(file("junk.png")) << "not a png at all";
+  cv::Mat deep(40, 40, CV_16UC1, cv::Scalar(1000));
+  cv::imwrite(file("deep.png").string(), deep);
+  cv::Mat grey = food::test::light_table(64, 48);
+  file::write_png(file("flat.png"), grey);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--image " + file("missing.png").string() + " --product burger", "cannot read"},
+      {"--image " + file("junk.png").string() + " --product burger", "not an image"},
+      {"--image " + file("deep.png").string() + " --product burger", "8-bit"},
+      {"--image " + file("flat.png").string() + " --product burger", "no product mode"},
+      {"--image " + file("flat.png").string() + " --product haddock", "unknown product"},
+      {"--image " + file("flat.png").string() + " --product burger --lower 10", "both"},
+      {"--image " + file("flat.png").string() + " --product burger --lower 90 --upper 10",
+       "lower <= upper"},
+      {"--image " + file("flat.png").string() + " --product burger --lower 300 --upper 400", ""},
+  };
+  for (const auto& [args, says] : cases) {
+    const CliRun r = test::run_cli("vision " + args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
+    EXPECT_THAT(r.output, HasSubstr(says)) << args;
+  }
+}
+
+}  // namespace
+}  // namespace pickcell
