@@ -12,7 +12,9 @@ add_library(pickcell_core
   src/meat/regrasp_policy.cpp
   src/cycle/trial_record.cpp
   src/ports/lifecycle.cpp
+  src/food/deformation_curve.cpp
   src/food/food_product.cpp
+  src/food/grasp_deformation.cpp
   src/food/grasp_vector.cpp
   src/food/grey_threshold.cpp
   src/food/inertia_vector.cpp

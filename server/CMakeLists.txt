@@ -29,6 +29,7 @@ add_library(pickcell_server
   src/cell/stream_pump.cpp
   src/cli/access_commands.cpp
   src/cli/db_commands.cpp
+  src/cli/deform_command.cpp
   src/cli/drivers_command.cpp
   src/cli/plan_command.cpp
   src/cli/reclassify_command.cpp

@@ -139,6 +139,7 @@ add_subdirectory(bench)
 
 # The food cell's core (core/food): vision and grasp vectors, core only.
 add_executable(food_core_tests
+  core/food/grasp_deformation_test.cpp
   core/food/grasp_vector_test.cpp
   core/food/grey_threshold_test.cpp
   core/food/inertia_vector_test.cpp

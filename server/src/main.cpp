@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   commands["reclassify"] = pickcell::cli::add_reclassify_command(app);
   commands["drivers"] = pickcell::cli::add_drivers_command(app);
   commands["vision"] = pickcell::cli::add_vision_command(app);
+  commands["deform"] = pickcell::cli::add_deform_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -43,7 +43,8 @@ add_executable(rtde_bench rtde_bench.cpp)
 target_link_libraries(rtde_bench PRIVATE pickcell_drivers pickcell_fakes pickcell_warnings)
 add_test(NAME bench_smoke_rtde COMMAND rtde_bench --hz 500 --seconds 0.5)
 
-# The food cell's vision on a 640 x 480 frame with 5 products (target 1 ms).
-add_executable(vision_bench vision_bench.cpp)
-target_link_libraries(vision_bench PRIVATE pickcell_core pickcell_warnings benchmark::benchmark)
-add_test(NAME bench_smoke_vision COMMAND vision_bench --benchmark_min_time=0.01)
+# The food cell: vision on a 640 x 480 frame with 5 products (target 1 ms), one
+# grasp deformation (target 50 us).
+add_executable(food_bench food_bench.cpp)
+target_link_libraries(food_bench PRIVATE pickcell_core pickcell_warnings benchmark::benchmark)
+add_test(NAME bench_smoke_food COMMAND food_bench --benchmark_min_time=0.01)

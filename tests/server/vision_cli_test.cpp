@@ -46,7 +46,10 @@ TEST_F(VisionCli, PrintsEachProductsVectorsAsJson) {
     ++whole;
     // Towards the narrow end: 120° from +x towards +y (image y down).
     EXPECT_NEAR(p["axis_deg"].get<double>(), 120.0, 1.0);
-    EXPECT_NEAR(p["grasp_deg"].get<double>(), 210.0, 1.0);
+    // The first finger sits at the model's angle from the inertia vector.
+    const double finger_deg =
+        food::grasp_finger_angle_rad(food::FoodProduct::kTrapezoid) * 180.0 / M_PI;
+    EXPECT_NEAR(p["grasp_deg"].get<double>(), 120.0 + finger_deg, 1.0);
     EXPECT_GT(p["area_px"].get<double>(), 0.9 * food::polygon_area(fish) * 4e6);
     for (const char* key : {"centroid_px", "grasp_px"}) ASSERT_EQ(p[key].size(), 2u) << key;
   }
@@ -87,6 +90,38 @@ TEST_F(VisionCli, BadImagesAndOptionsExitWithTwo) {
     const CliRun r = test::run_cli("vision " + args);
     EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
     EXPECT_THAT(r.output, HasSubstr(says)) << args;
+  }
+}
+
+}  // namespace
+}  // namespace pickcell
+
+namespace pickcell {
+namespace {
+
+TEST(DeformCli, PrintsTheTrapezoidsMomentCurve) {
+  const test::CliRun r = test::run_cli(
+      "deform --product trapezoid --vary b1 --from -0.10 --to 0.10 --steps 21 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  ASSERT_EQ(j["points"].size(), 21u);
+  const auto& mid = j["points"][10];
+  EXPECT_EQ(mid["deviation"], 0.0);
+  EXPECT_NEAR(mid["moment_nm"].get<double>(), 0.0, 1e-9);
+  EXPECT_TRUE(mid["feasible"].get<bool>());
+  ASSERT_EQ(mid["fingers"].size(), 3u);
+  EXPECT_LT(j["points"][0]["moment_nm"].get<double>() * j["points"][20]["moment_nm"].get<double>(),
+            0.0);
+}
+
+TEST(DeformCli, RefusesWhatIsNotACurve) {
+  for (const char* args :
+       {"--product burger --vary b1", "--product burger --vary minor --from 0.2 --to 0.1",
+        "--product burger --vary minor --steps 1", "--product haddock --vary minor",
+        "--product trapezoid --vary minor --from -0.9"}) {
+    const test::CliRun r = test::run_cli(std::string("deform ") + args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find("pickcell deform:"), std::string::npos) << args;
   }
 }
 

@@ -71,6 +71,20 @@ FoodDims standard_dims(FoodProduct product) {
   return {};
 }
 
+double grasp_finger_angle_rad(FoodProduct product) {
+  constexpr double kDeg = M_PI / 180.0;
+  switch (product) {
+    case FoodProduct::kBurger:
+      return 90.0 * kDeg;
+    case FoodProduct::kTrapezoid:
+      return 50.0 * kDeg;
+    case FoodProduct::kFillet:
+    case FoodProduct::kChickenBreast:
+      return 60.0 * kDeg;
+  }
+  return 0.0;
+}
+
 Polygon2 product_outline(FoodProduct product, const FoodDims& d, int points) {
   if (!(d.length_m > 0.0) || !(d.width_m > 0.0) || !std::isfinite(d.length_m) ||
       !std::isfinite(d.width_m))
@@ -93,7 +107,7 @@ Polygon2 product_outline(FoodProduct product, const FoodDims& d, int points) {
       return {{-h, -b}, {h, -b1}, {h, b1}, {-h, b}};
     }
     case FoodProduct::kFillet:
-      return spindle(d.length_m, d.width_m, 0.7, 0.6, points);
+      return spindle(d.length_m, d.width_m, 0.5, 0.45, points);
     case FoodProduct::kChickenBreast:
       return spindle(d.length_m, d.width_m, 0.45, 0.35, points);
   }

@@ -19,7 +19,8 @@ void validate(const VisionSettings& s) {
 }
 
 ProductGrasp standard_grasp(FoodProduct product) {
-  return offline_grasp(product_outline(product, standard_dims(product)), 0.5 * M_PI);
+  return offline_grasp(product_outline(product, standard_dims(product), 720),
+                       grasp_finger_angle_rad(product));
 }
 
 VisionResult find_products(const cv::Mat& grey, const VisionSettings& settings,

@@ -37,6 +37,14 @@ struct FoodDims {
 /// b 7.8 cm, b1 3 cm) and ours (fillet 19 × 6.2 cm, breast 15 × 9.5 cm).
 FoodDims standard_dims(FoodProduct product);
 
+/// Where the gripper's first finger points at the standard product, from its
+/// inertia vector (the paper leaves an asymmetric grasp polygon's choice to
+/// the operator): across the burger (its Fig. 16 imbalance is along y), 50°
+/// on the trapezoid (no finger on its axis, so a change of b1 turns it, Fig.
+/// 15, while every contact stays within a friction cone of 31°), and 60° on
+/// the fillet and the breast, one finger on the head.
+double grasp_finger_angle_rad(FoodProduct product);
+
 /// The outline (counter-clockwise in the product frame, `points` vertices for
 /// the curved ones) centred on its bounding box. Throws InvalidInput for
 /// non-positive dimensions or a b1 not below b.

@@ -12,7 +12,7 @@ namespace pickcell::food {
 
 /// One connected region of 1-pixels (8-connected), holes filled.
 struct Blob {
-  double area_px = 0.0;  ///< the pixels inside its outer boundary and on it
+  double area_px = 0.0;         ///< the pixels inside its outer boundary and on it
   cv::Rect box_px;              ///< the bounding box, image coordinates
   bool touches_border = false;  ///< a pixel on the image's edge
   /// Of the shape its outer boundary encloses (through the boundary pixels'

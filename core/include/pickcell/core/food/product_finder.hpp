@@ -42,9 +42,8 @@ struct VisionResult {
   std::vector<FoundProduct> products;
 };
 
-/// The off-line stage for a product: its standard outline's grasp, with the
-/// first finger across the product (+90° from V_I), where a size change
-/// shows up as the imbalance of the paper's Figs. 15 and 16.
+/// The off-line stage for a product: its standard outline's grasp, the first
+/// finger at grasp_finger_angle_rad from V_I.
 ProductGrasp standard_grasp(FoodProduct product);
 
 /// Finds the products in a grey frame (CV_8UC1). Throws InvalidInput when the

@@ -1,14 +1,18 @@
-// The food cell's vision on one 640 × 480 frame with 5 products: double-bound
-// threshold, components, moments, inertia and grasp vectors (the issue's
-// target: 1 ms or less; the paper's host took 0.9 s). The in-process
-// reference is the threshold pass alone, the least any such vision must do.
-// After the table it prints the frame time against the target and the reference.
+// The food cell's benchmarks.
+// - Vision on one 640 × 480 frame with 5 products: double-bound threshold,
+//   regions, moments, inertia and grasp vectors (the issue's target: 1 ms or
+//   less; the paper's host took 0.9 s). Reference: the threshold pass alone,
+//   the least any such vision must do.
+// - The grasp deformation of one grasp on a measured contour (target: 50 us).
+//   Reference: one finger's ray against the contour.
+// After the table it prints each against its target and its reference.
 
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
 
 #include "../core/food/food_images.hpp"
+#include "pickcell/core/food/grasp_deformation.hpp"
 #include "pickcell/core/food/product_finder.hpp"
 #include "run_times.hpp"
 
@@ -70,6 +74,37 @@ void BM_ThresholdPass(benchmark::State& state) {
 }
 BENCHMARK(BM_ThresholdPass)->Unit(benchmark::kMicrosecond);
 
+/// The first product of the frame, as vision measured it: its contour in metres.
+const FoundProduct& measured() {
+  static const FoundProduct p = [] {
+    FoundProduct q = find_products(frame(), settings(false), standard_grasp(FoodProduct::kBurger))
+                         .products.at(0);
+    for (Vec2& v : q.contour_px) v /= kPxPerM;
+    q.grasp_px.origin /= kPxPerM;
+    return q;
+  }();
+  return p;
+}
+
+void BM_GraspDeformation(benchmark::State& state) {
+  const ProductGrasp grasp = standard_grasp(FoodProduct::kBurger);
+  const ThreeFingerGripper gripper = standard_gripper(grasp);
+  const ProductMechanics mechanics = standard_mechanics(FoodProduct::kBurger);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        simulate_grasp(measured().contour_px, measured().grasp_px, gripper, mechanics).force_n);
+  state.counters["contour_points"] = static_cast<double>(measured().contour_px.size());
+}
+BENCHMARK(BM_GraspDeformation)->Unit(benchmark::kMicrosecond);
+
+/// The reference: one finger's ray against the contour.
+void BM_RayExit(benchmark::State& state) {
+  const Vec2 u = measured().grasp_px.direction();
+  for (auto _ : state)
+    benchmark::DoNotOptimize(ray_exit(measured().contour_px, measured().grasp_px.origin, u));
+}
+BENCHMARK(BM_RayExit)->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -82,6 +117,14 @@ int main(int argc, char** argv) {
     if (!s) continue;
     std::printf("%-26s %8.1f us  = %5.3f of the 1 ms target", name, *s * 1e6, *s / 1e-3);
     if (ref && *ref > 0.0) std::printf(", %5.1f x the threshold pass alone", *s / *ref);
+    std::printf("\n");
+  }
+  const double* deform = times.seconds("BM_GraspDeformation");
+  const double* ray = times.seconds("BM_RayExit");
+  if (deform) {
+    std::printf("%-26s %8.1f us  = %5.3f of the 50 us target", "BM_GraspDeformation", *deform * 1e6,
+                *deform / 50e-6);
+    if (ray && *ray > 0.0) std::printf(", %5.1f x one finger's ray", *deform / *ray);
     std::printf("\n");
   }
   benchmark::Shutdown();
