@@ -40,7 +40,7 @@ if(PICKCELL_SANITIZE OR PICKCELL_FUZZ)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 # Only the PCL modules we use: common (types), io (PCD/PLY), surface (ConcaveHull reference).
 find_package(PCL 1.13 REQUIRED COMPONENTS common io surface search kdtree segmentation)
 find_package(nlohmann_json 3 REQUIRED)

@@ -12,6 +12,7 @@ add_library(pickcell_core
   src/meat/regrasp_policy.cpp
   src/cycle/trial_record.cpp
   src/ports/lifecycle.cpp
+  src/food/belt_calibration.cpp
   src/food/deformation_curve.cpp
   src/food/food_product.cpp
   src/food/grasp_deformation.cpp
@@ -52,7 +53,7 @@ target_include_directories(pickcell_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
 target_include_directories(pickcell_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_include_directories(pickcell_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(pickcell_core
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json opencv_core opencv_imgproc
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_calib3d
   PRIVATE pickcell_warnings ${PCL_COMMON_LIBRARIES} ${PCL_SURFACE_LIBRARIES} ${PCL_SEARCH_LIBRARIES}
           ${PCL_KDTREE_LIBRARIES})
 # `#pragma omp simd` in the per-point loops (see src/vector_dispatch.hpp); no OpenMP runtime.

@@ -28,6 +28,7 @@ add_library(pickcell_server
   src/cell/pcb_trial_source.cpp
   src/cell/stream_pump.cpp
   src/cli/access_commands.cpp
+  src/cli/calibrate_command.cpp
   src/cli/db_commands.cpp
   src/cli/deform_command.cpp
   src/cli/drivers_command.cpp

@@ -99,7 +99,7 @@ pickcell_test(db_tests
 )
 pickcell_test(server_tests
   server/plan_cli_test.cpp
-  server/vision_cli_test.cpp
+  server/food_cli_test.cpp
   server/pcb_sim_cli_test.cpp
   server/cycle_recovery_api_test.cpp
   server/db_check_test.cpp
@@ -139,6 +139,7 @@ add_subdirectory(bench)
 
 # The food cell's core (core/food): vision and grasp vectors, core only.
 add_executable(food_core_tests
+  core/food/belt_calibration_test.cpp
   core/food/grasp_deformation_test.cpp
   core/food/grasp_vector_test.cpp
   core/food/grey_threshold_test.cpp

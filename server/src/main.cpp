@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   commands["drivers"] = pickcell::cli::add_drivers_command(app);
   commands["vision"] = pickcell::cli::add_vision_command(app);
   commands["deform"] = pickcell::cli::add_deform_command(app);
+  commands["calibrate"] = pickcell::cli::add_calibrate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

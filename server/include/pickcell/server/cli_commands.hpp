@@ -27,8 +27,9 @@ CommandRunner add_serve_command(CLI::App& app);
 CommandRunner add_user_command(CLI::App& app);
 CommandRunner add_token_command(CLI::App& app);
 CommandRunner add_reclassify_command(CLI::App& app);
-CommandRunner add_drivers_command(CLI::App& app);  ///< `drivers check`
-CommandRunner add_vision_command(CLI::App& app);  ///< the food cell's vision on an image
-CommandRunner add_deform_command(CLI::App& app);  ///< the three-finger grasp imbalance
+CommandRunner add_drivers_command(CLI::App& app);    ///< `drivers check`
+CommandRunner add_vision_command(CLI::App& app);     ///< the food cell's vision on an image
+CommandRunner add_deform_command(CLI::App& app);     ///< the three-finger grasp imbalance
+CommandRunner add_calibrate_command(CLI::App& app);  ///< the food cell's camera to belt
 
 }  // namespace pickcell::cli

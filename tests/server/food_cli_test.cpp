@@ -1,4 +1,4 @@
-// `pickcell vision` on image files, run as an engineer would.
+// The food cell's commands (vision, deform, calibrate), run as an engineer would.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -123,6 +123,68 @@ TEST(DeformCli, RefusesWhatIsNotACurve) {
     EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
     EXPECT_NE(r.output.find("pickcell deform:"), std::string::npos) << args;
   }
+}
+
+}  // namespace
+}  // namespace pickcell
+
+namespace pickcell {
+namespace {
+
+class CalibrateCli : public test::TempDirTest {
+ protected:
+  std::string write(const std::string& name, const std::string& text) {
+    std::ofstream(file(name)) << text;
+    return file(name).string();
+  }
+};
+
+TEST_F(CalibrateCli, FitsTheBeltPlaneAndReportsResidualsInMm) {
+  // A camera at 0.5 mm per pixel, the belt frame's origin at pixel (100, 50),
+  // x along the image's rows: marks on a 3 × 3 grid, one measured 1 mm off.
+  std::string csv = "# marks on the belt\nu_px,v_px,x_mm,y_mm\n";
+  for (int u : {100, 300, 500})
+    for (int v : {50, 250, 450}) {
+      const double off = (u == 300 && v == 250) ? 1.0 : 0.0;
+      csv += std::to_string(u) + "," + std::to_string(v) + "," +
+             std::to_string(0.5 * (u - 100) + off) + "," + std::to_string(0.5 * (v - 50)) + "\n";
+    }
+  const test::CliRun r = test::run_cli("calibrate --points " + write("marks.csv", csv) + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["points"], 9);
+  ASSERT_EQ(j["residuals_mm"].size(), 9u);
+  EXPECT_GT(j["max_mm"].get<double>(), 0.3);
+  EXPECT_LT(j["max_mm"].get<double>(), 1.0);
+  // Pixel (100, 50) lands near the belt's origin, in metres.
+  const auto& H = j["H_belt_image"];
+  const double w = H[2][0].get<double>() * 100 + H[2][1].get<double>() * 50 + H[2][2].get<double>();
+  EXPECT_NEAR(
+      (H[0][0].get<double>() * 100 + H[0][1].get<double>() * 50 + H[0][2].get<double>()) / w, 0.0,
+      0.001);
+}
+
+TEST_F(CalibrateCli, BadFilesExitWithTwoAndSayWhere) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"u,v,x,y\n1,2,3,4\n", "header"},
+      {"u_px,v_px,x_mm,y_mm\n1,2,3\n", ":2: a mark has 4 numbers"},
+      {"u_px,v_px,x_mm,y_mm\n1,2,3,abc\n", ":2: \"abc\" is not a number"},
+      {"u_px,v_px,x_mm,y_mm\n1,2,3,nan\n", "not a number"},
+      {"u_px,v_px,x_mm,y_mm\n0,0,0,0\n1,0,1,0\n0,1,0,1\n", "at least 4"},
+      {"u_px,v_px,x_mm,y_mm\n0,0,0,0\n1,1,1,1\n2,2,2,2\n3,3,3,3\n", "on a line"},
+      {"u_px,v_px,x_mm,y_mm\n\xff\xfe,1,2,3\n", "UTF-8"},
+      {"", "no header"},
+  };
+  int i = 0;
+  for (const auto& [text, says] : cases) {
+    const std::string path = write("bad" + std::to_string(i++) + ".csv", text);
+    const test::CliRun r = test::run_cli("calibrate --points " + path);
+    EXPECT_EQ(r.exit_code, 2) << text << "\n" << r.output;
+    EXPECT_THAT(r.output, HasSubstr(says)) << text;
+  }
+  const test::CliRun missing = test::run_cli("calibrate --points " + file("none.csv").string());
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_THAT(missing.output, HasSubstr("cannot read"));
 }
 
 }  // namespace
