@@ -149,6 +149,10 @@ add_executable(food_core_tests
 )
 target_link_libraries(food_core_tests PRIVATE pickcell_core pickcell_warnings GTest::gtest_main)
 gtest_discover_tests(food_core_tests DISCOVERY_TIMEOUT 60)
+# The food cell's sim (drivers/sim/food): products and their images.
+add_executable(food_drivers_tests drivers/food/food_image_test.cpp)
+target_link_libraries(food_drivers_tests PRIVATE pickcell_drivers pickcell_warnings GTest::gtest_main)
+gtest_discover_tests(food_drivers_tests DISCOVERY_TIMEOUT 60)
 
 # The PCB cell's core and sim (core/pcb, drivers/sim/pcb): they link only core
 # and drivers, so they build without the server.

@@ -15,11 +15,12 @@ void check_grey(const cv::Mat& grey) {
     throw InvalidInput("the image must be a non-empty 8-bit grey image");
 }
 
-/// Three passes of a 9-bin box: about a Gaussian of 4.5 grey levels, enough
-/// to merge the comb of a textured product's histogram into one mode.
+/// Three passes of a 5-bin box: about a Gaussian of 2.5 grey levels, enough
+/// to merge the comb of a textured product's histogram into one mode, not
+/// so much that it fills the valley to a belt lit unevenly.
 GreyHistogram smoothed(const GreyHistogram& h) {
   GreyHistogram a = h, b{};
-  constexpr int kHalf = 4;
+  constexpr int kHalf = 2;
   for (int pass = 0; pass < 3; ++pass) {
     for (int i = 0; i < 256; ++i) {
       double sum = 0.0;
@@ -97,18 +98,17 @@ std::optional<GreyBounds> bounds_from_histogram(const cv::Mat& grey) {
   const std::vector<int> peaks = modes(h, total);
   if (peaks.size() < 2) return std::nullopt;
 
-  const int border_mode =
-      static_cast<int>(std::max_element(border.begin(), border.end()) - border.begin());
-  // The background: the mode nearest the border pixels' commonest level.
-  std::size_t background = 0;
-  for (std::size_t i = 1; i < peaks.size(); ++i) {
-    if (std::abs(peaks[i] - border_mode) < std::abs(peaks[background] - border_mode))
-      background = i;
-  }
-  std::size_t product = background == 0 ? 1 : 0;
+  // The background: every mode the border pixels fall in (a belt lit
+  // unevenly spreads over several); the product: the highest mode left.
+  const GreyHistogram border_smoothed = smoothed(border);
+  const double border_peak = *std::max_element(border_smoothed.begin(), border_smoothed.end());
+  std::optional<std::size_t> found;
   for (std::size_t i = 0; i < peaks.size(); ++i) {
-    if (i != background && h[peaks[i]] > h[peaks[product]]) product = i;
+    if (border_smoothed[peaks[i]] >= 0.1 * border_peak) continue;
+    if (!found || h[peaks[i]] > h[peaks[*found]]) found = i;
   }
+  if (!found) return std::nullopt;
+  const std::size_t product = *found;
   GreyBounds bounds;
   bounds.lower = product == 0 ? 0 : valley_between(h, peaks[product - 1], peaks[product]);
   bounds.upper =

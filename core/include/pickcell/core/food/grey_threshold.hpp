@@ -29,10 +29,10 @@ using GreyHistogram = std::array<double, 256>;
 /// are few against the belt all round).
 GreyHistogram grey_histogram(const cv::Mat& grey, bool border_only = false);
 
-/// The product's bounds from the histogram: the background is the mode the
-/// border pixels fall in; the product is the highest other mode, and its
-/// bounds are the valleys either side (the histogram's end where no valley
-/// lies beyond). Nothing when the image has no second mode.
+/// The product's bounds from the histogram: the background is every mode the
+/// border pixels fall in (a belt lit unevenly has several); the product is
+/// the highest other mode, and its bounds are the valleys either side (the
+/// histogram's end where no valley lies beyond). Nothing when no mode is left.
 std::optional<GreyBounds> bounds_from_histogram(const cv::Mat& grey);
 
 }  // namespace pickcell::food

@@ -1,0 +1,61 @@
+#include "pickcell/drivers/sim/food/food_item.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pickcell::sim::food {
+
+FoodItem make_exact_item(FoodProduct product, const FoodDims& dims) {
+  FoodItem item;
+  item.product = product;
+  item.dims = dims;
+  item.outline_m = pickcell::food::product_outline(product, dims, 240);
+  return item;
+}
+
+FoodItem make_food_item(FoodProduct product, const FoodSpread& spread, std::mt19937_64& rng) {
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const auto factor = [&] { return 1.0 + spread.size_sd * std::clamp(unit(rng), -4.0, 4.0); };
+  FoodDims dims = pickcell::food::standard_dims(product);
+  dims.length_m *= factor();
+  dims.width_m *= factor();
+  if (product == FoodProduct::kTrapezoid)
+    dims.narrow_m = std::min(dims.narrow_m * factor(), 0.9 * dims.width_m);
+  FoodItem item = make_exact_item(product, dims);
+  item.thickness_m = spread.thickness_m * factor();
+  item.texture_seed = rng();
+  // Irregular edges: the outline moved along the radius from its centre by a
+  // few low harmonics (lumps of a minced or cut edge) and a finer jitter.
+  if (spread.edge_roughness_m > 0.0) {
+    std::uniform_real_distribution<double> phase(0.0, 2.0 * M_PI);
+    struct Harmonic {
+      int order;
+      double amplitude_m;
+      double phase;
+    };
+    std::vector<Harmonic> harmonics;
+    for (int h = 3; h <= 9; ++h)
+      harmonics.push_back(
+          {h, spread.edge_roughness_m * unit(rng) / std::sqrt(h - 2.0), phase(rng)});
+    for (Vec2& p : item.outline_m) {
+      const double r = p.norm();
+      if (r < 1e-9) continue;
+      const double a = std::atan2(p.y(), p.x());
+      double dr = 0.25 * spread.edge_roughness_m * std::clamp(unit(rng), -3.0, 3.0);
+      for (const Harmonic& h : harmonics) dr += h.amplitude_m * std::cos(h.order * a + h.phase);
+      p *= std::max(0.5, (r + dr) / r);
+    }
+  }
+  return item;
+}
+
+Polygon2 belt_outline(const FoodItem& item) {
+  const double c = std::cos(item.angle_rad), s = std::sin(item.angle_rad);
+  Polygon2 out;
+  out.reserve(item.outline_m.size());
+  for (const Vec2& p : item.outline_m)
+    out.emplace_back(item.at_m.x() + c * p.x() - s * p.y(), item.at_m.y() + s * p.x() + c * p.y());
+  return out;
+}
+
+}  // namespace pickcell::sim::food
