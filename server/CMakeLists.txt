@@ -28,13 +28,16 @@ add_library(pickcell_server
   src/cell/pcb_trial_source.cpp
   src/cell/stream_pump.cpp
   src/cli/access_commands.cpp
+  src/cli/calibrate_command.cpp
   src/cli/db_commands.cpp
+  src/cli/deform_command.cpp
   src/cli/drivers_command.cpp
   src/cli/plan_command.cpp
   src/cli/reclassify_command.cpp
   src/cli/serve_command.cpp
   src/cli/sim_command.cpp
   src/cli/synth_command.cpp
+  src/cli/vision_command.cpp
   src/http/connection_slots.cpp
   src/http/http_session.cpp
   src/http/io_pool.cpp

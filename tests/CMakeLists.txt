@@ -101,6 +101,7 @@ pickcell_test(db_tests
 )
 pickcell_test(server_tests
   server/plan_cli_test.cpp
+  server/food_cli_test.cpp
   server/pcb_sim_cli_test.cpp
   server/cycle_recovery_api_test.cpp
   server/db_check_test.cpp
@@ -137,6 +138,23 @@ set_tests_properties(browser_console PROPERTIES
   TIMEOUT 300)
 
 add_subdirectory(bench)
+
+# The food cell's core (core/food): vision and grasp vectors, core only.
+add_executable(food_core_tests
+  core/food/belt_calibration_test.cpp
+  core/food/grasp_deformation_test.cpp
+  core/food/grasp_vector_test.cpp
+  core/food/grey_threshold_test.cpp
+  core/food/inertia_vector_test.cpp
+  core/food/product_blobs_test.cpp
+  core/food/product_finder_test.cpp
+)
+target_link_libraries(food_core_tests PRIVATE pickcell_core pickcell_warnings GTest::gtest_main)
+gtest_discover_tests(food_core_tests DISCOVERY_TIMEOUT 60)
+# The food cell's sim (drivers/sim/food): products and their images.
+add_executable(food_drivers_tests drivers/food/food_image_test.cpp)
+target_link_libraries(food_drivers_tests PRIVATE pickcell_drivers pickcell_warnings GTest::gtest_main)
+gtest_discover_tests(food_drivers_tests DISCOVERY_TIMEOUT 60)
 
 # The PCB cell's core and sim (core/pcb, drivers/sim/pcb): they link only core
 # and drivers, so they build without the server.
