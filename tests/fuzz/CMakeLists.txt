@@ -22,6 +22,7 @@ target_compile_definitions(fuzz_ply PRIVATE PICKCELL_FUZZ_EXTENSION=".ply")
 
 pickcell_fuzz(fuzz_smart_cup_line pickcell_drivers smart_cup_line_fuzz.cpp)
 pickcell_fuzz(fuzz_rtde pickcell_drivers rtde_fuzz.cpp)
+pickcell_fuzz(fuzz_food_vision pickcell_core food_vision_fuzz.cpp)
 
 get_property(targets GLOBAL PROPERTY PICKCELL_FUZZ_TARGETS)
 add_custom_target(fuzz_targets DEPENDS ${targets})
