@@ -13,18 +13,32 @@
 #include "pickcell/core/errors.hpp"
 #include "pickcell/core/food/product_finder.hpp"
 
+namespace {
+
+using namespace pickcell::food;
+
+constexpr FoodProduct kProducts[] = {FoodProduct::kBurger, FoodProduct::kTrapezoid,
+                                     FoodProduct::kFillet, FoodProduct::kChickenBreast};
+
+/// The off-line stage, once: it is the same for every frame.
+const ProductGrasp& grasp_of(int i) {
+  static const ProductGrasp grasps[] = {standard_grasp(kProducts[0]), standard_grasp(kProducts[1]),
+                                        standard_grasp(kProducts[2]), standard_grasp(kProducts[3])};
+  return grasps[i];
+}
+
+}  // namespace
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  using namespace pickcell::food;
   if (size < 2) return 0;
   const int cols = 4 + data[0] % 64;
   const int rows = static_cast<int>((size - 1) / cols);
   if (rows < 1) return 0;
   cv::Mat grey(rows, cols, CV_8UC1);
   for (int i = 0; i < rows * cols; ++i) grey.data[i] = data[1 + i];
-  for (FoodProduct product : {FoodProduct::kBurger, FoodProduct::kTrapezoid, FoodProduct::kFillet,
-                              FoodProduct::kChickenBreast}) {
+  for (int k = 0; k < 4; ++k) {
     VisionSettings settings;
-    settings.product = product;
+    settings.product = kProducts[k];
     settings.px_per_m = 100.0;  // small products: a few pixels of area
     settings.min_area_share = 0.01;
     settings.max_area_share = 10.0;
@@ -34,7 +48,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         settings.bounds = GreyBounds{std::min(a, b), std::max(a, b)};
       }
       try {
-        const VisionResult r = find_products(grey, settings, standard_grasp(product));
+        const VisionResult r = find_products(grey, settings, grasp_of(k));
         if (r.bounds.lower < 0 || r.bounds.upper > 255 || r.bounds.lower > r.bounds.upper)
           std::abort();
         for (const FoundProduct& p : r.products) {
