@@ -1,5 +1,6 @@
 #include "pickcell/core/pcb/grasp_point.hpp"
 
+#include <cmath>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <vector>
@@ -66,6 +67,19 @@ std::vector<Vec2> board_outline_px(const cv::Mat& mask, std::size_t max_points) 
   out.reserve(simple.size());
   for (const cv::Point& p : simple) out.emplace_back(p.x, p.y);
   return out;
+}
+
+double board_area_m2(const cv::Mat& mask, const PlaneCalibration& calibration) {
+  const std::vector<cv::Point> contour = largest_contour(mask);
+  if (contour.empty()) return 0.0;
+  // A board cut by the image's edge is not wholly seen: its area is unknown.
+  const cv::Rect box = cv::boundingRect(contour);
+  if (box.x <= 0 || box.y <= 0 || box.x + box.width >= mask.cols || box.y + box.height >= mask.rows)
+    return 0.0;
+  const cv::Matx23d& a = calibration.pixel_to_base_m;
+  // A pixel's area in the base plane: the determinant of the linear part.
+  const double m2_per_px = std::abs(a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0));
+  return cv::contourArea(contour) * m2_per_px;
 }
 
 Vec2 pixel_to_base(const PlaneCalibration& c, const Vec2& uv) {

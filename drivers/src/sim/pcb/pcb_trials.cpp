@@ -9,6 +9,7 @@
 #include "pickcell/core/pcb/belt_tracker.hpp"
 #include "pickcell/core/pcb/grasp_point.hpp"
 #include "pickcell/core/pcb/regrasp_sequencer.hpp"
+#include "pickcell/core/pcb/smart_cup_classifier.hpp"
 #include "pickcell/drivers/sim/pcb/sim_pcb_devices.hpp"
 
 namespace pickcell::sim::pcb {
@@ -42,6 +43,8 @@ PcbSceneConfig scene_for(Station station) {
     scene.camera_centre_m = Vec2(0.5, -0.35);
     scene.camera_error_m = 0.003;
     scene.surface_height_error_m = 0.0008;
+    // A feeder singulates better than a dump onto a table.
+    scene.stacked_board_share = 0.03;
   }
   return scene;
 }
@@ -70,12 +73,15 @@ class TrialRecorder {
     record_.start_s = start_s;
     record_.end_s = start_s;
     record_.smart_cup.emplace();
+    product_ = recipe.product;
     place_xy_m_ = Vec2(recipe.place.position_m.x(), recipe.place.position_m.y());
   }
 
   /// From now on every chamber sample the world's sensors take is recorded.
   void attach(PcbWorld& world) {
+    world_ = &world;
     sample_period_s_ = 1.0 / world.config().sensor_rate_hz;
+    next_payload_s_ = start_s_;
     world.set_chamber_tap([this](double t_s, const std::array<double, 4>& vacuum_pa) {
       pickcell::pcb::ChamberSample sample;
       sample.t_s = start_s_ + t_s;
@@ -99,6 +105,9 @@ class TrialRecorder {
   void captured(const cv::Mat& mask, const PlaneCalibration& calibration, const Vec2& xy0_m,
                 std::int64_t count0, double t_s) {
     count0_ = count0;
+    // One board's mass, as the cell reckons it: what the camera sees of it.
+    record_.expected_mass_kg = pickcell::pcb::board_area_m2(mask, calibration) *
+                               pickcell::pcb::board_areal_density_kg_per_m2(product_);
     for (const Vec2& uv : pickcell::pcb::board_outline_px(mask, kOutlinePoints))
       cup().board_outline_m.push_back(pickcell::pcb::pixel_to_base(calibration, uv));
     cup().first_grasp_xy_m = xy0_m;
@@ -170,6 +179,10 @@ class TrialRecorder {
     return std::max(1, static_cast<int>(record_.smart_cup->attempts.size()));
   }
   void tick(double cell_s) {
+    // The robot's payload, read at the sensor rate on an even clock (how the
+    // store keeps a trace), holding the world's state since the last tick.
+    for (; world_ && next_payload_s_ <= cell_s + 1e-9; next_payload_s_ += sample_period_s_)
+      record_.payload.push_back({next_payload_s_, static_cast<float>(world_->payload_kg())});
     if (observer_ && !stopped_ && !observer_->on_time(cell_s)) stopped_ = true;
   }
 
@@ -179,6 +192,9 @@ class TrialRecorder {
   PcbTrialObserver* observer_;
   TrialRecord record_;
   Vec2 place_xy_m_ = Vec2::Zero();
+  ProductKind product_ = ProductKind::kPcbBaseplate;
+  PcbWorld* world_ = nullptr;
+  double next_payload_s_ = 0.0;
   std::int64_t count0_ = 0;
   double sample_period_s_ = 0.01;
   bool stopped_ = false;
@@ -200,6 +216,10 @@ PcbTrial run_trial(const SmartCupParams& params, BoardLevel level, std::uint64_t
   pose.xy_m = scene.camera_centre_m + Vec2(0.03 * (unit(rng) - 0.5), 0.03 * (unit(rng) - 0.5));
   if (belt) pose.xy_m.y() -= kCameraPeriodS * scene.belt_velocity.norm() * unit(rng);
   PcbWorld world(scene, generate_board(level, seed), pose, seed ^ 0xA5A5A5A5ull);
+  if (auto second = draw_second_board(world.board(), level, seed, scene)) {
+    world.lay_second_board(std::move(*second));
+    trial.second_board = true;
+  }
   if (rec) rec->attach(world);
   auto pass = [&](double dt_s) {
     if (rec) rec->passing(world.now_s(), world.now_s() + dt_s);
@@ -276,7 +296,10 @@ PcbTrial run_trial(const SmartCupParams& params, BoardLevel level, std::uint64_t
     if (step.status == RegraspStatus::kSucceeded) {
       trial.jumps = seq.jumps();
       trial.first_attempt_success = seq.jumps() == 0;
-      trial.outcome = world.transport() ? TrialOutcome::kS : TrialOutcome::kFM;
+      // Two boards came up: whatever the carry does next, that is FML.
+      trial.outcome = world.boards_lifted() > 1 ? TrialOutcome::kFML
+                      : world.transport()       ? TrialOutcome::kS
+                                                : TrialOutcome::kFM;
       if (rec) {
         if (!stop()) rec->carry(world, at, timing);
         rec->finish(world.now_s(), trial.jumps,
@@ -291,6 +314,31 @@ PcbTrial run_trial(const SmartCupParams& params, BoardLevel level, std::uint64_t
 }
 
 }  // namespace
+
+std::optional<RestingBoard> draw_second_board(const PcbBoard& first, BoardLevel level,
+                                              std::uint64_t seed, const PcbSceneConfig& scene) {
+  std::mt19937_64 rng(seed * 0xBF58476D1CE4E5B9ull + 31 + static_cast<std::uint64_t>(level));
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  if (!(unit(rng) < scene.stacked_board_share)) return std::nullopt;
+  RestingBoard second;
+  second.board = generate_board(level, ~seed);
+  second.on_first.yaw_rad = 2.0 * std::numbers::pi * unit(rng);
+  const double a = 2.0 * std::numbers::pi * unit(rng);
+  const Vec2 u(std::cos(a), std::sin(a));
+  const double share = 0.2 + 0.7 * unit(rng);
+  // Each board's extent along u from its centroid (the second's turned by its yaw).
+  const Vec2 c1 = first.centroid_m();
+  double reach1 = 0.0, reach2 = 0.0;
+  for (const Vec2& v : first.outline_m) reach1 = std::max(reach1, (v - c1).dot(u));
+  BoardPose turn;
+  turn.yaw_rad = second.on_first.yaw_rad;
+  const Vec2 c2 = turn.to_base(second.board.centroid_m());
+  for (const Vec2& v : second.board.outline_m)
+    reach2 = std::max(reach2, -(turn.to_base(v) - c2).dot(u));
+  // Its centroid at c1 + share (reach1 + reach2) u.
+  second.on_first.xy_m = c1 + share * (reach1 + reach2) * u - c2;
+  return second;
+}
 
 PcbTrial run_pcb_trial(const SmartCupParams& params, BoardLevel level, std::uint64_t seed,
                        const PcbSceneConfig& scene, const RobotTiming& timing) {
@@ -333,7 +381,10 @@ PcbTrialStats run_pcb_trials(const SmartCupParams& params, BoardLevel level, int
       ++stats.successes_by_jumps[t.jumps];
     } else if (t.outcome == TrialOutcome::kFM) {
       ++stats.dropped;
+    } else if (t.outcome == TrialOutcome::kFML) {
+      ++stats.double_lifts;
     }
+    if (t.second_board) ++stats.stacked_scenes;
   }
   return stats;
 }

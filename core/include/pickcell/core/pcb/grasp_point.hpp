@@ -31,6 +31,13 @@ std::optional<Vec2> contour_mean_px(const cv::Mat& mask);
 /// that is not CV_8UC1 or a `max_points` below 3.
 std::vector<Vec2> board_outline_px(const cv::Mat& mask, std::size_t max_points);
 
+/// The plan area (m²) of the largest outer contour of `mask` (as
+/// contour_mean_px picks it), through the calibration's scale: the board as
+/// the camera sees it, what its expected mass is reckoned from. 0 for an
+/// empty mask, and for a contour that touches the image's edge (the board is
+/// not wholly in view). Throws InvalidInput on a mask that is not CV_8UC1.
+double board_area_m2(const cv::Mat& mask, const PlaneCalibration& calibration);
+
 /// A pixel mapped to the robot base plane through the camera calibration.
 Vec2 pixel_to_base(const PlaneCalibration& calibration, const Vec2& uv_px);
 

@@ -5,6 +5,7 @@
 // stays in PcbWorld.
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "pickcell/core/cycle/trial_record.hpp"
@@ -33,6 +34,7 @@ struct PcbTrial {
   int attempts = 0;
   int jumps = 0;  ///< jumps made before the hold (or before giving up)
   bool first_attempt_success = false;
+  bool second_board = false;  ///< the scene had a second board lying on the first
   /// Per attempt: where the cup came down on the board (board frame: the
   /// truth, which the cell does not see) and the chamber vacuum it read.
   std::vector<Vec2> cup_on_board_m;
@@ -45,6 +47,8 @@ struct PcbTrialStats {
   int successes = 0;
   int first_attempt_successes = 0;
   int dropped = 0;                      ///< FM
+  int double_lifts = 0;                 ///< FML: two boards came up
+  int stacked_scenes = 0;               ///< scenes with a second board
   std::vector<int> successes_by_jumps;  ///< successful trials by the jump that held
   double success_rate() const { return trials ? double(successes) / trials : 0.0; }
   double first_attempt_rate() const {
@@ -60,6 +64,16 @@ PcbSceneConfig scene_for(pickcell::pcb::Station station);
 /// The robot a station has: the table's UR-10, or the belt's MZ-04, slower
 /// per attempt as every move also follows the belt.
 RobotTiming timing_for(pickcell::pcb::Station station);
+
+/// Whether the scene of `seed` has a second board lying partly on the first,
+/// and where (scene.stacked_board_share of scenes): drawn from the seed and
+/// the level alone, from a stream of its own, so every other scene is as it
+/// would be without it. The second board is another board of the level,
+/// at a random yaw, its centre out along a random direction from the first's
+/// centre by 20-90% of their two extents that way: from mostly on the first
+/// to just over its edge.
+std::optional<RestingBoard> draw_second_board(const PcbBoard& first, BoardLevel level,
+                                              std::uint64_t seed, const PcbSceneConfig& scene);
 
 /// Runs one trial on the board drawn from `seed`.
 PcbTrial run_pcb_trial(const pickcell::pcb::SmartCupParams& params, BoardLevel level,
@@ -93,7 +107,9 @@ class PcbTrialObserver {
 BoardLevel level_of(ProductKind product);
 
 /// One trial of a smart-cup recipe as the cell records it: the TrialRecord
-/// (kind kPcb, phases, `smart_cup` with every attempt and the chamber trace)
+/// (kind kPcb, phases, `smart_cup` with every attempt and the chamber trace,
+/// the robot's payload at the sensor rate, and the expected mass of one
+/// board from the segmented area)
 /// of the board drawn from `seed`, on the scene and robot of the recipe's
 /// station. Cell time starts at `start_s`. The physics and the draws are
 /// run_pcb_trial's, so the outcome for a seed is the same.

@@ -1,12 +1,14 @@
 #pragma once
-// The simulated PCB station: one board on a table or a belt, the smart cup,
-// its chamber sensors, the belt's encoder and a top-down colour camera. It
+// The simulated PCB station: a board on a table or a belt (now and then with
+// a second one lying partly on it), the smart cup, its chamber sensors, the
+// robot's payload reading, the belt's encoder and a top-down colour camera. It
 // knows tool poses, time and the belt, never strategies or recipes.
 
 #include <array>
 #include <cstdint>
 #include <functional>
 #include <opencv2/core/mat.hpp>
+#include <optional>
 #include <random>
 
 #include "pickcell/core/ports/color_camera.hpp"
@@ -33,13 +35,33 @@ struct PcbSceneConfig {
   double next_move_acceleration_m_per_s2 = 8.0;  ///< the start of the arm's next move
   double transport_acceleration_m_per_s2 = 8.0;  ///< the swing to the bin
   double peel_factor = 0.25;                     ///< extra hold for an off-centre board's moment
+  /// Boards from a dump or a feeder sometimes overlap: the share of scenes
+  /// with a second board lying partly on the first (the trial harness draws
+  /// it from the seed; the world only carries it).
+  double stacked_board_share = 0.05;
+  double board_on_board_friction = 0.35;  ///< solder mask on solder mask or on parts
+  double payload_noise_kg = 0.002;        ///< the robot's payload reading, per sample (1 sigma)
   SmartCupModel cup;
   DragModel drag;
+};
+
+/// A second board lying on the first, partly over its edge: where it lies in
+/// the first board's frame. It rests on the first board's highest point under
+/// it, flat, and moves with it on the station.
+struct RestingBoard {
+  PcbBoard board;
+  BoardPose on_first;  ///< its pose in the first board's frame
 };
 
 class PcbWorld {
  public:
   PcbWorld(const PcbSceneConfig& config, PcbBoard board, const BoardPose& pose, std::uint64_t seed);
+
+  /// Lays `second` on the board before anything else happens. The cup then
+  /// feels both (the second's surface where it lies over the first), the
+  /// camera sees both, and a lift may bring both up (see lift()).
+  void lay_second_board(RestingBoard second);
+  const std::optional<RestingBoard>& second_board() const { return second_; }
 
   double now_s() const { return t_s_; }
   /// Lets time pass with the cup off the board: the belt carries the board.
@@ -57,7 +79,22 @@ class PcbWorld {
   /// that seal's pull beats its weight, the lift's acceleration and the peel
   /// of an off-centre board, and stays on for the arm's next move only if it
   /// also beats that move's acceleration. Returns the reading at the top.
+  /// With a second board: a lip wholly on it lifts it alone; otherwise the
+  /// cup lifts the first board, and the second comes up with it when the lip
+  /// is partly on it, or when it rests on it (its centre of mass over the
+  /// first board's outline) and the hanging board's tilt stays inside the
+  /// friction angle. The weight the cup must hold is the sum of what comes
+  /// up. A loose board riding along slides off at the arm's next move when
+  /// that move's acceleration beats the friction.
   std::array<double, 4> lift(double duration_s);
+  /// How many boards the last lift brought up, at its top (0, 1 or 2).
+  int boards_lifted() const { return boards_lifted_; }
+  /// What hangs from the cup now (kg): the robot's payload, noise-free.
+  double hanging_mass_kg() const;
+  /// The robot's payload reading (tool force along base z over g, minus the
+  /// gripper's own): hanging_mass_kg() with sensor noise from a stream of its
+  /// own, so that reading it changes nothing else.
+  double payload_kg();
   /// Carries a lifted board to the bin; false if it drops on the way.
   bool transport();
   /// transport() over time, for a trace: `duration_s` of the carry, the arm
@@ -89,6 +126,9 @@ class PcbWorld {
   PlaneCalibration calibration() const;
 
   const PcbBoard& board() const { return board_; }
+  /// What the cup feels: the board, or both boards where a second lies on it
+  /// (the first board's frame).
+  const PcbBoard& surface() const { return second_ ? surface_ : board_; }
   const BoardPose& board_pose() const { return pose_; }
   const PcbSceneConfig& config() const { return config_; }
 
@@ -99,6 +139,10 @@ class PcbWorld {
   /// What the chambers hold with the cup off the station.
   std::array<double, 4> held_or_open() const;
   bool transport_holds(double acceleration_m_per_s2) const;
+  /// The cup's pull needed to hold what hangs at `acceleration_m_per_s2`.
+  double hold_needed_n(double acceleration_m_per_s2) const;
+  /// Rebuilds surface_ from the two boards.
+  void compose();
 
   PcbSceneConfig config_;
   PcbBoard board_;
@@ -117,6 +161,17 @@ class PcbWorld {
   double last_lip_height_m_ = 0.0;  ///< where the cup last came down, base frame
   bool lifted_ = false;
   bool cup_down_ = false;
+
+  std::optional<RestingBoard> second_;
+  PcbBoard surface_;
+  std::mt19937_64 payload_rng_;
+  bool gripped_second_ = false;  ///< the lip was wholly on the second board
+  bool second_up_ = false;       ///< the second board hangs with the first
+  int boards_lifted_ = 0;
+  /// What hangs from the cup: its mass, and its centre of mass's distance
+  /// from the cup's axis (the peel's lever).
+  double hanging_kg_ = 0.0;
+  double hanging_lever_m_ = 0.0;
 };
 
 }  // namespace pickcell::sim::pcb
