@@ -277,5 +277,101 @@ TEST(RecordPcbTrial, OnlyBoardsOnASmartCup) {
   EXPECT_THROW(record_pcb_trial(wrong_product, 1, 0), InvalidInput);
 }
 
+// Issue 11 §2: the scenes with a second board are the scene's, not the
+// strategy's: the same seeds for haptic and random, about the station's share.
+TEST(PcbStackedScenes, TheSecondBoardDependsOnTheSeedLevelAndStationOnly) {
+  const PcbSceneConfig table = scene_for(Station::kTable), belt = scene_for(Station::kBelt);
+  int on_table = 0, on_belt = 0;
+  const int n = 2000;
+  const PcbBoard first = generate_board(BoardLevel::kRaw, 1);  // where it lies is not counted
+  for (std::uint64_t seed = 0; seed < n; ++seed) {
+    const auto a = draw_second_board(first, BoardLevel::kRaw, seed, table);
+    const auto b = draw_second_board(first, BoardLevel::kRaw, seed, table);
+    ASSERT_EQ(a.has_value(), b.has_value());
+    if (a) {
+      EXPECT_EQ(a->on_first.xy_m, b->on_first.xy_m);
+      ++on_table;
+    }
+    on_belt += draw_second_board(first, BoardLevel::kRaw, seed, belt).has_value();
+  }
+  EXPECT_NEAR(on_table, table.stacked_board_share * n, 25);
+  EXPECT_NEAR(on_belt, belt.stacked_board_share * n, 20);
+  // Haptic and random trials at a seed see the same scene.
+  for (std::uint64_t seed = 1000; seed < 1100; ++seed) {
+    const PcbTrial h = run_pcb_trial(pcb_params(Station::kTable, JumpDirection::kHaptic),
+                                     BoardLevel::kBaseplate, seed, table);
+    const PcbTrial r = run_pcb_trial(pcb_params(Station::kTable, JumpDirection::kRandom),
+                                     BoardLevel::kBaseplate, seed, table);
+    ASSERT_EQ(h.second_board, r.second_board) << seed;
+  }
+}
+
+// FML comes only from a second board that came up, and the cell sees it in
+// the payload: over 400 seeded Level 1 table scenes, every FML the sim decides
+// had a second board and the classifier calls it from the record; stacked
+// scenes where the second board slid off or was not touched are not FML, and
+// the classifier says so too.
+TEST(PcbStackedScenes, TwoBoardsUpIsFMLAndTheClassifierWeighsIt) {
+  const Recipe recipe = shipped_pcb_recipe("pcb-l1-table-haptic");
+  int fml = 0, stacked_not_fml = 0;
+  for (std::uint64_t seed = 1000; seed < 1400; ++seed) {
+    const PcbTrial sim = run_pcb_trial(recipe.smart_cup, BoardLevel::kBaseplate, seed,
+                                       scene_for(Station::kTable), timing_for(Station::kTable));
+    if (!sim.second_board) {
+      ASSERT_NE(sim.outcome, TrialOutcome::kFML) << seed;
+      continue;
+    }
+    const TrialRecord record = record_pcb_trial(recipe, seed, seed);
+    const Classification verdict =
+        pickcell::pcb::classify_smart_cup_trial(record, recipe.smart_cup);
+    EXPECT_EQ(verdict.outcome, sim.outcome) << "seed " << seed << ": " << verdict.reason;
+    if (sim.outcome == TrialOutcome::kFML) {
+      ++fml;
+      // The payload that decided weighs more than the one board expected.
+      EXPECT_GT(verdict.value, pickcell::pcb::kTwoBoardsRatio * record.expected_mass_kg) << seed;
+    } else {
+      ++stacked_not_fml;
+    }
+  }
+  EXPECT_GE(fml, 1);
+  EXPECT_GE(stacked_not_fml, 5);
+}
+
+// The recorded payload is the robot's: about zero with the cup empty, one
+// board's mass while a board hangs, and the expected mass is reckoned from
+// the segmented area.
+TEST(RecordPcbTrial, ThePayloadTraceWeighsWhatHangsFromTheCup) {
+  const Recipe recipe = shipped_pcb_recipe("pcb-l1-table-haptic");
+  int checked = 0;
+  for (std::uint64_t seed = 1000; seed < 1040 && checked < 5; ++seed) {
+    const PcbTrial sim = run_pcb_trial(recipe.smart_cup, BoardLevel::kBaseplate, seed,
+                                       scene_for(Station::kTable), timing_for(Station::kTable));
+    if (sim.outcome != TrialOutcome::kS || sim.second_board) continue;
+    const TrialRecord r = record_pcb_trial(recipe, seed, 0);
+    const double mass = generate_board(BoardLevel::kBaseplate, seed).mass_kg;
+    // A bare baseplate: the areal density is the FR-4's, the area the camera's.
+    EXPECT_NEAR(r.expected_mass_kg, mass, 0.05 * mass) << seed;
+    ASSERT_GT(r.payload.size(), 10u);
+    // Evenly sampled at the sensor rate from the trial's start.
+    for (std::size_t k = 1; k < r.payload.size(); ++k)
+      ASSERT_NEAR(r.payload[k].t_s - r.payload[k - 1].t_s, 0.01, 1e-9);
+    const PhaseMarker* lift = nullptr;
+    const PhaseMarker* approach = nullptr;
+    for (const PhaseMarker& m : r.phases) {
+      if (m.phase == Phase::kLift) lift = &m;
+      if (m.phase == Phase::kApproach && !approach) approach = &m;
+    }
+    ASSERT_NE(lift, nullptr);
+    ASSERT_NE(approach, nullptr);
+    for (const PayloadSample& p : r.payload) {
+      if (p.t_s < approach->end_s) EXPECT_NEAR(p.mass_kg, 0.0, 0.01) << seed;
+      if (p.t_s > lift->end_s - 0.1 && p.t_s <= lift->end_s)
+        EXPECT_NEAR(p.mass_kg, mass, 0.01) << seed;
+    }
+    ++checked;
+  }
+  EXPECT_EQ(checked, 5);
+}
+
 }  // namespace
 }  // namespace pickcell::sim::pcb
