@@ -42,11 +42,14 @@ class CellKindServer : public test::ServerTest {
   std::size_t trial_count() {
     return json_of(as_admin(verb::get, "/api/v1/trials?limit=1000"))["trials"].size();
   }
-  /// A 409 problem document whose detail names the recipe's cell and this one.
+  /// A 409 problem document of its own type and title, whose detail names the
+  /// recipe's cell and this one.
   void expect_refused(const test::HttpResponse& response, const std::string& recipe_cell,
                       const std::string& this_cell) {
     EXPECT_EQ(response.result_int(), 409) << response.body();
     EXPECT_EQ(response[test::http::field::content_type], "application/problem+json");
+    EXPECT_EQ(json_of(response)["title"], "Recipe is for another cell");
+    EXPECT_EQ(json_of(response)["type"], "urn:pickcell:problem:recipe-for-another-cell");
     const std::string detail = json_of(response)["detail"];
     EXPECT_THAT(detail, HasSubstr("is for " + recipe_cell));
     EXPECT_THAT(detail, HasSubstr("this cell is " + this_cell));

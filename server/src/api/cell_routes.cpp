@@ -27,6 +27,24 @@ std::string recipe_reference(const json& body) {
   throw ApiError(http::status::bad_request, "\"recipe\" must be a recipe id or name", "/recipe");
 }
 
+/// Runs `select_or_start`, and names a refusal of a recipe for another cell
+/// kind as such: the runtime checks the fit first and throws a StateError
+/// naming both cells, which reaches the client as RecipeForAnotherCell.
+template <typename Call>
+auto refusing_other_cells(ApiServices& s, const Recipe& recipe, Call&& select_or_start) {
+  try {
+    return select_or_start();
+  } catch (const RecipeForAnotherCell&) {
+    throw;
+  } catch (const StateError& e) {
+    const json cell = s.cell.snapshot();
+    const bool fits = cell.value("tool", "") == to_string(recipe.tool) &&
+                      cell.value("station", "") == to_string(recipe.station);
+    if (!fits) throw RecipeForAnotherCell(e.what());
+    throw;
+  }
+}
+
 json cycle_json(const db::CycleInfo& c) {
   return {{"id", c.id},
           {"recipe", {{"id", c.recipe_id}, {"name", c.recipe}, {"version", c.recipe_version}}},
@@ -53,7 +71,9 @@ void add_cell_routes(Router& router, ApiServices& s) {
                   throw ApiError(http::status::bad_request, "\"recipe\" is required", "/recipe");
                 const db::StoredRecipe recipe = find_recipe(s.store, ref);
                 c.audit_target = recipe.recipe.name;
-                s.cell.select_recipe(recipe.id, recipe.version, recipe.recipe);
+                refusing_other_cells(s, recipe.recipe, [&] {
+                  s.cell.select_recipe(recipe.id, recipe.version, recipe.recipe);
+                });
                 return json_response(http::status::ok, s.cell.snapshot(), c.request);
               }});
   const std::pair<const char*, PackmlCommand> commands[] = {
@@ -85,8 +105,10 @@ void add_cell_routes(Router& router, ApiServices& s) {
            ref = std::to_string(selected["id"].get<long long>());
          }
          const db::StoredRecipe recipe = find_recipe(s.store, ref);
-         const std::int64_t id =
-             s.cell.start_cycle(recipe.id, recipe.version, recipe.recipe, static_cast<int>(trials));
+         const std::int64_t id = refusing_other_cells(s, recipe.recipe, [&] {
+           return s.cell.start_cycle(recipe.id, recipe.version, recipe.recipe,
+                                     static_cast<int>(trials));
+         });
          c.audit_target = "cycle " + std::to_string(id) + " of " + recipe.recipe.name;
          const std::string location = std::string(kApiBase) + "/cycles/" + std::to_string(id);
          return created(

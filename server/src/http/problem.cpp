@@ -25,11 +25,13 @@ std::string safe_dump(const nlohmann::json& body) {
 }  // namespace
 
 Response problem_response(http::status status, const std::string& detail,
-                          const std::string& pointer, unsigned version, bool keep_alive) {
-  nlohmann::json body = {{"type", "about:blank"},
-                         {"title", std::string(http::obsolete_reason(status))},
-                         {"status", static_cast<int>(status)},
-                         {"detail", safe_text(detail, kMaxDetailBytes)}};
+                          const std::string& pointer, unsigned version, bool keep_alive,
+                          const std::string& type, const std::string& title) {
+  nlohmann::json body = {
+      {"type", type},
+      {"title", title.empty() ? std::string(http::obsolete_reason(status)) : title},
+      {"status", static_cast<int>(status)},
+      {"detail", safe_text(detail, kMaxDetailBytes)}};
   if (!pointer.empty()) body["pointer"] = safe_text(pointer, kMaxPointerBytes);
   Response response{status, version};
   response.set(http::field::content_type, "application/problem+json");

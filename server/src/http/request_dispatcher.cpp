@@ -68,6 +68,10 @@ Response error_response_for(std::exception_ptr error, const Request& request) {
       return problem_response(http::status::bad_request, e.what(), e.field(), v, keep);
     } catch (const NotFound& e) {
       return problem_response(http::status::not_found, e.what(), "", v, keep);
+    } catch (const RecipeForAnotherCell& e) {
+      return problem_response(http::status::conflict, e.what(), "", v, keep,
+                              "urn:pickcell:problem:recipe-for-another-cell",
+                              "Recipe is for another cell");
     } catch (const StateError& e) {
       return problem_response(http::status::conflict, e.what(), "", v, keep);
     } catch (const IoError& e) {

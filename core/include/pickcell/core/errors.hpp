@@ -43,4 +43,11 @@ class StateError : public Error {
   using Error::Error;
 };
 
+/// A recipe for another cell kind than the one attached (its tool or station
+/// is not this cell's); the message names both cells.
+class RecipeForAnotherCell : public StateError {
+ public:
+  using StateError::StateError;
+};
+
 }  // namespace pickcell

@@ -2,7 +2,8 @@
 // Errors as RFC 9457 problem documents (application/problem+json). Handlers
 // throw ApiError; the dispatcher also maps pickcell's own exception tree:
 // InvalidInput → 400 (with the field's JSON pointer), NotFound → 404,
-// StateError → 409, IoError → 503.
+// StateError → 409 (RecipeForAnotherCell with a type and title of its own),
+// IoError → 503.
 
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -32,9 +33,11 @@ class ApiError : public std::runtime_error {
   std::vector<std::pair<std::string, std::string>> headers_;
 };
 
-/// A problem+json response: type about:blank, the status's reason as title.
+/// A problem+json response: type about:blank, the status's reason as title,
+/// unless the problem has a type and title of its own.
 Response problem_response(http::status status, const std::string& detail,
-                          const std::string& pointer, unsigned version, bool keep_alive);
+                          const std::string& pointer, unsigned version, bool keep_alive,
+                          const std::string& type = "about:blank", const std::string& title = "");
 
 /// A JSON response.
 Response json_response(http::status status, const nlohmann::json& body, const Request& request);
