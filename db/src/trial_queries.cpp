@@ -340,6 +340,21 @@ std::vector<std::int64_t> TrialStore::completed_trial_ids(const TrialSelection& 
   return ids;
 }
 
+std::vector<std::int64_t> TrialStore::completed_smart_cup_trial_ids(
+    const TrialSelection& selection) {
+  SQLite::Statement query(db_,
+                          "SELECT id FROM trials WHERE state = 'completed' AND kind = 'pcb' "
+                          "AND (?1 = '' OR substr(started_utc, 1, 10) >= ?1) "
+                          "AND (?2 = '' OR substr(started_utc, 1, 10) <= ?2) "
+                          "AND (?3 = '' OR recipe_name = ?3) ORDER BY id");
+  query.bind(1, selection.from_day);
+  query.bind(2, selection.to_day);
+  query.bind(3, selection.recipe);
+  std::vector<std::int64_t> ids;
+  while (query.executeStep()) ids.push_back(query.getColumn(0).getInt64());
+  return ids;
+}
+
 std::optional<StoredSignals> TrialStore::trial_signals(std::int64_t id) {
   const auto detail = trial(id);
   if (!detail) return std::nullopt;

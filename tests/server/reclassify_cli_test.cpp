@@ -8,6 +8,9 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_run.hpp"
+#include "pcb_trial_records.hpp"
+#include "pickcell/core/pcb/smart_cup_classifier.hpp"
+#include "pickcell/db/trial_store.hpp"
 #include "temp_dir_test.hpp"
 
 namespace pickcell {
@@ -83,6 +86,88 @@ TEST_F(ReclassifyCli, RestoresTamperedVerdictsInOneWriteAndReportsWhatChanged) {
   const CliRun again = run("reclassify --db " + db);
   ASSERT_EQ(again.exit_code, 0);
   EXPECT_THAT(again.output, HasSubstr("0 with a new outcome"));
+}
+
+/// A pcb trial as the cell stores it: test::pcb_record's attempts and
+/// chambers (held on the second attempt, carried at `carry_pa`), the robot's
+/// payload at 100 Hz reading `lifted_kg` from the held lift on, and one board
+/// expected at 40 g.
+TrialRecord weighed_pcb_record(std::uint64_t index, float carry_pa, float lifted_kg) {
+  TrialRecord r = test::pcb_record(index, carry_pa);
+  for (PhaseMarker& m : r.phases)
+    if (m.phase == Phase::kLift) m.attempt = 2;  // the held attempt's lift
+  r.expected_mass_kg = 0.04;
+  for (int k = 0; k <= 1250; ++k) {
+    const double t = r.start_s + 0.01 * k;
+    const bool up = t >= r.start_s + 1.9 && t <= r.start_s + 11.5;
+    r.payload.push_back({t, up ? lifted_kg : 0.0f});
+  }
+  return r;
+}
+
+Classification stored_as(TrialOutcome outcome) {
+  Classification v;
+  v.outcome = outcome;
+  v.reason = "as stored";
+  return v;
+}
+
+// Smart-cup trials are classified again too: one stored FL that held and was
+// carried (S), one stored S with two boards' payload (FML), one stored as
+// its signals say, unchanged, and one stored before payload traces, whose S
+// is still judged from its attempts.
+TEST_F(ReclassifyCli, CorrectsStoredPcbTrialsFromTheirAttemptsChambersAndPayload) {
+  const std::string db = path("pcb.db");
+  const Recipe recipe = test::pcb_recipe();
+  {
+    db::TrialStore store(db);
+    const auto version = store.save_recipe(recipe);
+    const auto cycle = store.start_cycle(version, 4);
+    const TrialRecord held = weighed_pcb_record(0, 2500.0f, 0.041f);
+    const TrialRecord two_boards = weighed_pcb_record(1, 2500.0f, 0.075f);
+    const TrialRecord agrees = weighed_pcb_record(2, 2500.0f, 0.039f);
+    TrialRecord unweighed = test::pcb_record(3, 2500.0f);
+    // What the classifier makes of them now.
+    ASSERT_EQ(pcb::classify_smart_cup_trial(held, recipe.smart_cup).outcome, TrialOutcome::kS);
+    ASSERT_EQ(pcb::classify_smart_cup_trial(two_boards, recipe.smart_cup).outcome,
+              TrialOutcome::kFML);
+    const std::vector<std::pair<const TrialRecord*, Classification>> rows = {
+        {&held, stored_as(TrialOutcome::kFL)},
+        {&two_boards, stored_as(TrialOutcome::kS)},
+        {&agrees, pcb::classify_smart_cup_trial(agrees, recipe.smart_cup)},
+        {&unweighed, stored_as(TrialOutcome::kFM)}};
+    for (const auto& [record, verdict] : rows) {
+      const auto id = store.begin_trial(cycle, version, recipe, record->index);
+      store.complete_trial(id, *record, verdict, {});
+    }
+  }
+  const auto before = outcomes(db);
+  ASSERT_EQ(before.size(), 4u);
+
+  const CliRun r = run("reclassify --db " + db + " --verbose");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("4 trials read, 1 unchanged, 3 with a new outcome"));
+  EXPECT_THAT(r.output, HasSubstr("FL      -> S"));
+  EXPECT_THAT(r.output, HasSubstr("S       -> FML"));
+  EXPECT_THAT(r.output, HasSubstr("FM      -> S"));
+  const auto after = outcomes(db);
+  const auto id = [&](int k) { return std::next(before.begin(), k)->first; };
+  EXPECT_EQ(after.at(id(0)), "S");
+  EXPECT_EQ(after.at(id(1)), "FML");
+  EXPECT_EQ(after.at(id(2)), before.at(id(2)));
+  EXPECT_EQ(after.at(id(3)), "S");
+  expect_counts_match_trials(db);
+
+  // A stored FML without a payload cannot be judged again: it stays.
+  {
+    SQLite::Database raw(db, SQLite::OPEN_READWRITE);
+    raw.exec("UPDATE trials SET outcome = 'FML' WHERE id = " + std::to_string(id(3)));
+  }
+  const CliRun again = run("reclassify --db " + db);
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_THAT(again.output, HasSubstr("0 with a new outcome"));
+  EXPECT_THAT(again.output, HasSubstr("1 left as they were"));
+  EXPECT_EQ(outcomes(db).at(id(3)), "FML");
 }
 
 TEST_F(ReclassifyCli, FiltersByRecipeAndDay) {

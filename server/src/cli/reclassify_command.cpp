@@ -1,7 +1,10 @@
 // `pickcell reclassify`: run the classifier again on stored trials, from their
 // stored traces, payload and phases with the thresholds of the recipe version
-// each ran, and write what changed in one transaction.
+// each ran, and write what changed in one transaction. Meat trials go to the
+// meat classifier; pcb (smart-cup) trials to classify_smart_cup_trial, from
+// their attempts, chamber trace and payload.
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -10,6 +13,7 @@
 
 #include "pickcell/core/errors.hpp"
 #include "pickcell/core/meat/trial_classifier.hpp"
+#include "pickcell/core/pcb/smart_cup_classifier.hpp"
 #include "pickcell/db/trial_store.hpp"
 #include "pickcell/server/cli_commands.hpp"
 
@@ -33,6 +37,15 @@ void check_day(const std::string& day, const char* option) {
   }
 }
 
+/// A smart-cup trial again, with its recipe version's numbers, as the cell
+/// classified it (the station from the recipe, as record_pcb_trial takes it).
+Classification classify_pcb(const TrialRecord& record, const Recipe& recipe) {
+  pcb::SmartCupParams params = recipe.smart_cup;
+  params.station =
+      recipe.station == StationKind::kBelt ? pcb::Station::kBelt : pcb::Station::kTable;
+  return pcb::classify_smart_cup_trial(record, params);
+}
+
 int run_reclassify(const ReclassifyOptions& options) {
   try {
     check_day(options.from_day, "--from");
@@ -42,7 +55,10 @@ int run_reclassify(const ReclassifyOptions& options) {
     if (!std::filesystem::exists(options.db)) throw IoError(options.db + ": no such database");
     db::TrialStore store(options.db);
     db::TrialSelection selection{options.from_day, options.to_day, options.recipe};
-    const std::vector<std::int64_t> ids = store.completed_trial_ids(selection);
+    std::vector<std::int64_t> ids = store.completed_trial_ids(selection);
+    const std::vector<std::int64_t> pcb_ids = store.completed_smart_cup_trial_ids(selection);
+    ids.insert(ids.end(), pcb_ids.begin(), pcb_ids.end());
+    std::sort(ids.begin(), ids.end());
 
     std::map<std::int64_t, Recipe> recipes;  // by version id
     std::vector<db::Reclassified> changes;
@@ -51,8 +67,12 @@ int run_reclassify(const ReclassifyOptions& options) {
     for (const std::int64_t id : ids) {
       const auto stored = store.trial_signals(id);
       if (!stored) continue;
-      if (!stored->has_payload) {
-        ++without_payload;  // written before payload traces were stored: FML cannot be judged
+      const bool pcb = stored->record.kind == CellKind::kPcb;
+      // Written before payload traces were stored: FML cannot be judged. A
+      // smart-cup trial's S, FL and FM come from its attempts and chambers,
+      // so only a stored FML must stay as it was.
+      if (!stored->has_payload && (!pcb || stored->outcome == "FML")) {
+        ++without_payload;
         continue;
       }
       auto recipe = recipes.find(stored->recipe_version_id);
@@ -61,7 +81,8 @@ int run_reclassify(const ReclassifyOptions& options) {
             recipes
                 .emplace(stored->recipe_version_id, store.recipe_version(stored->recipe_version_id))
                 .first;
-      const Classification verdict = classify_trial(stored->record, recipe->second.signals);
+      const Classification verdict = pcb ? classify_pcb(stored->record, recipe->second)
+                                         : classify_trial(stored->record, recipe->second.signals);
       const std::string to(to_string(verdict.outcome));
       if (to == stored->outcome && verdict.reason == stored->reason) {
         ++unchanged;

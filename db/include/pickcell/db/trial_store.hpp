@@ -257,6 +257,10 @@ class TrialStore {
   /// Ids of the completed meat trials of a selection, oldest first (what the
   /// meat classifier can judge again from the cup traces).
   std::vector<std::int64_t> completed_trial_ids(const TrialSelection& selection);
+  /// Ids of the completed pcb (smart-cup) trials of a selection, oldest first
+  /// (what the smart-cup classifier judges again from attempts, chamber trace
+  /// and payload; trial_signals() reads them).
+  std::vector<std::int64_t> completed_smart_cup_trial_ids(const TrialSelection& selection);
   /// A stored trial's traces, payload, phases and expected mass as a record.
   std::optional<StoredSignals> trial_signals(std::int64_t id);
   /// The recipe of one version row (what a trial ran); throws NotFound.
