@@ -44,8 +44,8 @@ void expect_matches_harness(const std::string& name, int trials, std::uint64_t s
       sim::pcb::run_pcb_trials(recipe.smart_cup, sim::pcb::level_of(recipe.product), trials, seed);
   EXPECT_EQ(s, stats.successes) << name;
   EXPECT_EQ(fm, stats.dropped) << name;
-  EXPECT_EQ(fl, trials - stats.successes - stats.dropped) << name;
-  EXPECT_EQ(fml, 0);
+  EXPECT_EQ(fml, stats.double_lifts) << name;  // two boards came up (a second one lay on it)
+  EXPECT_EQ(fl, trials - stats.successes - stats.dropped - stats.double_lifts) << name;
   EXPECT_EQ(out["first_attempt_success"].get<int>(), stats.first_attempt_successes) << name;
   ASSERT_EQ(out["jumps"].size(), stats.successes_by_jumps.size()) << name;
   for (std::size_t k = 0; k < stats.successes_by_jumps.size(); ++k)
