@@ -14,6 +14,7 @@ add_library(pickcell_server
   src/api/admin_routes.cpp
   src/api/api_helpers.cpp
   src/api/cell_routes.cpp
+  src/api/cell_snapshot.cpp
   src/api/recipe_routes.cpp
   src/api/session_routes.cpp
   src/api/system_routes.cpp
@@ -23,8 +24,10 @@ add_library(pickcell_server
   src/auth/login_limiter.cpp
   src/auth/rights.cpp
   src/cell/cell_runtime.cpp
+  src/cell/cycle_worker.cpp
   src/cell/latency_summary.cpp
   src/cell/meat_trial_source.cpp
+  src/cell/packml_controller.cpp
   src/cell/pcb_trial_source.cpp
   src/cell/stream_pump.cpp
   src/cli/access_commands.cpp

@@ -11,6 +11,7 @@
 
 #include "pickcell/core/errors.hpp"
 #include "pickcell/core/recipe_library.hpp"
+#include "pickcell/server/api/cell_snapshot.hpp"
 #include "pickcell/server/cell/cell_runtime.hpp"
 #include "temp_dir_test.hpp"
 
@@ -97,7 +98,7 @@ TEST_F(PcbCellRuntime, ASlowStreamLosesChamberSamplesNeverTrials) {
   }
   EXPECT_EQ(captures, 5u);
   EXPECT_GE(attempts, 5u);
-  const auto snapshot = cell.snapshot();
+  const auto snapshot = server::cell_snapshot(cell.view());
   EXPECT_EQ(snapshot["kind"], "pcb");
   EXPECT_EQ(snapshot["cycle"]["trials_done"], 5);
   EXPECT_EQ(snapshot["cycle"]["end"], "completed");
@@ -118,7 +119,7 @@ TEST_F(PcbCellRuntime, ABeltCellRunsTheShippedBeltRecipeWithItsConveyor) {
   EXPECT_THROW(cell.start_cycle(1, 1, *builtin_recipe("pcb-l2-table-haptic"), 1), StateError);
   cell.start_cycle(1, 1, recipe, 2);
   ASSERT_TRUE(wait_for(cell, PackmlState::kComplete));
-  const auto snapshot = cell.snapshot();
+  const auto snapshot = server::cell_snapshot(cell.view());
   EXPECT_EQ(snapshot["station"], "belt");
   EXPECT_EQ(snapshot["recipe"]["strategy"], "haptic");
   EXPECT_EQ(snapshot["cycle"]["trials_done"], 2);
@@ -136,15 +137,16 @@ TEST_F(PcbCellRuntime, HoldsBetweenTrials) {
   ASSERT_TRUE(wait_for(cell, PackmlState::kExecute));
   cell.command(PackmlCommand::kHold);
   ASSERT_TRUE(wait_for(cell, PackmlState::kHeld));
-  const long held_at = cell.snapshot()["cycle"]["trials_done"];
+  const long held_at = server::cell_snapshot(cell.view())["cycle"]["trials_done"];
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // 6 s of cell time
-  EXPECT_EQ(cell.snapshot()["cycle"]["trials_done"], held_at);
-  EXPECT_TRUE(cell.snapshot()["cycle"]["last_phase"].is_null()) << "held within a trial";
+  EXPECT_EQ(server::cell_snapshot(cell.view())["cycle"]["trials_done"], held_at);
+  EXPECT_TRUE(server::cell_snapshot(cell.view())["cycle"]["last_phase"].is_null())
+      << "held within a trial";
   cell.command(PackmlCommand::kResume);
   EXPECT_EQ(cell.state(), PackmlState::kExecute);
   cell.command(PackmlCommand::kStop);
   ASSERT_TRUE(wait_for(cell, PackmlState::kStopped));
-  EXPECT_EQ(cell.snapshot()["cycle"]["end"], "stopped");
+  EXPECT_EQ(server::cell_snapshot(cell.view())["cycle"]["end"], "stopped");
 }
 
 TEST_F(PcbCellRuntime, AbortsWithinATrial) {
@@ -153,14 +155,14 @@ TEST_F(PcbCellRuntime, AbortsWithinATrial) {
   server::CellRuntime cell(o);
   cell.start_cycle(1, 1, smart_cup_recipe(StationKind::kTable), 10);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (cell.snapshot()["cycle"]["last_phase"].is_null() &&
+  while (server::cell_snapshot(cell.view())["cycle"]["last_phase"].is_null() &&
          std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
-  ASSERT_FALSE(cell.snapshot()["cycle"]["last_phase"].is_null());
+  ASSERT_FALSE(server::cell_snapshot(cell.view())["cycle"]["last_phase"].is_null());
   cell.command(PackmlCommand::kAbort);
   ASSERT_TRUE(wait_for(cell, PackmlState::kAborted));
-  const auto snapshot = cell.snapshot();
+  const auto snapshot = server::cell_snapshot(cell.view());
   EXPECT_EQ(snapshot["cycle"]["end"], "aborted");
   EXPECT_EQ(snapshot["cycle"]["trials_done"], 1);
   // The trial it ended is stored as aborted, not run to its end.

@@ -7,6 +7,7 @@
 
 #include "pickcell/core/errors.hpp"
 #include "pickcell/server/api/api.hpp"
+#include "pickcell/server/api/cell_snapshot.hpp"
 #include "pickcell/server/http/problem.hpp"
 #include "recipe_lookup.hpp"
 
@@ -44,7 +45,7 @@ json cycle_json(const db::CycleInfo& c) {
 void add_cell_routes(Router& router, ApiServices& s) {
   const std::string base = kApiBase;
   router.add({http::verb::get, base + "/cell", Right::kRead, [&s](RequestContext& c) {
-                return json_response(http::status::ok, s.cell.snapshot(), c.request);
+                return json_response(http::status::ok, cell_snapshot(s.cell.view()), c.request);
               }});
   router.add({http::verb::post, base + "/cell/recipe", Right::kRunCycles, [&s](RequestContext& c) {
                 const json body = json_body(c);
@@ -54,7 +55,7 @@ void add_cell_routes(Router& router, ApiServices& s) {
                 const db::StoredRecipe recipe = find_recipe(s.store, ref);
                 c.audit_target = recipe.recipe.name;
                 s.cell.select_recipe(recipe.id, recipe.version, recipe.recipe);
-                return json_response(http::status::ok, s.cell.snapshot(), c.request);
+                return json_response(http::status::ok, cell_snapshot(s.cell.view()), c.request);
               }});
   const std::pair<const char*, PackmlCommand> commands[] = {
       {"hold", PackmlCommand::kHold},   {"resume", PackmlCommand::kResume},
@@ -68,7 +69,7 @@ void add_cell_routes(Router& router, ApiServices& s) {
     router.add({http::verb::post, base + "/cell/" + name, right,
                 [&s, command = command](RequestContext& c) {
                   s.cell.command(command);
-                  return json_response(http::status::ok, s.cell.snapshot(), c.request);
+                  return json_response(http::status::ok, cell_snapshot(s.cell.view()), c.request);
                 }});
   }
   router.add(
@@ -77,12 +78,12 @@ void add_cell_routes(Router& router, ApiServices& s) {
          const long long trials = integer_field(body, "trials", 1, kMaxTrialsPerCycle);
          std::string ref = recipe_reference(body);
          if (ref.empty()) {
-           const json selected = s.cell.snapshot()["recipe"];
-           if (selected.is_null()) {
+           const auto selected = s.cell.view().recipe;
+           if (!selected) {
              throw ApiError(http::status::bad_request,
                             "name a recipe, or select one first (POST /cell/recipe)", "/recipe");
            }
-           ref = std::to_string(selected["id"].get<long long>());
+           ref = std::to_string(selected->id);
          }
          const db::StoredRecipe recipe = find_recipe(s.store, ref);
          const std::int64_t id =
