@@ -25,10 +25,15 @@ add_library(pickcell_server
   src/auth/rights.cpp
   src/cell/cell_runtime.cpp
   src/cell/cycle_worker.cpp
+  src/cell/device_factory.cpp
+  src/cell/device_supervisor.cpp
   src/cell/latency_summary.cpp
   src/cell/meat_trial_source.cpp
+  src/cell/mirrored_robot.cpp
+  src/cell/mirrored_vacuum.cpp
   src/cell/packml_controller.cpp
   src/cell/pcb_trial_source.cpp
+  src/cell/safety_watch.cpp
   src/cell/stream_pump.cpp
   src/cli/access_commands.cpp
   src/cli/db_commands.cpp

@@ -81,9 +81,13 @@ std::shared_ptr<net::ssl::context> open_tls(const ServerConfig& c) {
 }
 
 CellRuntimeOptions cell_options(const ServerConfig& c) {
-  CellRuntimeOptions options{c.db, c.speed, c.seed};
+  CellRuntimeOptions options;
+  options.db = c.db;
+  options.speed = c.speed;
+  options.seed = c.seed;
   options.tool = c.cell.tool;
   options.station = c.cell.station;
+  options.devices = c.devices;
   return options;
 }
 
@@ -126,10 +130,6 @@ struct PickcellServer::Parts {
 };
 
 PickcellServer::PickcellServer(ServerConfig config) : config_(std::move(config)) {
-  for (const auto& [device, driver] : config_.drivers) {
-    if (driver != "sim")
-      throw InvalidInput("driver \"" + driver + "\" for " + device + " is not available");
-  }
   boost::system::error_code ec;
   net::ip::make_address(config_.host, ec);
   if (ec) throw InvalidInput("host \"" + config_.host + "\" is not an IP address", "/host");

@@ -118,45 +118,36 @@ double parse_speed(const std::string& text) {
 }
 
 void apply_config_json(const json& root, ServerConfig& c) {
-  each_field(
-      root, "",
-      {"host", "port", "io_threads", "db", "web", "allowed_origins", "limits", "speed", "seed",
-       "drivers", "tls", "cell"},
-      [&](const std::string& key, const json& v, const std::string& at) {
-        if (key == "host") c.host = text(v, at);
-        if (key == "port") c.port = static_cast<unsigned short>(number_in(v, at, 0, 65535));
-        if (key == "io_threads") c.io_threads = static_cast<int>(number_in(v, at, 1, 64));
-        if (key == "db") c.db = text(v, at);
-        if (key == "web") c.web = text(v, at);
-        if (key == "speed") {
-          c.speed =
-              v.is_string() ? parse_speed(v.get<std::string>()) : number_in(v, at, 0.001, 1000);
-        }
-        if (key == "seed") c.seed = static_cast<std::uint64_t>(number_in(v, at, 0, 1e15));
-        if (key == "limits") apply_limits(v, c.limits);
-        if (key == "tls") c.tls = tls_config(v);
-        if (key == "cell") c.cell = cell_config(v, CellConfig{});
-        if (key == "allowed_origins") {
-          if (!v.is_array()) throw InvalidInput(at + ": must be a list of origins", at);
-          c.allowed_origins.clear();
-          for (const json& o : v) c.allowed_origins.push_back(text(o, at));
-        }
-        if (key == "drivers") {
-          // Every device is checked as `pickcell drivers check` checks it; the
-          // cell itself runs only on the sim's until the real adapters are
-          // wired into the runtime (issue 13 §1), so a real one is refused
-          // here rather than silently replaced by the sim.
-          const drivers::DeviceSettings devices = drivers::parse_device_settings(v, at);
-          for (const auto& [device, kind] : devices.kinds) {
-            if (kind == "sim") continue;
-            const std::string p = pointer_child(at, device);
-            throw InvalidInput(p + ": the " + kind +
-                                   " driver can be commissioned with `pickcell drivers check` but "
-                                   "does not run the cell yet; use \"sim\" here",
-                               p);
-          }
-        }
-      });
+  each_field(root, "",
+             {"host", "port", "io_threads", "db", "web", "allowed_origins", "limits", "speed",
+              "seed", "drivers", "tls", "cell"},
+             [&](const std::string& key, const json& v, const std::string& at) {
+               if (key == "host") c.host = text(v, at);
+               if (key == "port") c.port = static_cast<unsigned short>(number_in(v, at, 0, 65535));
+               if (key == "io_threads") c.io_threads = static_cast<int>(number_in(v, at, 1, 64));
+               if (key == "db") c.db = text(v, at);
+               if (key == "web") c.web = text(v, at);
+               if (key == "speed") {
+                 c.speed = v.is_string() ? parse_speed(v.get<std::string>())
+                                         : number_in(v, at, 0.001, 1000);
+               }
+               if (key == "seed") c.seed = static_cast<std::uint64_t>(number_in(v, at, 0, 1e15));
+               if (key == "limits") apply_limits(v, c.limits);
+               if (key == "tls") c.tls = tls_config(v);
+               if (key == "cell") c.cell = cell_config(v, CellConfig{});
+               if (key == "allowed_origins") {
+                 if (!v.is_array()) throw InvalidInput(at + ": must be a list of origins", at);
+                 c.allowed_origins.clear();
+                 for (const json& o : v) c.allowed_origins.push_back(text(o, at));
+               }
+               if (key == "drivers") {
+                 // Every device is checked as `pickcell drivers check` checks it;
+                 // which combinations a cell runs on is the runtime's to say
+                 // (DeviceFactory: the meat cell; the PCB cell runs on the sim's).
+                 c.devices = std::make_shared<const drivers::DeviceSettings>(
+                     drivers::parse_device_settings(v, at));
+               }
+             });
 }
 
 void apply_config_file(const std::filesystem::path& path, ServerConfig& config) {

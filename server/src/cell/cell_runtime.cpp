@@ -4,6 +4,8 @@
 
 #include "pickcell/core/errors.hpp"
 #include "pickcell/core/utc_time.hpp"
+#include "pickcell/drivers/device_settings.hpp"
+#include "pickcell/server/cell/device_factory.hpp"
 #include "pickcell/server/cell/meat_trial_source.hpp"
 #include "pickcell/server/cell/pcb_trial_source.hpp"
 
@@ -22,10 +24,23 @@ std::unique_ptr<TrialSource> source_for(const CellRuntimeOptions& o,
                            std::string(to_string(o.station)),
                        "/cell");
   }
+  const drivers::DeviceSettings devices = o.devices ? *o.devices : drivers::DeviceSettings{};
   switch (cell_kind_of(o.tool)) {
     case CellKind::kMeat:
-      return std::make_unique<MeatTrialSource>(o.seed, o.speed, vacuum);
+      return std::make_unique<MeatTrialSource>(
+          std::make_unique<DeviceFactory>(devices, o.seed, o.speed), vacuum);
     case CellKind::kPcb:
+      for (const auto& [device, kind] : devices.kinds) {
+        if (kind == "sim") continue;
+        const std::string at = "/drivers/" + device;
+        throw InvalidInput(at +
+                               ": the PCB cell runs on simulated devices only for now; use "
+                               "\"sim\" (the " +
+                               kind +
+                               " driver can be commissioned with "
+                               "`pickcell drivers check`)",
+                           at);
+      }
       return std::make_unique<PcbTrialSource>(o.seed, o.speed, o.station,
                                               PcbLiveQueues{chambers, events});
   }
@@ -47,6 +62,9 @@ CellRuntime::CellRuntime(CellRuntimeOptions options)
       writer_(options_.db),
       packml_(events_) {
   auto source = source_for(options_, live_samples_, live_chambers_, events_);
+  simulated_ = source->simulated();
+  // Real devices run in real time, whatever the sim speed says.
+  if (!simulated_) options_.speed = 1.0;
   writer_.on_written([this](const db::WrittenTrial& trial) { on_written(trial); });
   worker_ = std::make_unique<CycleWorker>(packml_, writer_, events_, progress_, plan_latency_,
                                           std::move(source));
@@ -81,6 +99,7 @@ std::int64_t CellRuntime::start_cycle(std::int64_t recipe_id, int version, const
       throw StateError(std::string("the cell is ") + std::string(to_string(packml_.state())) +
                        "; a cycle starts from Idle or Complete");
     }
+    if (std::string why = worker_->why_not_start(); !why.empty()) throw StateError(why);
     before = packml_.state();
     recipe_ = SelectedRecipe{recipe_id, version, recipe};
     // From here a stop or abort cancels this cycle, even before it is queued.
@@ -178,7 +197,7 @@ CellView CellRuntime::view() const {
   v.tool = options_.tool;
   v.station = options_.station;
   v.speed = options_.speed;
-  v.simulated = true;
+  v.simulated = simulated_;
   std::lock_guard lock(packml_.mutex());
   v.state = packml_.state();
   v.recipe = recipe_;

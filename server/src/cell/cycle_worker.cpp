@@ -34,6 +34,7 @@ class CycleWorker::Tee final : public CycleObserver {
                       {"end_s", marker.end_s}}});
     std::lock_guard lock(w_.packml_.mutex());
     w_.progress_.cycle.phase = std::string(to_string(marker.phase));
+    w_.watch_safety();
     w_.refresh_driver_status();
   }
   void on_vacuum(std::uint64_t trial, const std::vector<VacuumSample>& batch) override {
@@ -96,19 +97,82 @@ void CycleWorker::loop() {
   pthread_setname_np(pthread_self(), kCycleThreadName);
   // The planners' one-time start-up (and this thread's first-touch pages) is
   // paid here, before the first capture, not by the first trial's plan time.
+  // The devices first: a real arm takes a while to connect, and GET /cell
+  // shows it meanwhile.
+  supervise();
   source_->warm_up();
   for (;;) {
-    CycleJob job;
+    std::optional<CycleJob> job;
     {
       auto lock = packml_.lock();
-      job_ready_.wait(lock, [&] { return quit_ || job_; });
-      if (!job_) return;
-      job = std::move(*job_);
-      job_.reset();
+      job_ready_.wait_for(lock, kSupervisePeriod, [&] { return quit_ || job_; });
+      if (!job_ && quit_) break;
+      job.swap(job_);
     }
-    run_job(job);
-    idle_.notify_all();
+    if (job) {
+      run_job(*job);
+      idle_.notify_all();
+    }
+    supervise();
   }
+  deactivate_devices();
+}
+
+void CycleWorker::supervise() {
+  const std::vector<CellDevice> devices = source_->devices();
+  if (devices.empty()) return;
+  // Without the lock: configuring a real device takes its time.
+  supervisor_.tick(devices, DeviceSupervisor::Clock::now());
+  std::lock_guard lock(packml_.mutex());
+  watch_safety();
+  refresh_driver_status();
+}
+
+void CycleWorker::watch_safety() {
+  for (const CellDevice& device : source_->devices()) {
+    if (!device.robot) continue;
+    const auto alarm = safety_.observe(device.robot->safety_stop());
+    if (!alarm) continue;
+    packml_.raise_alarm("error", alarm->code, alarm->message);
+    // Outside a cycle, a safety stop aborts the cell as it ends a cycle (the
+    // move returns it): a reset, once the robot reports it clear, is Idle again.
+    const PackmlState state = packml_.state();
+    if (state == PackmlState::kIdle || state == PackmlState::kComplete) {
+      packml_.set_state(PackmlState::kAborting);
+      packml_.set_state(PackmlState::kAborted);
+    }
+  }
+}
+
+void CycleWorker::deactivate_devices() {
+  for (const CellDevice& device : source_->devices()) {
+    if (device.driver == "sim" || !device.component->active()) continue;
+    try {
+      device.component->deactivate();
+    } catch (const std::exception& e) {
+      spdlog::warn("{}: deactivate failed: {}", device.role, printable(e.what()));
+    }
+  }
+}
+
+std::string CycleWorker::why_not_start() const {
+  if (!safety_.current().empty()) return safety_alarm(safety_.current()).message;
+  const std::string active(to_string(LifecycleState::kActive));
+  for (const json& device : progress_.drivers) {
+    const std::string state = device.value("state", "");
+    if (state == active) continue;
+    std::string why =
+        "the " + device.value("device", "") + " (" + device.value("driver", "") + ") is " + state;
+    if (const std::string message = device.value("message", ""); !message.empty())
+      why += ": " + message;
+    return why + "; a cycle starts once every device is active";
+  }
+  return {};
+}
+
+std::string CycleWorker::reset_refusal() const {
+  if (safety_.current().empty()) return {};
+  return "cannot reset yet: " + safety_alarm(safety_.current()).message;
 }
 
 void CycleWorker::run_job(const CycleJob& job) {
@@ -169,9 +233,14 @@ void CycleWorker::run_job(const CycleJob& job) {
         packml_.set_state(PackmlState::kAborting);
         break;
       case CycleEnd::kRobotStopped:
-        packml_.raise_alarm(
-            "error", "protective_stop",
-            "the robot reported a protective stop or fault; clear it on the cell, then reset");
+        // A safety stop the robot names has its own alarm; a fault or the
+        // sim's protective stop this generic one.
+        watch_safety();
+        if (safety_.current().empty()) {
+          packml_.raise_alarm(
+              "error", "protective_stop",
+              "the robot reported a protective stop or fault; clear it on the cell, then reset");
+        }
         packml_.set_state(PackmlState::kAborting);
         break;
       case CycleEnd::kNoPiece:

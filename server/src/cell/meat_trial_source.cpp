@@ -8,24 +8,26 @@ namespace pickcell::server {
 
 using json = nlohmann::json;
 
+MeatTrialSource::MeatTrialSource(std::unique_ptr<DeviceFactory> devices,
+                                 BoundedQueue<VacuumSample>& live)
+    : devices_(std::move(devices)) {
+  devices_->set_live_tap(&live);
+}
+
 void MeatTrialSource::warm_up() { warm_up_planners(); }
 
 void MeatTrialSource::prepare(const Recipe& recipe) {
-  if (renew_.exchange(false) || !rig_ || rig_product_ != recipe.product) {
-    // A new box of the recipe's product; the seed moves on with each box.
-    runner_.reset();  // it refers to the old rig's cycle
-    rig_ = std::make_unique<sim::SimRig>(recipe, seed_ + rigs_built_++, speed_);
-    rig_product_ = recipe.product;
-    rig_->cell.ports().vacuum.set_live_tap(&live_);
-  } else {
-    rig_->cell.apply_recipe(recipe);
+  runner_.reset();  // it refers to the cycle, which may be rebuilt
+  if (devices_->prepare(recipe, renew_.exchange(false)) || !cycle_) {
+    cycle_.reset();  // it refers to the old ports
+    cycle_.emplace(devices_->ports(), CycleSettings{}, edge_model_);
   }
 }
 
 void MeatTrialSource::arm() {
   // The CycleRunner clears what an earlier cycle asked the PickCycle for.
   runner_.reset();
-  runner_.emplace(rig_->cycle, rig_->cell.ports().clock);
+  runner_.emplace(*cycle_, devices_->ports().clock);
 }
 
 CycleSummary MeatTrialSource::run(const Recipe& recipe, int trials, std::uint64_t first_index,
@@ -33,29 +35,40 @@ CycleSummary MeatTrialSource::run(const Recipe& recipe, int trials, std::uint64_
   return runner_->run(recipe, trials, first_index, &observer);
 }
 
+namespace {
+
+std::string robot_state_word(RobotState state) {
+  switch (state) {
+    case RobotState::kIdle:
+      return "idle";
+    case RobotState::kMoving:
+      return "moving";
+    case RobotState::kProtectiveStop:
+      return "protective_stop";
+    case RobotState::kFault:
+      return "fault";
+  }
+  return "fault";
+}
+
+}  // namespace
+
 json MeatTrialSource::drivers() const {
   json drivers = json::array();
-  if (!rig_) return drivers;
-  const CellPorts ports = rig_->cell.ports();
-  auto add = [&](const std::string& device, const Component& component,
-                 json extra = json::object()) {
-    const ComponentStatus status = component.status();
-    json entry = {{"device", device},
+  for (const CellDevice& device : devices_->devices()) {
+    const ComponentStatus status = device.component->status();
+    json entry = {{"device", device.role},
                   {"name", status.name},
-                  {"driver", "sim"},
+                  {"driver", device.driver},
                   {"state", std::string(to_string(status.state))},
                   {"message", status.message}};
-    entry.update(extra);
-    drivers.push_back(entry);
-  };
-  const RobotState robot = ports.robot.robot_state();
-  add("robot", ports.robot,
-      {{"robot_state", robot == RobotState::kIdle             ? "idle"
-                       : robot == RobotState::kMoving         ? "moving"
-                       : robot == RobotState::kProtectiveStop ? "protective_stop"
-                                                              : "fault"}});
-  add("vacuum", ports.vacuum);
-  add("camera", ports.camera);
+    if (device.robot) {
+      entry["robot_state"] = robot_state_word(device.robot->robot_state());
+      if (std::string stop = device.robot->safety_stop(); !stop.empty())
+        entry["safety_stop"] = std::move(stop);
+    }
+    drivers.push_back(std::move(entry));
+  }
   return drivers;
 }
 

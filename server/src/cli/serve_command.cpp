@@ -1,4 +1,5 @@
-// `pickcell serve`: the operator server on the simulated cell.
+// `pickcell serve`: the operator server on the cell the config names (the
+// simulated one by default; real devices from the config's `drivers`).
 
 #include <spdlog/cfg/env.h>
 #include <spdlog/spdlog.h>
@@ -74,14 +75,17 @@ int run_serve(const ServeOptions& options, CLI::App& command) {
 CommandRunner add_serve_command(CLI::App& app) {
   auto options = std::make_shared<ServeOptions>();
   CLI::App* serve = app.add_subcommand(
-      "serve", "Run the operator server (REST, WebSocket, web console) on the simulated cell");
+      "serve",
+      "Run the operator server (REST, WebSocket, web console) on the cell: simulated, or "
+      "the real devices the config's drivers name");
   serve->add_option("--config", options->config, "JSON config file (limits, drivers, ...)");
   serve->add_option("--host", options->host, "Address to listen on (default 127.0.0.1)");
   serve->add_option("--port", options->port, "Port (default 8080; 0 picks a free one)")
       ->check(CLI::Range(0, 65535));
   serve->add_option("--db", options->db, "Trial database (default pickcell.db)");
   serve->add_option("--web", options->web, "Folder of the web console (default web/public)");
-  serve->add_option("--speed", options->speed, "Sim speed: 1 = real time, N, or max");
+  serve->add_option("--speed", options->speed,
+                    "Sim speed: 1 = real time, N, or max (real devices: always 1)");
   serve->add_option("--seed", options->seed, "Seed of the simulated cell");
   return [options, serve] { return run_serve(*options, *serve); };
 }

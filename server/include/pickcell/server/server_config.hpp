@@ -6,12 +6,17 @@
 #include <cstddef>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "pickcell/core/cell_kind.hpp"
+
+namespace pickcell::drivers {
+struct DeviceSettings;
+}
 
 namespace pickcell::server {
 
@@ -77,9 +82,9 @@ struct ServerConfig {
   std::uint64_t seed = 1;
   /// What is attached: the piston cups over a meat box unless the config says otherwise.
   CellConfig cell;
-  /// The driver of each device: robot, vacuum, camera. Only "sim" exists yet.
-  std::map<std::string, std::string> drivers{
-      {"robot", "sim"}, {"vacuum", "sim"}, {"camera", "sim"}};
+  /// The config's `drivers`: the driver behind each device (null: every one
+  /// the sim's). The cell runtime's DeviceFactory builds them.
+  std::shared_ptr<const drivers::DeviceSettings> devices;
   /// Password hashing at libsodium's minimum cost (tests only).
   bool fast_password_hashing = false;
 };

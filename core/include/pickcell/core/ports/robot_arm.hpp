@@ -1,6 +1,7 @@
 #pragma once
 // Port: the robot arm that carries the gripper.
 
+#include <string>
 #include <vector>
 
 #include "pickcell/core/geometry.hpp"
@@ -45,6 +46,11 @@ class RobotArm : public Component {
   /// Stops motion at once (controlled deceleration); move_through returns kStopped.
   virtual void stop() = 0;
   virtual RobotState robot_state() const = 0;
+  /// The safety stop the robot's own controller holds it in, in plain words
+  /// ("protective stop", "safeguard stop", "emergency stop"), or empty. The
+  /// controller owns it: only the operator clears it. A robot without such a
+  /// controller (the sim) reports none.
+  virtual std::string safety_stop() const { return {}; }
 };
 
 }  // namespace pickcell

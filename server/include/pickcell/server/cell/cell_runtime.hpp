@@ -25,6 +25,10 @@
 #include "pickcell/server/cell/packml_controller.hpp"
 #include "pickcell/server/cell/stream_event.hpp"
 
+namespace pickcell::drivers {
+struct DeviceSettings;
+}
+
 namespace pickcell::server {
 
 struct CellRuntimeOptions {
@@ -38,6 +42,10 @@ struct CellRuntimeOptions {
   /// The one cell this runtime runs; recipes of another tool or station are refused.
   Tool tool = Tool::kPistonCups;
   StationKind station = StationKind::kMeatBox;
+  /// The config's `drivers`: which devices are real (null: every one the
+  /// sim's). Any real device runs the cell at speed 1; the PCB cell runs on
+  /// the sim's only, for now (a real one is refused: InvalidInput).
+  std::shared_ptr<const drivers::DeviceSettings> devices;
 };
 
 class CellRuntime {
@@ -51,10 +59,12 @@ class CellRuntime {
   /// a cycle runs, or when the recipe is for another tool or station.
   void select_recipe(std::int64_t recipe_id, int version, const Recipe& recipe);
   /// Starts a cycle of `trials` trials; returns its id once the database has
-  /// it. Throws StateError (409) unless Idle or Complete, or when the recipe is
-  /// for another tool or station.
+  /// it. Throws StateError (409) unless Idle or Complete, when the recipe is
+  /// for another tool or station, or while a device is not active (in Error,
+  /// say) or the robot is in a safety stop.
   std::int64_t start_cycle(std::int64_t recipe_id, int version, const Recipe& recipe, int trials);
-  /// hold, resume, stop, abort or reset; throws StateError if not allowed now.
+  /// hold, resume, stop, abort or reset; throws StateError if not allowed now
+  /// (a reset while the robot still reports a safety stop, say).
   void command(PackmlCommand command);
   /// Settles Holding into Held once the cycle is between trials (called by the
   /// stream pump's timer).
@@ -93,6 +103,7 @@ class CellRuntime {
   void on_written(const db::WrittenTrial& trial);
 
   CellRuntimeOptions options_;
+  bool simulated_ = true;  ///< every device is the sim's
   BoundedQueue<VacuumSample> live_samples_;
   BoundedQueue<StreamEvent> events_;
   BoundedQueue<pcb::ChamberSample> live_chambers_;

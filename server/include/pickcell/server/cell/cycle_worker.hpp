@@ -2,8 +2,12 @@
 // The cycle thread: it takes the queued cycle, has the trial source run it,
 // and hands what the cycle reports on without waiting (the trial writer, the
 // stream's events, the progress GET /cell shows). Only this thread touches
-// the devices. Its state is guarded by the PackML controller's lock.
+// the devices: between cycles it wakes every kSupervisePeriod to bring them
+// up and recover them (DeviceSupervisor) and to raise the robot's safety
+// stops as alarms (SafetyWatch), which it also checks at every phase of a
+// cycle. Its state is guarded by the PackML controller's lock.
 
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -16,8 +20,10 @@
 #include "pickcell/core/recipe.hpp"
 #include "pickcell/db/trial_writer.hpp"
 #include "pickcell/server/cell/cell_status.hpp"
+#include "pickcell/server/cell/device_supervisor.hpp"
 #include "pickcell/server/cell/latency_summary.hpp"
 #include "pickcell/server/cell/packml_controller.hpp"
+#include "pickcell/server/cell/safety_watch.hpp"
 #include "pickcell/server/cell/trial_source.hpp"
 
 namespace pickcell::server {
@@ -40,6 +46,8 @@ struct CycleJob {
 
 /// The cycle thread's name (Linux allows 15 characters).
 inline constexpr const char* kCycleThreadName = "pickcell-cycle";
+/// How often the idle cycle thread looks after the devices.
+inline constexpr std::chrono::milliseconds kSupervisePeriod{20};
 
 class CycleWorker final : public CycleControl {
  public:
@@ -59,6 +67,9 @@ class CycleWorker final : public CycleControl {
   void submit(CycleJob job);
   /// Whether a held cycle waits between trials.
   bool held() const { return running_ && source_->held(); }
+  /// Why a cycle cannot start now (a device not active, a safety stop in
+  /// force), or empty.
+  std::string why_not_start() const;
 
   /// Ends the running cycle safely: a controlled stop, an abort after
   /// `grace_s`. Takes the lock itself.
@@ -71,7 +82,7 @@ class CycleWorker final : public CycleControl {
   void stop() override { source_->stop(); }
   void abort() override { source_->abort(); }
   void cancel_pending() override { cancel_job_ = true; }
-  std::string reset_refusal() const override { return {}; }
+  std::string reset_refusal() const override;
   void on_reset() override;
 
  private:
@@ -80,6 +91,12 @@ class CycleWorker final : public CycleControl {
   void loop();
   void run_job(const CycleJob& job);
   void refresh_driver_status();  ///< holds the lock, on the cycle thread
+  /// Brings the devices up, recovers them, raises safety alarms; between cycles.
+  void supervise();
+  /// Raises an alarm for a safety stop that began; holds the lock, on the cycle thread.
+  void watch_safety();
+  /// Deactivates the active devices as the thread ends.
+  void deactivate_devices();
 
   PackmlController& packml_;
   db::TrialWriter& writer_;
@@ -97,6 +114,8 @@ class CycleWorker final : public CycleControl {
   bool quit_ = false;
   bool running_ = false;  ///< source_->run() has begun and not returned
   std::uint64_t next_index_ = 0;
+  DeviceSupervisor supervisor_;
+  SafetyWatch safety_;  ///< current(): the stop in force as the cycle thread last saw it
   std::thread thread_;
 };
 

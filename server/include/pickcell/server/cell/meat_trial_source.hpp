@@ -1,13 +1,15 @@
 #pragma once
-// The meat cell's trials: the simulated box, robot and piston cups of the
-// recipe's product (SimRig) and the pick cycle on them (CycleRunner).
+// The meat cell's trials: the pick cycle (CycleRunner over a PickCycle) on the
+// devices the config names (DeviceFactory): the simulated box, robot and
+// piston cups of the recipe's product by default, real drivers where named.
 
 #include <atomic>
 #include <memory>
 #include <optional>
 
 #include "pickcell/core/cycle/bounded_queue.hpp"
-#include "pickcell/drivers/sim/meat/sim_rig.hpp"
+#include "pickcell/core/meat/edge_model.hpp"
+#include "pickcell/server/cell/device_factory.hpp"
 #include "pickcell/server/cell/trial_source.hpp"
 
 namespace pickcell::server {
@@ -15,8 +17,7 @@ namespace pickcell::server {
 class MeatTrialSource final : public TrialSource {
  public:
   /// `live` receives every vacuum sample as the sensors take it.
-  MeatTrialSource(std::uint64_t seed, double speed, BoundedQueue<VacuumSample>& live)
-      : seed_(seed), speed_(speed), live_(live) {}
+  MeatTrialSource(std::unique_ptr<DeviceFactory> devices, BoundedQueue<VacuumSample>& live);
 
   void warm_up() override;
   void prepare(const Recipe& recipe) override;
@@ -30,15 +31,14 @@ class MeatTrialSource final : public TrialSource {
   bool held() const override { return runner_ && runner_->held(); }
   nlohmann::json drivers() const override;
   void renew() override { renew_ = true; }
+  std::vector<CellDevice> devices() const override { return devices_->devices(); }
+  bool simulated() const override { return devices_->simulated(); }
 
  private:
-  std::uint64_t seed_;
-  double speed_;
-  BoundedQueue<VacuumSample>& live_;
-  std::unique_ptr<sim::SimRig> rig_;
-  ProductKind rig_product_ = ProductKind::kBelly;
-  std::uint64_t rigs_built_ = 0;
+  std::unique_ptr<DeviceFactory> devices_;
+  RasterEdgeModel edge_model_;
   std::atomic<bool> renew_{false};
+  std::optional<PickCycle> cycle_;
   std::optional<CycleRunner> runner_;
 };
 

@@ -6,9 +6,11 @@
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "pickcell/core/cycle/cycle_runner.hpp"
 #include "pickcell/core/recipe.hpp"
+#include "pickcell/server/cell/cell_device.hpp"
 
 namespace pickcell::server {
 
@@ -50,6 +52,12 @@ class TrialSource {
   /// The next prepare() starts from fresh devices (a refilled box, a re-homed
   /// robot): after an empty box or a protective stop has been reset.
   virtual void renew() = 0;
+
+  /// The devices whose lifecycle the runtime drives (configure, activate,
+  /// recover) between cycles; on the cycle thread. None: the source's own.
+  virtual std::vector<CellDevice> devices() const { return {}; }
+  /// Every device is the sim's.
+  virtual bool simulated() const { return true; }
 };
 
 }  // namespace pickcell::server

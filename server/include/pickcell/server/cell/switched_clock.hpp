@@ -1,0 +1,25 @@
+#pragma once
+// The cell clock the ports see, forwarding to the clock that keeps cell time
+// now: the steady clock, or the current simulated world's (which is rebuilt
+// for a new box). A real device that holds a clock (the folder camera) holds
+// this one, so it never outlives the clock it reads.
+
+#include "pickcell/core/ports/cell_clock.hpp"
+
+namespace pickcell::server {
+
+class SwitchedClock final : public CellClock {
+ public:
+  explicit SwitchedClock(CellClock& target) : target_(&target) {}
+  /// On the cycle thread, between cycles.
+  void switch_to(CellClock& target) { target_ = &target; }
+
+  double now_s() const override { return target_->now_s(); }
+  void wait_for(double duration_s) override { target_->wait_for(duration_s); }
+  void idle_for(double duration_s) override { target_->idle_for(duration_s); }
+
+ private:
+  CellClock* target_;
+};
+
+}  // namespace pickcell::server
