@@ -90,6 +90,9 @@ target_link_libraries(genicam_tests PRIVATE pickcell_drivers pickcell_warnings P
 gtest_discover_tests(genicam_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
 pickcell_test(drivers_check_tests server/drivers_check_cli_test.cpp)
 target_link_libraries(drivers_check_tests PRIVATE pickcell_fakes)
+# The cell runtime on real drivers against the fake UR controller and IO-Link master.
+pickcell_test(cell_devices_tests server/cell_devices_test.cpp)
+target_link_libraries(cell_devices_tests PRIVATE pickcell_fakes)
 pickcell_test(db_tests
   db/access_store_test.cpp
   db/cycle_recovery_test.cpp
