@@ -107,7 +107,10 @@ export async function renderRun(view, session) {
     facts.replaceChildren(...Object.entries(rows).flatMap(([k, v]) => [el("dt", {}, k), el("dd", {}, v)]));
     alarms.replaceChildren(...(cell.alarms.length ? cell.alarms.map((a) => el("li", { class: "alarm" }, `${a.severity}: ${a.message}`))
       : [el("li", {}, "No alarms")]));
-    drivers.replaceChildren(...cell.drivers.map((d) => el("li", {}, `${d.device} (${d.driver}): ${d.state}${d.robot_state ? `, ${d.robot_state}` : ""}`)));
+    // Each device's driver and lifecycle state; a safety stop and an Error's reason in plain words.
+    drivers.replaceChildren(...cell.drivers.map((d) => el("li", { class: d.state === "error" || d.safety_stop ? "alarm" : "" },
+      `${d.device} (${d.driver}): ${d.state}${d.robot_state ? `, ${d.robot_state}` : ""}`
+      + `${d.safety_stop ? ` (${d.safety_stop})` : ""}${d.message ? ` — ${d.message}` : ""}`)));
   };
   render();
 
