@@ -42,3 +42,9 @@ add_test(NAME bench_smoke_pcb_sim COMMAND pcb_sim_bench "--benchmark_filter=/20/
 add_executable(rtde_bench rtde_bench.cpp)
 target_link_libraries(rtde_bench PRIVATE pickcell_drivers pickcell_fakes pickcell_warnings)
 add_test(NAME bench_smoke_rtde COMMAND rtde_bench --hz 500 --seconds 0.5)
+
+# From a protective stop injected mid-move in the fake UR controller to the cell
+# runtime's cycle leaving Execute (target 20 ms): build/release/tests/bench/stop_bench
+add_executable(stop_bench stop_bench.cpp)
+target_link_libraries(stop_bench PRIVATE pickcell_server pickcell_fakes pickcell_warnings)
+add_test(NAME bench_smoke_stop COMMAND stop_bench --runs 1)
