@@ -7,8 +7,10 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <fstream>
 #include <thread>
 
+#include "cli_run.hpp"
 #include "fakes/iolink/fake_iolink_master.hpp"
 #include "fakes/ur/fake_ur_controller.hpp"
 #include "pickcell/core/errors.hpp"
@@ -236,6 +238,19 @@ TEST_F(CellDevices, TheMeatCellRefusesAPcbDevice) {
   } catch (const InvalidInput& e) {
     EXPECT_EQ(e.field(), "/drivers/cup_sensor");
   }
+}
+
+TEST_F(CellDevices, ServeStopsAtStartForAPcbCellOnARealDevice) {
+  const json config = {
+      {"cell", {{"tool", "smart_cup"}, {"station", "table"}}},
+      {"db", file("serve.db").string()},
+      {"port", 0},
+      {"drivers", {{"cup_sensor", {{"kind", "smart-cup-serial"}, {"device", "/dev/null"}}}}}};
+  std::ofstream(file("pcb.json")) << config.dump();
+  const auto run = test::run_cli("serve --config " + file("pcb.json").string(), "timeout 60 ");
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("/drivers/cup_sensor"));
+  EXPECT_THAT(run.output, HasSubstr("the PCB cell runs on simulated devices only for now"));
 }
 
 }  // namespace
