@@ -104,9 +104,13 @@ TEST_F(CellDevices, AUrArmRunsTrialsOverTheSimulatedBox) {
 
   Recipe recipe;
   cell.start_cycle(1, 1, recipe, 2);
-  ASSERT_TRUE(eventually(
-      cell, [&] { return cell.state() == PackmlState::kComplete; }, 120))
-      << server::cell_snapshot(cell.view()).dump();
+  const auto settled = [&] {
+    const PackmlState state = cell.state();
+    return state == PackmlState::kComplete || state == PackmlState::kAborted ||
+           state == PackmlState::kStopped;
+  };
+  ASSERT_TRUE(eventually(cell, settled, 120)) << server::cell_snapshot(cell.view()).dump();
+  ASSERT_EQ(cell.state(), PackmlState::kComplete) << server::cell_snapshot(cell.view()).dump();
   ASSERT_TRUE(eventually(cell, [&] { return cell.counters().trials == 2; }));
   snapshot = server::cell_snapshot(cell.view());
   EXPECT_EQ(snapshot["cycle"]["trials_done"], 2);
