@@ -11,6 +11,7 @@
 #include "fakes/iolink/fake_iolink_master.hpp"
 #include "fakes/smart_cup/fake_smart_cup_firmware.hpp"
 #include "pickcell/core/errors.hpp"
+#include "pickcell/drivers/device_settings.hpp"
 #include "pickcell/server/server_config.hpp"
 
 namespace pickcell {
@@ -100,19 +101,20 @@ TEST(DriversCheck, ABadDriversSectionIsRefusedByPointerWithExit2) {
   std::filesystem::remove(bad_field);
 }
 
-TEST(DriversCheck, TheServerRefusesARealDeviceItCannotRunYet) {
+TEST(DriversCheck, TheConfigKeepsARealDeviceForTheCellToSayWhetherItRunsOnIt) {
+  // The config checks each device as drivers check does; which ones a cell
+  // runs on is the runtime's to say (tests/server/cell_devices_test.cpp).
   server::ServerConfig config;
-  try {
-    server::apply_config_json(
-        nlohmann::json::parse(R"({"drivers": {"cup_sensor": {"kind": "smart-cup-serial"}}})"),
-        config);
-    FAIL() << "a real device was accepted for the cell";
-  } catch (const InvalidInput& e) {
-    EXPECT_EQ(e.field(), "/drivers/cup_sensor");
-    EXPECT_NE(std::string(e.what()).find("drivers check"), std::string::npos) << e.what();
-  }
-  EXPECT_NO_THROW(server::apply_config_json(
-      nlohmann::json::parse(R"({"drivers": {"robot": "sim", "cup_sensor": "sim"}})"), config));
+  server::apply_config_json(
+      nlohmann::json::parse(R"({"drivers": {"cup_sensor": {"kind": "smart-cup-serial"}}})"),
+      config);
+  ASSERT_TRUE(config.devices);
+  EXPECT_EQ(config.devices->kinds.at("cup_sensor"), "smart-cup-serial");
+  EXPECT_TRUE(config.devices->any_real());
+  server::apply_config_json(
+      nlohmann::json::parse(R"({"drivers": {"robot": "sim", "cup_sensor": "sim"}})"), config);
+  ASSERT_TRUE(config.devices);
+  EXPECT_FALSE(config.devices->any_real());
 }
 
 }  // namespace
