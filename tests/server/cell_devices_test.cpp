@@ -171,6 +171,26 @@ TEST_F(CellDevices, AProtectiveStopRaisesAnAlarmThatResetClearsOnlyOnceTheArmIsC
   EXPECT_TRUE(eventually(cell, [&] { return alarms_with(cell, "protective_stop") == 1; }));
 }
 
+TEST_F(CellDevices, AProtectiveStopWhileHeldRaisesItsAlarmAtOnce) {
+  FakeUrController fake;
+  server::CellRuntime cell(options(ur_robot(fake)));
+  ASSERT_TRUE(eventually(cell, [&] { return state_of(cell, "robot") == "active"; }));
+  cell.start_cycle(1, 1, Recipe{}, 5);
+  ASSERT_TRUE(eventually(
+      cell, [&] { return cell.state() == PackmlState::kExecute; }, 30));
+  cell.command(PackmlCommand::kHold);
+  ASSERT_TRUE(eventually(
+      cell, [&] { return cell.state() == PackmlState::kHeld; }, 60));
+  // The cycle waits between trials inside its run: the stop is raised meanwhile.
+  fake.inject_protective_stop();
+  ASSERT_TRUE(eventually(cell, [&] { return alarms_with(cell, "protective_stop") == 1; }));
+  EXPECT_EQ(cell.state(), PackmlState::kHeld);
+  EXPECT_EQ(device(cell, "robot")["safety_stop"], "protective stop");
+  cell.command(PackmlCommand::kAbort);
+  EXPECT_TRUE(eventually(
+      cell, [&] { return cell.state() == PackmlState::kAborted; }, 30));
+}
+
 TEST_F(CellDevices, ALostLinkIsAnErrorUntilTheArmCanBeReachedAgain) {
   FakeUrController fake;
   server::CellRuntime cell(options(ur_robot(fake)));

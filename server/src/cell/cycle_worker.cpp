@@ -66,6 +66,12 @@ CycleWorker::CycleWorker(PackmlController& packml, db::TrialWriter& writer,
       plan_latency_(plan_latency),
       source_(std::move(source)),
       tee_(std::make_unique<Tee>(*this)) {
+  // A held cycle waits inside run(): the safety stops are watched meanwhile.
+  source_->on_idle([this] {
+    std::lock_guard lock(packml_.mutex());
+    watch_safety();
+    refresh_driver_status();
+  });
   thread_ = std::thread([this] { loop(); });
 }
 

@@ -30,6 +30,7 @@
 //   - every device real: the steady clock.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -75,6 +76,9 @@ class DeviceFactory {
   /// The devices there are now (the simulated ones once prepare() built
   /// them), robot first.
   std::vector<CellDevice> devices() const;
+  /// Called on the cycle thread while a held cycle waits (a cell with a real
+  /// device; the all-sim cell has no safety stops to watch).
+  void on_idle(std::function<void()> hook) { clock_.on_idle(std::move(hook)); }
   /// Where the vacuum's every sample also goes (the live gauges).
   void set_live_tap(BoundedQueue<VacuumSample>* tap);
 

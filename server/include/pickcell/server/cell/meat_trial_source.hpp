@@ -33,6 +33,7 @@ class MeatTrialSource final : public TrialSource {
   void renew() override { renew_ = true; }
   std::vector<CellDevice> devices() const override { return devices_->devices(); }
   bool simulated() const override { return devices_->simulated(); }
+  void on_idle(std::function<void()> hook) override { devices_->on_idle(std::move(hook)); }
 
  private:
   std::unique_ptr<DeviceFactory> devices_;

@@ -5,6 +5,7 @@
 // cycle's trials on them, reporting through a CycleObserver.
 
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <vector>
 
@@ -56,6 +57,8 @@ class TrialSource {
   /// The devices whose lifecycle the runtime drives (configure, activate,
   /// recover) between cycles; on the cycle thread. None: the source's own.
   virtual std::vector<CellDevice> devices() const { return {}; }
+  /// Called on the cycle thread while a held cycle waits between trials.
+  virtual void on_idle(std::function<void()> hook) { (void)hook; }
   /// Every device is the sim's.
   virtual bool simulated() const { return true; }
 };
