@@ -14,6 +14,7 @@ add_library(pickcell_server
   src/api/admin_routes.cpp
   src/api/api_helpers.cpp
   src/api/cell_routes.cpp
+  src/api/cell_snapshot.cpp
   src/api/recipe_routes.cpp
   src/api/session_routes.cpp
   src/api/system_routes.cpp
@@ -23,9 +24,16 @@ add_library(pickcell_server
   src/auth/login_limiter.cpp
   src/auth/rights.cpp
   src/cell/cell_runtime.cpp
+  src/cell/cycle_worker.cpp
+  src/cell/device_factory.cpp
+  src/cell/device_supervisor.cpp
   src/cell/latency_summary.cpp
   src/cell/meat_trial_source.cpp
+  src/cell/mirrored_robot.cpp
+  src/cell/mirrored_vacuum.cpp
+  src/cell/packml_controller.cpp
   src/cell/pcb_trial_source.cpp
+  src/cell/safety_watch.cpp
   src/cell/stream_pump.cpp
   src/cli/access_commands.cpp
   src/cli/calibrate_command.cpp

@@ -48,3 +48,9 @@ add_test(NAME bench_smoke_rtde COMMAND rtde_bench --hz 500 --seconds 0.5)
 add_executable(food_bench food_bench.cpp)
 target_link_libraries(food_bench PRIVATE pickcell_core pickcell_warnings benchmark::benchmark)
 add_test(NAME bench_smoke_food COMMAND food_bench --benchmark_min_time=0.01)
+
+# From a protective stop injected mid-move in the fake UR controller to the cell
+# runtime's cycle leaving Execute (target 20 ms): build/release/tests/bench/stop_bench
+add_executable(stop_bench stop_bench.cpp)
+target_link_libraries(stop_bench PRIVATE pickcell_server pickcell_fakes pickcell_warnings)
+add_test(NAME bench_smoke_stop COMMAND stop_bench --runs 1)

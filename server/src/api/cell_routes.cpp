@@ -7,6 +7,7 @@
 
 #include "pickcell/core/errors.hpp"
 #include "pickcell/server/api/api.hpp"
+#include "pickcell/server/api/cell_snapshot.hpp"
 #include "pickcell/server/http/problem.hpp"
 #include "recipe_lookup.hpp"
 
@@ -27,24 +28,6 @@ std::string recipe_reference(const json& body) {
   throw ApiError(http::status::bad_request, "\"recipe\" must be a recipe id or name", "/recipe");
 }
 
-/// Runs `select_or_start`, and names a refusal of a recipe for another cell
-/// kind as such: the runtime checks the fit first and throws a StateError
-/// naming both cells, which reaches the client as RecipeForAnotherCell.
-template <typename Call>
-auto refusing_other_cells(ApiServices& s, const Recipe& recipe, Call&& select_or_start) {
-  try {
-    return select_or_start();
-  } catch (const RecipeForAnotherCell&) {
-    throw;
-  } catch (const StateError& e) {
-    const json cell = s.cell.snapshot();
-    const bool fits = cell.value("tool", "") == to_string(recipe.tool) &&
-                      cell.value("station", "") == to_string(recipe.station);
-    if (!fits) throw RecipeForAnotherCell(e.what());
-    throw;
-  }
-}
-
 json cycle_json(const db::CycleInfo& c) {
   return {{"id", c.id},
           {"recipe", {{"id", c.recipe_id}, {"name", c.recipe}, {"version", c.recipe_version}}},
@@ -62,7 +45,7 @@ json cycle_json(const db::CycleInfo& c) {
 void add_cell_routes(Router& router, ApiServices& s) {
   const std::string base = kApiBase;
   router.add({http::verb::get, base + "/cell", Right::kRead, [&s](RequestContext& c) {
-                return json_response(http::status::ok, s.cell.snapshot(), c.request);
+                return json_response(http::status::ok, cell_snapshot(s.cell.view()), c.request);
               }});
   router.add({http::verb::post, base + "/cell/recipe", Right::kRunCycles, [&s](RequestContext& c) {
                 const json body = json_body(c);
@@ -71,10 +54,8 @@ void add_cell_routes(Router& router, ApiServices& s) {
                   throw ApiError(http::status::bad_request, "\"recipe\" is required", "/recipe");
                 const db::StoredRecipe recipe = find_recipe(s.store, ref);
                 c.audit_target = recipe.recipe.name;
-                refusing_other_cells(s, recipe.recipe, [&] {
-                  s.cell.select_recipe(recipe.id, recipe.version, recipe.recipe);
-                });
-                return json_response(http::status::ok, s.cell.snapshot(), c.request);
+                s.cell.select_recipe(recipe.id, recipe.version, recipe.recipe);
+                return json_response(http::status::ok, cell_snapshot(s.cell.view()), c.request);
               }});
   const std::pair<const char*, PackmlCommand> commands[] = {
       {"hold", PackmlCommand::kHold},   {"resume", PackmlCommand::kResume},
@@ -88,7 +69,7 @@ void add_cell_routes(Router& router, ApiServices& s) {
     router.add({http::verb::post, base + "/cell/" + name, right,
                 [&s, command = command](RequestContext& c) {
                   s.cell.command(command);
-                  return json_response(http::status::ok, s.cell.snapshot(), c.request);
+                  return json_response(http::status::ok, cell_snapshot(s.cell.view()), c.request);
                 }});
   }
   router.add(
@@ -97,18 +78,16 @@ void add_cell_routes(Router& router, ApiServices& s) {
          const long long trials = integer_field(body, "trials", 1, kMaxTrialsPerCycle);
          std::string ref = recipe_reference(body);
          if (ref.empty()) {
-           const json selected = s.cell.snapshot()["recipe"];
-           if (selected.is_null()) {
+           const auto selected = s.cell.view().recipe;
+           if (!selected) {
              throw ApiError(http::status::bad_request,
                             "name a recipe, or select one first (POST /cell/recipe)", "/recipe");
            }
-           ref = std::to_string(selected["id"].get<long long>());
+           ref = std::to_string(selected->id);
          }
          const db::StoredRecipe recipe = find_recipe(s.store, ref);
-         const std::int64_t id = refusing_other_cells(s, recipe.recipe, [&] {
-           return s.cell.start_cycle(recipe.id, recipe.version, recipe.recipe,
-                                     static_cast<int>(trials));
-         });
+         const std::int64_t id =
+             s.cell.start_cycle(recipe.id, recipe.version, recipe.recipe, static_cast<int>(trials));
          c.audit_target = "cycle " + std::to_string(id) + " of " + recipe.recipe.name;
          const std::string location = std::string(kApiBase) + "/cycles/" + std::to_string(id);
          return created(

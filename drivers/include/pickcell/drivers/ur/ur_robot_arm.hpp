@@ -104,7 +104,7 @@ class UrRobotArm : public RobotArm {
   UrPickPhase pick_phase() const;
 
   /// The safety stop in force, in plain words ("protective stop"), or empty.
-  std::string safety_stop() const;
+  std::string safety_stop() const override;
   /// The RTDE client (for `drivers check` and the ur-io vacuum, which adds
   /// its own consumer of the stream and writes the digital outputs).
   const RtdeClient& rtde() const { return rtde_; }

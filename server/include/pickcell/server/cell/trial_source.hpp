@@ -5,10 +5,13 @@
 // cycle's trials on them, reporting through a CycleObserver.
 
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "pickcell/core/cycle/cycle_runner.hpp"
 #include "pickcell/core/recipe.hpp"
+#include "pickcell/server/cell/cell_device.hpp"
 
 namespace pickcell::server {
 
@@ -50,6 +53,14 @@ class TrialSource {
   /// The next prepare() starts from fresh devices (a refilled box, a re-homed
   /// robot): after an empty box or a protective stop has been reset.
   virtual void renew() = 0;
+
+  /// The devices whose lifecycle the runtime drives (configure, activate,
+  /// recover) between cycles; on the cycle thread. None: the source's own.
+  virtual std::vector<CellDevice> devices() const { return {}; }
+  /// Called on the cycle thread while a held cycle waits between trials.
+  virtual void on_idle(std::function<void()> hook) { (void)hook; }
+  /// Every device is the sim's.
+  virtual bool simulated() const { return true; }
 };
 
 }  // namespace pickcell::server
