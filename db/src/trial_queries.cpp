@@ -169,11 +169,11 @@ std::vector<StatsRow> TrialStore::stats(StatsGroup group, const std::string& fro
   query.bind(3, kind);
   std::vector<StatsRow> rows;
   while (query.executeStep()) {
-    const std::string group = query.getColumn(0).getString();
+    const std::string row_group = query.getColumn(0).getString();
     const std::string row_kind = query.getColumn(1).getString();
-    if (rows.empty() || rows.back().group != group || rows.back().kind != row_kind) {
+    if (rows.empty() || rows.back().group != row_group || rows.back().kind != row_kind) {
       rows.emplace_back();
-      rows.back().group = group;
+      rows.back().group = row_group;
       rows.back().kind = row_kind;
     }
     StatsRow& row = rows.back();
@@ -326,33 +326,34 @@ std::optional<TrialDetail> TrialStore::trial(std::int64_t id) {
   return detail;
 }
 
-std::vector<std::int64_t> TrialStore::completed_trial_ids(const TrialSelection& selection) {
-  SQLite::Statement query(db_,
-                          "SELECT id FROM trials WHERE state = 'completed' AND kind = 'meat' "
+namespace {
+
+/// The completed trials of one kind within the selection, oldest first.
+std::vector<std::int64_t> completed_ids(SQLite::Database& db, const TrialSelection& selection,
+                                        const char* kind) {
+  SQLite::Statement query(db,
+                          "SELECT id FROM trials WHERE state = 'completed' AND kind = ?4 "
                           "AND (?1 = '' OR substr(started_utc, 1, 10) >= ?1) "
                           "AND (?2 = '' OR substr(started_utc, 1, 10) <= ?2) "
                           "AND (?3 = '' OR recipe_name = ?3) ORDER BY id");
   query.bind(1, selection.from_day);
   query.bind(2, selection.to_day);
   query.bind(3, selection.recipe);
+  query.bind(4, kind);
   std::vector<std::int64_t> ids;
   while (query.executeStep()) ids.push_back(query.getColumn(0).getInt64());
   return ids;
 }
 
+}  // namespace
+
+std::vector<std::int64_t> TrialStore::completed_trial_ids(const TrialSelection& selection) {
+  return completed_ids(db_, selection, "meat");
+}
+
 std::vector<std::int64_t> TrialStore::completed_smart_cup_trial_ids(
     const TrialSelection& selection) {
-  SQLite::Statement query(db_,
-                          "SELECT id FROM trials WHERE state = 'completed' AND kind = 'pcb' "
-                          "AND (?1 = '' OR substr(started_utc, 1, 10) >= ?1) "
-                          "AND (?2 = '' OR substr(started_utc, 1, 10) <= ?2) "
-                          "AND (?3 = '' OR recipe_name = ?3) ORDER BY id");
-  query.bind(1, selection.from_day);
-  query.bind(2, selection.to_day);
-  query.bind(3, selection.recipe);
-  std::vector<std::int64_t> ids;
-  while (query.executeStep()) ids.push_back(query.getColumn(0).getInt64());
-  return ids;
+  return completed_ids(db_, selection, "pcb");
 }
 
 std::optional<StoredSignals> TrialStore::trial_signals(std::int64_t id) {

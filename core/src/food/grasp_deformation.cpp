@@ -18,27 +18,6 @@ void require(bool ok, const char* field, const std::string& message) {
   if (!ok) throw InvalidInput(std::string(field) + " " + message, field);
 }
 
-/// Where a ray first leaves the outline: the distance and the edge.
-struct RayHit {
-  double t = 0.0;
-  std::size_t edge = 0;
-};
-
-std::optional<RayHit> ray_hit(const Polygon2& outline, const Vec2& origin, const Vec2& u) {
-  std::optional<RayHit> best;
-  for (std::size_t i = 0, n = outline.size(); i < n; ++i) {
-    const Vec2& a = outline[i];
-    const Vec2 edge = outline[(i + 1) % n] - a;
-    const double denom = cross(u, edge);
-    if (std::abs(denom) < 1e-15) continue;
-    const Vec2 to_a = a - origin;
-    const double t = cross(to_a, edge) / denom;
-    const double s = cross(to_a, u) / denom;
-    if (t > 1e-12 && s >= 0.0 && s <= 1.0 && (!best || t < best->t)) best = RayHit{t, i};
-  }
-  return best;
-}
-
 /// The outline's inward normal at a point on edge `edge`, from the chord
 /// across ±`half_window_m` of outline around it: a measured contour's pixel
 /// steps do not make the normal jump, and a model's corner is rounded as a
@@ -151,10 +130,10 @@ GraspDeformation simulate_grasp(const Polygon2& outline, const PlanarVector& gra
       out.infeasible = "finger " + std::to_string(i + 1) + " meets no edge";
       return out;
     }
-    f.reach_m = hit->t;
-    f.point = c + hit->t * axis[i];
+    f.reach_m = hit->distance;
+    f.point = c + hit->distance * axis[i];
     f.normal_in = inward_normal(outline, hit->edge, f.point, c, kHalfWindow_m);
-    reach[i] = hit->t;
+    reach[i] = hit->distance;
   }
   out.closed_radius_m = closed_radius(reach, k, g.drive_force_n);
   const double cone = std::atan(g.friction);

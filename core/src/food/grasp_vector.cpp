@@ -26,8 +26,8 @@ std::array<double, 3> reaches(const Polygon2& outline, const Vec2& centre, doubl
 
 }  // namespace
 
-std::optional<double> ray_exit(const Polygon2& outline, const Vec2& origin, const Vec2& direction) {
-  std::optional<double> best;
+std::optional<RayHit> ray_hit(const Polygon2& outline, const Vec2& origin, const Vec2& direction) {
+  std::optional<RayHit> best;
   for (std::size_t i = 0, n = outline.size(); i < n; ++i) {
     const Vec2& a = outline[i];
     const Vec2 edge = outline[(i + 1) % n] - a;
@@ -36,9 +36,14 @@ std::optional<double> ray_exit(const Polygon2& outline, const Vec2& origin, cons
     const Vec2 to_a = a - origin;
     const double t = cross(to_a, edge) / denom;
     const double u = cross(to_a, direction) / denom;
-    if (t > 1e-12 && u >= 0.0 && u <= 1.0 && (!best || t < *best)) best = t;
+    if (t > 1e-12 && u >= 0.0 && u <= 1.0 && (!best || t < best->distance)) best = RayHit{t, i};
   }
   return best;
+}
+
+std::optional<double> ray_exit(const Polygon2& outline, const Vec2& origin, const Vec2& direction) {
+  const auto hit = ray_hit(outline, origin, direction);
+  return hit ? std::optional<double>(hit->distance) : std::nullopt;
 }
 
 ProductGrasp offline_grasp(const Polygon2& outline, double finger_angle_rad) {

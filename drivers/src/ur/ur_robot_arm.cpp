@@ -62,21 +62,23 @@ std::function<double()> steady_since_now() {
 
 }  // namespace
 
-void validate(const DashboardConfig& c) {
-  if (c.host.empty()) throw InvalidInput("the robot's host is empty", "/host");
-  if (c.port < 1 || c.port > 65535)
-    throw InvalidInput("dashboard_port must be 1..65535", "/dashboard_port");
-  if (!(c.timeout_s > 0.0 && c.timeout_s <= 60.0))
-    throw InvalidInput("dashboard_timeout_s must be in (0, 60]", "/dashboard_timeout_s");
+namespace {
+
+/// A TCP link's settings: the host, its port and reply timeout, named by the
+/// config's fields (`<link>_port`, `<link>_timeout_s`).
+void validate_link(const std::string& host, int port, double timeout_s, const std::string& link) {
+  if (host.empty()) throw InvalidInput("the robot's host is empty", "/host");
+  if (port < 1 || port > 65535)
+    throw InvalidInput(link + "_port must be 1..65535", "/" + link + "_port");
+  if (!(timeout_s > 0.0 && timeout_s <= 60.0))
+    throw InvalidInput(link + "_timeout_s must be in (0, 60]", "/" + link + "_timeout_s");
 }
 
-void validate(const ScriptConfig& c) {
-  if (c.host.empty()) throw InvalidInput("the robot's host is empty", "/host");
-  if (c.port < 1 || c.port > 65535)
-    throw InvalidInput("script_port must be 1..65535", "/script_port");
-  if (!(c.timeout_s > 0.0 && c.timeout_s <= 60.0))
-    throw InvalidInput("script_timeout_s must be in (0, 60]", "/script_timeout_s");
-}
+}  // namespace
+
+void validate(const DashboardConfig& c) { validate_link(c.host, c.port, c.timeout_s, "dashboard"); }
+
+void validate(const ScriptConfig& c) { validate_link(c.host, c.port, c.timeout_s, "script"); }
 
 void validate(const UrArmConfig& c) {
   validate(c.rtde);

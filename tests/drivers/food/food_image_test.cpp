@@ -30,7 +30,7 @@ std::vector<FoodItem> lay_out(FoodProduct product, const CameraView& view, unsig
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> turn(0.0, 2 * M_PI);
   std::vector<FoodItem> items;
-  for (const Vec2 px :
+  for (const Vec2& px :
        {Vec2(130, 120), Vec2(330, 130), Vec2(520, 140), Vec2(220, 350), Vec2(450, 350)}) {
     FoodItem item = make_food_item(product, FoodSpread{}, rng);
     item.at_m = image_to_belt(view, px);

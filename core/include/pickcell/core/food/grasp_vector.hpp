@@ -34,9 +34,18 @@ struct ProductGrasp {
   double ring_radius_m = 0.0;
 };
 
-/// Where a ray from `origin` along the unit `direction` first leaves the
-/// polygon: the distance to it, or nothing when it meets no edge (the origin
-/// outside, pointing away).
+/// Where a ray first meets a polygon's edge: the distance along the ray and
+/// the edge (from vertex `edge` to the next).
+struct RayHit {
+  double distance = 0.0;
+  std::size_t edge = 0;
+};
+
+/// Where a ray from `origin` along the unit `direction` first meets the
+/// polygon's edge (from inside: where it leaves), or nothing when it meets none.
+std::optional<RayHit> ray_hit(const Polygon2& outline, const Vec2& origin, const Vec2& direction);
+
+/// ray_hit's distance alone.
 std::optional<double> ray_exit(const Polygon2& outline, const Vec2& origin, const Vec2& direction);
 
 /// The off-line grasp: the centre where the three rays at `finger_angle_rad`
