@@ -17,10 +17,12 @@ add_test(NAME bench_smoke_db COMMAND db_bench "--benchmark_filter=BM_LogTrial|BM
 # WebSocket fan-out against a `pickcell serve` child process; prints CPU and latency.
 add_executable(stream_bench stream_bench.cpp)
 target_link_libraries(stream_bench PRIVATE Boost::system nlohmann_json::nlohmann_json Threads::Threads
-                                           pickcell_warnings)
+                                           pickcell_fakes pickcell_warnings)
 target_compile_definitions(stream_bench PRIVATE PICKCELL_BIN="$<TARGET_FILE:pickcell>")
 add_dependencies(stream_bench pickcell)
 add_test(NAME bench_smoke_stream COMMAND stream_bench --clients 3 --seconds 1)
+# The same with a real vacuum driver against the fake IO-Link master (target p99 30 ms).
+add_test(NAME bench_smoke_stream_iolink COMMAND stream_bench --clients 3 --seconds 1 --vacuum iolink)
 
 # The smart cup's haptic step (target 20 us) and 400 simulated PCB trials (target 10 s).
 add_executable(haptic_bench haptic_bench.cpp)

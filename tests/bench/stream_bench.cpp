@@ -3,7 +3,13 @@
 // a sample to the client. Target: 500 Hz × 3 cups to 100 clients costs ≤ 10 %
 // of one core; p99 sample latency ≤ 50 ms.
 //
-//   stream_bench [--clients 100] [--seconds 10]
+// With --vacuum iolink the cell's vacuum is a real driver: three Schmalz
+// ejectors behind an IO-Link master on Modbus TCP, the fake master
+// (tests/fakes/iolink) on loopback in this process, polled at 200 Hz, the rest
+// of the cell simulated. Target: p99 from a vacuum sample arriving to its
+// WebSocket frame ≤ 30 ms.
+//
+//   stream_bench [--clients 100] [--seconds 10] [--vacuum sim|iolink]
 //
 // It starts `pickcell serve` (real-time speed) as a child process, so the CPU
 // it reads from /proc is the server's alone.
@@ -29,6 +35,8 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "fakes/iolink/fake_iolink_master.hpp"
 
 namespace beast = boost::beast;
 namespace http = beast::http;
@@ -152,10 +160,22 @@ double percentile(std::vector<double> v, double p) {
 int main(int argc, char** argv) {
   int clients = 100;
   double seconds = 10.0;
+  std::string vacuum = "sim";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
     if (flag == "--clients") clients = std::stoi(argv[i + 1]);
     if (flag == "--seconds") seconds = std::stod(argv[i + 1]);
+    if (flag == "--vacuum") vacuum = argv[i + 1];
+  }
+  if (vacuum != "sim" && vacuum != "iolink") {
+    std::fprintf(stderr, "stream_bench: --vacuum is sim or iolink\n");
+    return 2;
+  }
+  constexpr double kIolinkPollHz = 200.0;
+  std::unique_ptr<pickcell::fakes::FakeIolinkMaster> master;
+  if (vacuum == "iolink") {
+    master = std::make_unique<pickcell::fakes::FakeIolinkMaster>(std::vector<int>{1, 2, 3});
+    for (int port : {1, 2, 3}) master->set_seal_pa(port, 60000.0);
   }
   const auto dir = std::filesystem::temp_directory_path() /
                    ("pickcell-stream-bench-" + std::to_string(getpid()));
@@ -163,7 +183,28 @@ int main(int argc, char** argv) {
   const std::string db = (dir / "bench.db").string();
   // All clients come from 127.0.0.1: lift the cap per address above them.
   const std::string config = (dir / "bench.json").string();
-  std::ofstream(config) << R"({"limits": {"max_connections_per_address": )" << clients + 8 << "}}";
+  json config_json = {{"limits", {{"max_connections_per_address", clients + 8}}}};
+  if (master) {
+    config_json["drivers"] = {{"vacuum",
+                               {{"kind", "iolink-modbus"},
+                                {"host", "127.0.0.1"},
+                                {"port", master->tcp_port()},
+                                {"ports", {1, 2, 3}},
+                                {"poll_rate_hz", kIolinkPollHz}}}};
+  }
+  std::ofstream(config) << config_json.dump();
+  // The child's environment, made before the fork: with the fake master's
+  // thread running, the child calls nothing but dup2, close and exec.
+  std::vector<std::string> env_strings = {"PICKCELL_ADMIN_PASSWORD=bench-password",
+                                          "SPDLOG_LEVEL=warn"};
+  for (char** e = environ; *e; ++e) {
+    const std::string_view entry(*e);
+    if (!entry.starts_with("PICKCELL_ADMIN_PASSWORD=") && !entry.starts_with("SPDLOG_LEVEL="))
+      env_strings.emplace_back(entry);
+  }
+  std::vector<char*> envp;
+  for (std::string& e : env_strings) envp.push_back(e.data());
+  envp.push_back(nullptr);
 
   int out[2];
   if (pipe(out) != 0) return 1;
@@ -171,10 +212,8 @@ int main(int argc, char** argv) {
   if (server == 0) {
     dup2(out[1], STDOUT_FILENO);
     close(out[0]);
-    setenv("PICKCELL_ADMIN_PASSWORD", "bench-password", 1);
-    setenv("SPDLOG_LEVEL", "warn", 1);
-    execl(PICKCELL_BIN, PICKCELL_BIN, "serve", "--port", "0", "--db", db.c_str(), "--speed", "1",
-          "--config", config.c_str(), static_cast<char*>(nullptr));
+    execle(PICKCELL_BIN, PICKCELL_BIN, "serve", "--port", "0", "--db", db.c_str(), "--speed", "1",
+           "--config", config.c_str(), static_cast<char*>(nullptr), envp.data());
     _exit(127);
   }
   close(out[1]);
@@ -236,18 +275,28 @@ int main(int argc, char** argv) {
 
   const double per_client_frames = (frames - frames0) / seconds / clients;
   const double per_client_samples = (samples - samples0) / seconds / clients;
-  std::printf(
-      "stream fan-out: %d clients, %.0f s per phase, the cell at real time (500 Hz x 3 cups)\n",
-      clients, seconds);
+  if (master) {
+    std::printf(
+        "stream fan-out: %d clients, %.0f s per phase, a real vacuum driver (iolink-modbus, 3 "
+        "ejectors on the fake master, %.0f Hz) in the simulated cell\n",
+        clients, seconds, kIolinkPollHz);
+  } else {
+    std::printf(
+        "stream fan-out: %d clients, %.0f s per phase, the cell at real time (500 Hz x 3 cups)\n",
+        clients, seconds);
+  }
   std::printf("  server CPU, cycle running, no clients:   %6.1f %% of one core\n", 100 * baseline);
   std::printf("  server CPU, cycle running, %3d clients:  %6.1f %% of one core\n", clients,
               100 * loaded);
   std::printf("  fan-out cost:                            %6.1f %% of one core (target <= 10)\n",
               100 * (loaded - baseline));
-  std::printf("  per client: %.1f frames/s, %.0f samples/s (sensor rate 1500/s)\n",
-              per_client_frames, per_client_samples);
-  std::printf("  sample latency: p50 %.1f ms, p99 %.1f ms, max %.1f ms (target p99 <= 50)\n",
-              1e3 * percentile(measured, 0.5), 1e3 * percentile(measured, 0.99),
-              1e3 * percentile(measured, 1.0));
+  std::printf("  per client: %.1f frames/s, %.0f samples/s (sensor rate %.0f/s)\n",
+              per_client_frames, per_client_samples, master ? 3 * kIolinkPollHz : 1500.0);
+  const double target_ms = master ? 30.0 : 50.0;
+  const double p99_ms = 1e3 * percentile(measured, 0.99);
+  std::printf(
+      "  sample latency: p50 %.1f ms, p99 %.1f ms, max %.1f ms (target p99 <= %.0f: %.2f of it)\n",
+      1e3 * percentile(measured, 0.5), p99_ms, 1e3 * percentile(measured, 1.0), target_ms,
+      p99_ms / target_ms);
   return 0;
 }
