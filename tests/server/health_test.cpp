@@ -72,7 +72,7 @@ class Health : public test::ServerTest {
     return json_of(response);
   }
   /// Polls /health until `done` holds (the db alarm is raised by the stream
-  /// pump's 25 ms timer, a moment after the write failed).
+  /// pump's 20 ms timer, a moment after the write failed).
   json health_until(const std::function<bool(const json&)>& done) {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
     json body;

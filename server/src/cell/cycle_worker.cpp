@@ -22,7 +22,7 @@ class CycleWorker::Tee final : public CycleObserver {
     w_.progress_.cycle.trial = trial;
     auto& starts = w_.progress_.trial_starts;
     starts.push_back({trial, start_s});
-    // A stream batch spans 25 ms, far less than a trial: two starts would do.
+    // A stream batch spans 20 ms, far less than a trial: two starts would do.
     if (starts.size() > 4) starts.pop_front();
   }
   void on_phase(std::uint64_t trial, const PhaseMarker& marker) override {

@@ -17,7 +17,7 @@
 namespace pickcell::server {
 
 /// Longer than this since poll() means nothing raises the cell's alarms any
-/// more: the stream pump's timer, which calls it every 25 ms, died or hangs.
+/// more: the stream pump's timer, which calls it every 20 ms, died or hangs.
 inline constexpr double kSupervisionStaleS = 5.0;
 
 struct HealthReport {

@@ -1,6 +1,8 @@
 #pragma once
 // Moves what the cell produced onto the stream, on a timer of the I/O context
-// (every 25 ms): all vacuum samples since the last tick become one frame per
+// (every 20 ms: a tick's oldest sample waits at most that long, which leaves
+// 10 ms of the 30 ms sample-to-frame target for the fan-out to 100 clients):
+// all vacuum samples since the last tick become one frame per
 // tick, at the full sample rate (a PCB cell's chamber samples likewise); events become one frame
 // each. It also lets the runtime settle Holding into Held.
 
@@ -26,7 +28,7 @@ nlohmann::json chambers_frame(std::uint64_t trial, const std::vector<pcb::Chambe
 class StreamPump {
  public:
   StreamPump(boost::asio::io_context& io, CellRuntime& runtime, StreamHub& hub,
-             std::chrono::milliseconds period = std::chrono::milliseconds(25));
+             std::chrono::milliseconds period = std::chrono::milliseconds(20));
   void start();
   void stop();
 
