@@ -35,6 +35,9 @@ double reflectance(FoodProduct product) {
   return 0.5;
 }
 
+/// The fluorescent lamps hang off to one side: 25% more light across the frame.
+double lamp_light(int x, int cols) { return 0.85 + 0.25 * x / cols; }
+
 /// Smooth seeded noise of unit spread over `size`, features about `scale_px` wide.
 cv::Mat smooth_noise(cv::Size size, double scale_px, std::mt19937_64& rng) {
   cv::Mat n(size, CV_32F);
@@ -58,8 +61,7 @@ cv::Mat background(Lighting lighting, const CameraView& view, std::mt19937_64& r
       if (lighting == Lighting::kLightTable) {
         light.at<float>(y, x) = static_cast<float>(kTableLight * (1.0 - 0.05 * r * r));
       } else {
-        // The lamps hang off to one side: 25% more light across the frame.
-        const double lamp = 0.85 + 0.25 * x / view.cols;
+        const double lamp = lamp_light(x, view.cols);
         light.at<float>(y, x) = static_cast<float>(kBeltReflectance * lamp * (1.0 - 0.08 * r * r));
       }
     }
@@ -138,8 +140,7 @@ cv::Mat render_food_image(const std::vector<FoodItem>& items, Lighting lighting,
           // Lambert on the rounded edge: the surface turns away from the lamps.
           const double slope = u < 1.0 ? (1.0 - u) / std::max(1e-3, shape) : 0.0;
           const double shade = 1.0 / std::sqrt(1.0 + slope * slope * 0.25);
-          const double lamp = 0.85 + 0.25 * x / view.cols;
-          l = static_cast<float>(lamp * rho * (1.0 + 0.10 * texture) * shade);
+          l = static_cast<float>(lamp_light(x, view.cols) * rho * (1.0 + 0.10 * texture) * shade);
         }
       }
   }
