@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "fakes/ur/fake_ur_arm_config.hpp"
 #include "fakes/ur/fake_ur_controller.hpp"
 #include "pickcell/core/errors.hpp"
 #include "pickcell/drivers/device_settings.hpp"
@@ -57,11 +58,7 @@ int main(int argc, char** argv) {
   fakes::FakeUrController fake;
   auto settings = std::make_shared<drivers::DeviceSettings>();
   settings->kinds["robot"] = "ur";
-  drivers::ur::UrArmConfig& arm = settings->robot.emplace();
-  arm.rtde.port = fake.rtde_port();
-  arm.rtde.frequency_hz = 500.0;
-  arm.dashboard.port = fake.dashboard_port();
-  arm.script.port = fake.script_port();
+  settings->robot = fakes::arm_config_for(fake, 500.0);
   const std::filesystem::path db =
       std::filesystem::temp_directory_path() / ("stop_bench_" + std::to_string(getpid()) + ".db");
   std::vector<double> latencies_ms;

@@ -12,6 +12,7 @@
 
 #include "cli_run.hpp"
 #include "fakes/iolink/fake_iolink_master.hpp"
+#include "fakes/ur/fake_ur_arm_config.hpp"
 #include "fakes/ur/fake_ur_controller.hpp"
 #include "pickcell/core/errors.hpp"
 #include "pickcell/drivers/device_settings.hpp"
@@ -31,11 +32,7 @@ using ::testing::HasSubstr;
 std::shared_ptr<const drivers::DeviceSettings> ur_robot(const FakeUrController& fake) {
   auto settings = std::make_shared<drivers::DeviceSettings>();
   settings->kinds["robot"] = "ur";
-  drivers::ur::UrArmConfig& c = settings->robot.emplace();
-  c.rtde.port = fake.rtde_port();
-  c.rtde.frequency_hz = 250.0;
-  c.dashboard.port = fake.dashboard_port();
-  c.script.port = fake.script_port();
+  settings->robot = fakes::arm_config_for(fake);
   return settings;
 }
 

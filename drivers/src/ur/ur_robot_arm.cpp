@@ -188,15 +188,27 @@ PortStatus UrRobotArm::check_state() {
   return PortStatus::kOk;
 }
 
+namespace {
+
+/// Says the arm is moving until the call that moves it returns, however it returns.
+class MovingFlag {
+ public:
+  explicit MovingFlag(std::atomic<bool>& moving) : moving_(moving) { moving_ = true; }
+  ~MovingFlag() { moving_ = false; }
+  MovingFlag(const MovingFlag&) = delete;
+  MovingFlag& operator=(const MovingFlag&) = delete;
+
+ private:
+  std::atomic<bool>& moving_;
+};
+
+}  // namespace
+
 PortStatus UrRobotArm::move_through(const std::vector<Pose>& X_base_tool,
                                     const MotionLimits& limits) {
   if (!active()) return PortStatus::kNotActive;
   stop_ = false;
-  moving_ = true;
-  struct Idle {
-    std::atomic<bool>& moving;
-    ~Idle() { moving = false; }
-  } idle{moving_};
+  const MovingFlag moving(moving_);
   for (const Pose& X : X_base_tool) {
     if (const PortStatus s = check_state(); s != PortStatus::kOk) return s;
     const std::array<double, 6> v = rtde_from_pose(X);
@@ -256,11 +268,7 @@ PortStatus UrRobotArm::pick(const UrPickCommand& c,
     throw InvalidInput("the vacuum output must be 0..15", "/vacuum_output");
   if (!active()) return PortStatus::kNotActive;
   stop_ = false;
-  moving_ = true;
-  struct Idle {
-    std::atomic<bool>& moving;
-    ~Idle() { moving = false; }
-  } idle{moving_};
+  const MovingFlag moving(moving_);
   if (const PortStatus s = check_state(); s != PortStatus::kOk) return s;
   const std::array<double, 6> g = rtde_from_pose(c.grasp);
   const std::array<double, 6> p = rtde_from_pose(c.place);

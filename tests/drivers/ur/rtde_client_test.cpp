@@ -12,6 +12,8 @@
 #include <functional>
 #include <thread>
 
+#include "eventually.hpp"
+#include "fakes/ur/fake_ur_arm_config.hpp"
 #include "fakes/ur/fake_ur_controller.hpp"
 #include "pickcell/core/errors.hpp"
 #include "pickcell/drivers/ur/dashboard_client.hpp"
@@ -29,16 +31,7 @@ RtdeConfig config_for(const FakeUrController& fake, double hz = 125.0) {
   return c;
 }
 
-/// Polls `done` every ms for up to 3 s (the machine is shared: generous).
-template <typename Pred>
-bool eventually(Pred done) {
-  const auto end = std::chrono::steady_clock::now() + 3s;
-  while (std::chrono::steady_clock::now() < end) {
-    if (done()) return true;
-    std::this_thread::sleep_for(1ms);
-  }
-  return done();
-}
+using test::eventually;
 
 std::string what_of(const std::function<void()>& f) {
   try {

@@ -11,6 +11,8 @@
 #include <chrono>
 #include <thread>
 
+#include "eventually.hpp"
+#include "fakes/ur/fake_ur_arm_config.hpp"
 #include "fakes/ur/fake_ur_controller.hpp"
 #include "pickcell/core/errors.hpp"
 #include "pickcell/core/meat/trace_analytics.hpp"
@@ -24,15 +26,6 @@ using fakes::FakeUrController;
 using namespace std::chrono_literals;
 
 constexpr double kPaPerVolt = 8000.0;
-
-UrArmConfig arm_config(const FakeUrController& fake) {
-  UrArmConfig c;
-  c.rtde.port = fake.rtde_port();
-  c.rtde.frequency_hz = 250.0;
-  c.dashboard.port = fake.dashboard_port();
-  c.script.port = fake.script_port();
-  return c;
-}
 
 UrIoVacuumConfig vacuum_config() {
   UrIoVacuumConfig c;
@@ -51,20 +44,12 @@ void add_ejectors(FakeUrController& fake, double level_v, double tau_s) {
     fake.add_ejector(c.valves[cup], c.blow_off[cup], cup, level_v, tau_s);
 }
 
-template <typename Pred>
-bool eventually(Pred done) {
-  const auto end = std::chrono::steady_clock::now() + 3s;
-  while (std::chrono::steady_clock::now() < end) {
-    if (done()) return true;
-    std::this_thread::sleep_for(1ms);
-  }
-  return done();
-}
+using test::eventually;
 
 /// An active arm and vacuum on `fake`.
 struct Rig {
   explicit Rig(FakeUrController& fake, UrIoVacuumConfig config = vacuum_config())
-      : arm(arm_config(fake), [this] { return clock.now_s(); }), vacuum(config, arm) {
+      : arm(fakes::arm_config_for(fake), [this] { return clock.now_s(); }), vacuum(config, arm) {
     arm.configure();
     arm.activate();
     vacuum.configure();
@@ -264,7 +249,7 @@ TEST(UrIoVacuum, ALostLinkIsErrorWithTheReason) {
 
 TEST(UrIoVacuum, ConfigureNeedsTheArmsLink) {
   FakeUrController fake;
-  UrRobotArm arm(arm_config(fake));
+  UrRobotArm arm(fakes::arm_config_for(fake));
   UrIoVacuum vacuum(vacuum_config(), arm);
   EXPECT_THROW(vacuum.configure(), IoError);
   EXPECT_NE(vacuum.status().message.find("configure the robot first"), std::string::npos)

@@ -11,6 +11,8 @@
 #include <future>
 #include <thread>
 
+#include "eventually.hpp"
+#include "fakes/ur/fake_ur_arm_config.hpp"
 #include "fakes/ur/fake_ur_controller.hpp"
 #include "pickcell/core/errors.hpp"
 
@@ -21,11 +23,7 @@ using fakes::FakeUrController;
 using namespace std::chrono_literals;
 
 UrArmConfig config_for(const FakeUrController& fake) {
-  UrArmConfig c;
-  c.rtde.port = fake.rtde_port();
-  c.rtde.frequency_hz = 250.0;
-  c.dashboard.port = fake.dashboard_port();
-  c.script.port = fake.script_port();
+  UrArmConfig c = fakes::arm_config_for(fake);
   c.gripper_mass_kg = 0.5;
   return c;
 }
@@ -37,15 +35,7 @@ Pose at(double x, double y, double z) {
   return X;
 }
 
-template <typename Pred>
-bool eventually(Pred done) {
-  const auto end = std::chrono::steady_clock::now() + 3s;
-  while (std::chrono::steady_clock::now() < end) {
-    if (done()) return true;
-    std::this_thread::sleep_for(1ms);
-  }
-  return done();
-}
+using test::eventually;
 
 bool sent_forbidden(const FakeUrController& fake) {
   for (const std::string& c : fake.dashboard_commands())
