@@ -62,6 +62,24 @@ TEST_F(CloudFile, GarbageIsInvalidInput) {
   EXPECT_THROW(file::read_cloud_file(dir_ / "junk.ply"), InvalidInput);
 }
 
+TEST_F(CloudFile, AZeroWidthOrHeightIsInvalidInputNotPclsBusiness) {
+  // fuzz_pcd's find: no POINTS line and HEIGHT 0 sent PCL indexing an empty cloud.
+  for (const char* sides : {"WIDTH 3\nHEIGHT 0\n", "WIDTH 0\nHEIGHT 1\n"}) {
+    std::ofstream(dir_ / "flat.pcd") << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
+                                        "COUNT 1 1 1\n"
+                                     << sides << "VIEWPOINT 0 0 0 1 0 0 0\nDATA ascii\n0 0 0\n"
+                                     << "0.1 0 0\n0 0.1 0\n";
+    try {
+      file::read_cloud_file(dir_ / "flat.pcd");
+      FAIL() << sides;
+    } catch (const InvalidInput& e) {
+      EXPECT_NE(std::string(e.what()).find("WIDTH and HEIGHT must be at least 1"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 TEST_F(CloudFile, NanPointsAreKeptForTheSanitiser) {
   std::ofstream(dir_ / "nan.pcd")
       << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"

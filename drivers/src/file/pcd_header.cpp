@@ -91,6 +91,9 @@ void check_pcd_header(const std::filesystem::path& path) {
   if (header["WIDTH"].size() != 1 || header["HEIGHT"].size() != 1) fail("WIDTH or HEIGHT missing");
   const long long width = to_count(header["WIDTH"][0], "WIDTH", where);
   const long long height = to_count(header["HEIGHT"][0], "HEIGHT", where);
+  // A zero side leaves PCL indexing rows of an empty cloud (undefined
+  // behaviour in pcl::fromPCLPointCloud2), and a cloud without points is no scan.
+  if (width == 0 || height == 0) fail("WIDTH and HEIGHT must be at least 1");
   long long points = 0;
   if (__builtin_mul_overflow(width, height, &points)) fail("WIDTH x HEIGHT is too large");
   if (!header["POINTS"].empty()) {
