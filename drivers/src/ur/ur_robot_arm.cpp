@@ -155,10 +155,13 @@ void UrRobotArm::on_activate() {
   // current pose with sequence 0.
   sequence_ = 0;
   send_urscript(config_.script, control_script(config_.watchdog_hz));
+  // Only a package that arrived after the script was sent says it plays: the
+  // latest one may be from before a deactivate, with the old program running.
+  const auto sent = Clock::now();
   const auto deadline = Clock::now() + std::chrono::duration<double>(config_.start_timeout_s);
   while (Clock::now() < deadline) {
     const auto s = rtde_.latest();
-    if (s && (s->robot_status_bits & kRobotProgramRunningBit)) return;
+    if (s && s->arrival > sent && (s->robot_status_bits & kRobotProgramRunningBit)) return;
     if (rtde_.lost()) throw IoError(rtde_.lost_reason());
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
