@@ -114,7 +114,7 @@ void BM_FoodTrials500(benchmark::State& state) {
   const Recipe recipe = *food_recipe("burger-belt-one");
   int picked = 0;
   for (auto _ : state) {
-    const auto r = pickcell::sim::food::run_food_batch(recipe.food, {500, 1, {}});
+    const auto r = pickcell::sim::food::run_food_batch(recipe.food, {500, 1, {}, {}});
     picked = r.picked();
     benchmark::DoNotOptimize(picked);
   }

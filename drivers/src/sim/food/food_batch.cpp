@@ -13,13 +13,6 @@ namespace {
 
 using namespace pickcell::food;
 
-// The camera and the robot, as errors on where things are: the vision's
-// centroid and axis from a 1.5 px/mm image, the belt's travel from its
-// encoder, the Adept One's repeatability.
-constexpr double kCentroidSd_m = 0.0002;
-constexpr double kAxisSd_rad = 0.3 * M_PI / 180.0;
-constexpr double kBeltTravelSd = 0.0005;  ///< relative
-constexpr double kRepeatabilitySd_m = 0.000025;
 // Where products lie in the camera's view when captured.
 constexpr double kViewHalfLength_m = 0.05;
 constexpr double kViewHalfWidth_m = 0.12;
@@ -36,12 +29,6 @@ std::pair<double, double> extents(const Polygon2& outline, const PlanarVector& a
   return {hi_u - lo_u, hi_v - lo_v};
 }
 
-struct Arrival {
-  FoodItem item;
-  PlanarVector planned;  ///< V_g^C at capture, on the belt plane
-  bool rejected = false;
-};
-
 PlanarVector moved(const PlanarVector& v, const Vec2& by) { return {v.origin + by, v.angle_rad}; }
 
 }  // namespace
@@ -53,7 +40,25 @@ double size_deviation(const Polygon2& outline, FoodProduct product) {
   return std::max(std::abs(length / d.length_m - 1.0), std::abs(width / d.width_m - 1.0));
 }
 
+std::string_view to_string(FoodFate fate) {
+  switch (fate) {
+    case FoodFate::kPicked:
+      return "picked";
+    case FoodFate::kRejectedSize:
+      return "rejected_size";
+    case FoodFate::kRejectedRisk:
+      return "rejected_risk";
+    case FoodFate::kMissed:
+      return "missed";
+  }
+  return "unknown";
+}
+
 FoodBatchResult run_food_batch(const FoodCellParams& params, const FoodBatchOptions& options) {
+  return run_food_batch_trials(params, options).summary;
+}
+
+FoodBatchRun run_food_batch_trials(const FoodCellParams& params, const FoodBatchOptions& options) {
   validate(params);
   if (params.grasp == GraspMode::kAdaptive)
     throw InvalidInput("the adaptive grasp is not built yet; use \"fixed\"", "/food/grasp");
@@ -68,38 +73,44 @@ FoodBatchResult run_food_batch(const FoodCellParams& params, const FoodBatchOpti
   spread.offset = options.size_offset;
   const ProductGrasp grasp = standard_grasp(params.product);
 
-  FoodBatchResult out;
+  const FoodPlacementErrors& e = options.errors;
+  FoodBatchRun run_out;
+  FoodBatchResult& out = run_out.summary;
   out.trials = options.trials;
-  std::vector<Arrival> arrivals;
+  std::vector<FoodTrial>& arrivals = run_out.trials;
   std::vector<TrackedProduct> tracked;
   std::vector<std::size_t> tracked_arrival;
   arrivals.reserve(options.trials);
   double t_s = 0.0;
   const double gap_s = 60.0 / params.supply_per_min;
   for (int i = 0; i < options.trials; ++i) {
-    Arrival a{make_food_item(params.product, spread, rng), {}, false};
+    FoodTrial a;
+    a.index = i;
+    a.item = make_food_item(params.product, spread, rng);
     // Products come at random spacing, position and orientation.
     t_s += gap_s * (0.5 + uniform(rng));
     a.item.at_m = {kViewHalfLength_m * (2.0 * uniform(rng) - 1.0),
                    kViewHalfWidth_m * (2.0 * uniform(rng) - 1.0)};
     a.item.angle_rad = 2.0 * M_PI * uniform(rng);
+    a.capture_t_s = t_s;
     // The camera site: the inertia vector as measured, and the size check.
     const Polygon2 seen = belt_outline(a.item);
     PlanarVector inertia = inertia_vector(seen);
-    inertia.origin += kCentroidSd_m * Vec2(unit(rng), unit(rng));
-    inertia.angle_rad = wrap_angle(inertia.angle_rad + kAxisSd_rad * unit(rng));
-    a.planned = online_grasp(inertia, grasp, 1.0);
-    if (params.reject_size_deviation > 0.0 &&
-        size_deviation(seen, params.product) > params.reject_size_deviation) {
-      a.rejected = true;
+    inertia.origin += e.centroid_sd_m * Vec2(unit(rng), unit(rng));
+    inertia.angle_rad = wrap_angle(inertia.angle_rad + e.axis_sd_rad * unit(rng));
+    a.inertia_measured = inertia;
+    a.grasp_planned = online_grasp(inertia, grasp, 1.0);
+    a.size_deviation = size_deviation(seen, params.product);
+    if (params.reject_size_deviation > 0.0 && a.size_deviation > params.reject_size_deviation) {
+      a.fate = FoodFate::kRejectedSize;
       ++out.rejected_size;
-    } else if (simulate_grasp(seen, a.planned, params.gripper, params.mechanics).risk_index >
+    } else if (simulate_grasp(seen, a.grasp_planned, params.gripper, params.mechanics).risk_index >
                params.risk_limit) {
       // The grasp simulated on what the camera saw, before it is executed.
-      a.rejected = true;
+      a.fate = FoodFate::kRejectedRisk;
       ++out.rejected_risk;
     }
-    if (!a.rejected) {
+    if (a.fate == FoodFate::kPicked) {
       tracked.push_back({t_s, a.item.at_m});
       tracked_arrival.push_back(arrivals.size());
     }
@@ -119,28 +130,34 @@ FoodBatchResult run_food_batch(const FoodCellParams& params, const FoodBatchOpti
   double span_sum = 0.0, imbalance_sum = 0.0;
   for (std::size_t k = 0; k < tracked.size(); ++k) {
     const ScheduledPick& pick = run.picks[k];
+    FoodTrial& a = arrivals[tracked_arrival[k]];
     if (pick.missed) {
+      a.fate = FoodFate::kMissed;
       ++out.missed;
       continue;
     }
-    Arrival& a = arrivals[tracked_arrival[k]];
     // Where the product really is when the fingers close, and where the
     // robot put them: the predicted travel, the encoder's error, the arm's.
     const double travel = pick.pick_m.x() - tracked[k].at_capture_m.x();
-    a.item.at_m = predict_on_belt(a.item.at_m, along, travel * (1.0 + kBeltTravelSd * unit(rng)));
-    const PlanarVector executed =
-        moved(a.planned, Vec2(travel, 0.0) + kRepeatabilitySd_m * Vec2(unit(rng), unit(rng)));
-    const Polygon2 outline = belt_outline(a.item);
+    FoodItem at_pick = a.item;
+    at_pick.at_m =
+        predict_on_belt(a.item.at_m, along, travel * (1.0 + e.belt_travel_sd * unit(rng)));
+    const PlanarVector executed = moved(
+        a.grasp_planned, Vec2(travel, 0.0) + e.repeatability_sd_m * Vec2(unit(rng), unit(rng)));
+    a.pick_t_s = pick.pick_s;
+    a.grasp_executed = executed;
+    a.span_m = pick.span_m;
+    const Polygon2 outline = belt_outline(at_pick);
     TransitionBody body;
-    body.mass_kg = a.item.mass_kg;
-    body.belt_friction = a.item.belt_friction;
+    body.mass_kg = at_pick.mass_kg;
+    body.belt_friction = at_pick.belt_friction;
     const GraspDeformation contact =
         simulate_grasp(outline, executed, params.gripper, params.mechanics);
     for (int f = 0; f < 3; ++f)
       body.contact_friction[f] =
-          params.gripper.friction * a.item.friction_factor_at(contact.fingers[f].point);
-    const TransitionResult r =
-        simulate_transition(outline, executed, params.gripper, params.mechanics, body);
+          params.gripper.friction * at_pick.friction_factor_at(contact.fingers[f].point);
+    a.transition = simulate_transition(outline, executed, params.gripper, params.mechanics, body);
+    const TransitionResult& r = a.transition;
     span_sum += pick.span_m;
     imbalance_sum += r.grasp.force_n.norm();
     if (r.presence()) {
@@ -154,7 +171,7 @@ FoodBatchResult run_food_batch(const FoodCellParams& params, const FoodBatchOpti
     out.mean_span_m = span_sum / out.picked();
     out.mean_imbalance_n = imbalance_sum / out.picked();
   }
-  return out;
+  return run_out;
 }
 
 }  // namespace pickcell::sim::food

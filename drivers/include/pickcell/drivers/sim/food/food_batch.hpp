@@ -9,9 +9,12 @@
 // its predicted position, and its outcome is the transition's
 // (grasp_transition): the presence sensor's signal after the lift.
 
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "pickcell/core/food/food_cell_params.hpp"
 #include "pickcell/drivers/sim/food/food_item.hpp"
@@ -21,13 +24,49 @@ namespace pickcell::sim::food {
 
 using pickcell::food::FoodCellParams;
 
+/// The cell's error budget on where things are (1 sd each): the vision's
+/// centroid and axis from a 1.5 px/mm image, the belt's travel from its
+/// encoder, the Adept One's repeatability.
+struct FoodPlacementErrors {
+  double centroid_sd_m = 0.0002;
+  double axis_sd_rad = 0.3 * M_PI / 180.0;
+  double belt_travel_sd = 0.0005;  ///< relative to the travel
+  double repeatability_sd_m = 0.000025;
+};
+
 struct FoodBatchOptions {
   int trials = 500;  ///< products arriving
   std::uint64_t seed = 1;
   /// Each dimension's mean offset from the model, as FoodSpread::offset
   /// (the paper's burgers with a short axis 7% off: {0, 0.07, 0}).
   pickcell::food::FoodDims size_offset{0.0, 0.0, 0.0};
+  FoodPlacementErrors errors;
 };
+
+/// What became of one product that arrived.
+enum class FoodFate { kPicked, kRejectedSize, kRejectedRisk, kMissed };
+
+std::string_view to_string(FoodFate fate);
+
+/// One product's way through the cell, for the trial record and the console.
+struct FoodTrial {
+  int index = 0;  ///< in arrival order
+  /// The product as the camera captured it (`at_m`, `angle_rad` on the belt
+  /// plane at the capture).
+  FoodItem item;
+  double capture_t_s = 0.0;
+  pickcell::food::PlanarVector inertia_measured;  ///< V_I^C as the camera measured it
+  pickcell::food::PlanarVector grasp_planned;     ///< V_g^C at the capture (eq. 1)
+  double size_deviation = 0.0;                    ///< measured at the camera
+  FoodFate fate = FoodFate::kPicked;
+  // Picked only:
+  double pick_t_s = 0.0;                        ///< when the fingers closed
+  pickcell::food::PlanarVector grasp_executed;  ///< where the robot closed them
+  double span_m = 0.0;                          ///< pick to place
+  TransitionResult transition;                  ///< strike, transition, lift
+  bool presence() const { return fate == FoodFate::kPicked && transition.presence(); }
+};
+
 
 struct FoodBatchResult {
   int trials = 0;
@@ -46,9 +85,17 @@ struct FoodBatchResult {
   double failure_rate() const { return picked() > 0 ? double(failed) / picked() : 0.0; }
 };
 
+struct FoodBatchRun {
+  FoodBatchResult summary;
+  std::vector<FoodTrial> trials;  ///< one per product, in arrival order
+};
+
 /// Runs one seeded batch. Throws InvalidInput for bad parameters, and for a
 /// recipe asking for the adaptive grasp, which is not built.
 FoodBatchResult run_food_batch(const FoodCellParams& params, const FoodBatchOptions& options);
+
+/// The same batch, with every product's record.
+FoodBatchRun run_food_batch_trials(const FoodCellParams& params, const FoodBatchOptions& options);
 
 /// The largest relative deviation of the product's length and width from its
 /// model's, measured along and across its inertia vector.
