@@ -15,6 +15,7 @@ add_library(pickcell_core
   src/meat/pick_cycle.cpp
   src/meat/regrasp_policy.cpp
   src/cycle/trial_record.cpp
+  src/ports/command_level.cpp
   src/ports/lifecycle.cpp
   src/food/belt_calibration.cpp
   src/food/command_link.cpp

@@ -217,6 +217,7 @@ class MovingFlag {
 PortStatus UrRobotArm::move_through(const std::vector<Pose>& X_base_tool,
                                     const MotionLimits& limits) {
   if (!active()) return PortStatus::kNotActive;
+  level_ = CommandLevel::kPrimitive;
   stop_ = false;
   const MovingFlag moving(moving_);
   for (const Pose& X : X_base_tool) {
@@ -279,6 +280,7 @@ PortStatus UrRobotArm::pick(const UrPickCommand& c,
   if (!(c.grasp_dwell_s >= 0.0 && c.grasp_dwell_s <= 10.0))
     throw InvalidInput("the grasp dwell must be in [0, 10] s", "/grasp_dwell_s");
   if (!active()) return PortStatus::kNotActive;
+  level_ = CommandLevel::kOperational;
   stop_ = false;
   const MovingFlag moving(moving_);
   if (const PortStatus s = check_state(); s != PortStatus::kOk) return s;

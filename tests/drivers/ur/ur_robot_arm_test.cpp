@@ -235,7 +235,10 @@ TEST(UrRobotArm, OnePickIsOneCommandTheScriptRunsWithItsVacuumOutput) {
   pick.limits.speed_m_per_s = 2.0;
   std::vector<UrPickPhase> phases;
   const std::uint64_t commands_before = fake.int_registers()[24];
+  EXPECT_EQ(arm.command_level(), CommandLevel::kPrimitive);  // nothing sent yet: the default
   ASSERT_EQ(arm.pick(pick, [&](UrPickPhase p) { phases.push_back(p); }), PortStatus::kOk);
+  // The port says how it is driven: one command ran the whole pick.
+  EXPECT_EQ(arm.command_level(), CommandLevel::kOperational);
   EXPECT_EQ(phases, (std::vector<UrPickPhase>{UrPickPhase::kApproach, UrPickPhase::kGrasp,
                                               UrPickPhase::kLift, UrPickPhase::kPlace}));
   EXPECT_EQ(fake.int_registers()[24],
@@ -259,6 +262,7 @@ TEST(UrRobotArm, OnePickIsOneCommandTheScriptRunsWithItsVacuumOutput) {
   MotionLimits fast;
   fast.speed_m_per_s = 2.0;
   ASSERT_EQ(arm.move_through({at(0.3, 0.0, 0.4)}, fast), PortStatus::kOk);
+  EXPECT_EQ(arm.command_level(), CommandLevel::kPrimitive);
   EXPECT_EQ(fake.int_registers()[25], 0);
   EXPECT_TRUE(arm.tool_pose().isApprox(at(0.3, 0.0, 0.4), 1e-9));
   EXPECT_THROW(

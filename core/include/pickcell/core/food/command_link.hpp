@@ -19,13 +19,15 @@
 
 #include <string_view>
 
+#include "pickcell/core/ports/command_level.hpp"
+
 namespace pickcell::food {
 
-enum class CommandLevel { kPrimitive, kIntermediate, kOperational };
-
-std::string_view to_string(CommandLevel level);
-/// "primitive", "intermediate", "operational"; throws InvalidInput naming them.
-CommandLevel command_level_from_string(std::string_view text);
+// The levels are the robot port's (ports/command_level.hpp): the robot
+// reports the level it is driven at, and this file costs each.
+using pickcell::command_level_from_string;
+using pickcell::CommandLevel;
+using pickcell::to_string;
 
 /// The serial line and the controller's interpreter.
 struct LinkSettings {

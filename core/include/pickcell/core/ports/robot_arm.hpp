@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "pickcell/core/geometry.hpp"
+#include "pickcell/core/ports/command_level.hpp"
 #include "pickcell/core/ports/lifecycle.hpp"
 
 namespace pickcell {
@@ -51,6 +52,10 @@ class RobotArm : public Component {
   /// controller owns it: only the operator clears it. A robot without such a
   /// controller (the sim) reports none.
   virtual std::string safety_stop() const { return {}; }
+  /// The level of host control of the last command: primitive when each
+  /// motion segment is a command (move_through), operational when one
+  /// command runs a whole pick (a driver's own pick, e.g. the UR's).
+  virtual CommandLevel command_level() const { return CommandLevel::kPrimitive; }
 };
 
 }  // namespace pickcell

@@ -109,6 +109,9 @@ class UrRobotArm : public RobotArm {
 
   /// The safety stop in force, in plain words ("protective stop"), or empty.
   std::string safety_stop() const override;
+  /// Primitive after move_through (a move per waypoint), operational after
+  /// pick (the script runs the whole pick from one command).
+  CommandLevel command_level() const override { return level_.load(); }
   /// The RTDE client (for `drivers check` and the ur-io vacuum, which adds
   /// its own consumer of the stream and writes the digital outputs).
   const RtdeClient& rtde() const { return rtde_; }
@@ -132,6 +135,7 @@ class UrRobotArm : public RobotArm {
   std::atomic<bool> stop_{false};
   std::atomic<bool> moving_{false};
   std::atomic<std::int32_t> sequence_{0};
+  std::atomic<CommandLevel> level_{CommandLevel::kPrimitive};
   std::mutex drain_mutex_;
 };
 

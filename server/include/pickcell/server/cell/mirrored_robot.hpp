@@ -30,6 +30,7 @@ class MirroredRobot final : public RobotArm {
   void stop() override;
   RobotState robot_state() const override;
   std::string safety_stop() const override { return real_.safety_stop(); }
+  CommandLevel command_level() const override { return real_.command_level(); }
 
  private:
   RobotArm& real_;
