@@ -407,7 +407,9 @@ TEST_F(PcbTrialStoreTest, AVersionNineFileMigratesAndEveryRowReadsBackAsMeat) {
     for (std::size_t k = 0; k < was.traces.size(); ++k)
       EXPECT_EQ(after->traces[k].vacuum_pa, was.traces[k].vacuum_pa);
     ASSERT_EQ(after->payload.has_value(), was.payload.has_value());
-    if (was.payload) EXPECT_EQ(after->payload->mass_kg, was.payload->mass_kg);
+    if (was.payload) {
+      EXPECT_EQ(after->payload->mass_kg, was.payload->mass_kg);
+    }
     ASSERT_EQ(after->released_attempts.size(), was.released_attempts.size());
     for (std::size_t k = 0; k < was.released_attempts.size(); ++k) {
       EXPECT_EQ(after->released_attempts[k].reason, was.released_attempts[k].reason);

@@ -214,7 +214,9 @@ TEST(SimClassify, JsonGivesTheClassifiedCountsAndTheConfusion) {
       sum += n.get<int>();
       columns[verdict] += n.get<int>();
     }
-    if (truth != "none") EXPECT_EQ(sum, j["outcomes"][truth].get<int>()) << truth;
+    if (truth != "none") {
+      EXPECT_EQ(sum, j["outcomes"][truth].get<int>()) << truth;
+    }
   }
   for (const auto& [verdict, n] : columns) EXPECT_EQ(n, j["classified"][verdict].get<int>());
   // Without the flag, the object is as before.

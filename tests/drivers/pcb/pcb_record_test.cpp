@@ -364,9 +364,12 @@ TEST(RecordPcbTrial, ThePayloadTraceWeighsWhatHangsFromTheCup) {
     ASSERT_NE(lift, nullptr);
     ASSERT_NE(approach, nullptr);
     for (const PayloadSample& p : r.payload) {
-      if (p.t_s < approach->end_s) EXPECT_NEAR(p.mass_kg, 0.0, 0.01) << seed;
-      if (p.t_s > lift->end_s - 0.1 && p.t_s <= lift->end_s)
+      if (p.t_s < approach->end_s) {
+        EXPECT_NEAR(p.mass_kg, 0.0, 0.01) << seed;
+      }
+      if (p.t_s > lift->end_s - 0.1 && p.t_s <= lift->end_s) {
         EXPECT_NEAR(p.mass_kg, mass, 0.01) << seed;
+      }
     }
     ++checked;
   }
