@@ -30,6 +30,7 @@ add_library(pickcell_core
   src/food/inertia_vector.cpp
   src/food/product_blobs.cpp
   src/food/product_finder.cpp
+  src/food/product_split.cpp
   src/pcb/belt_tracker.cpp
   src/pcb/chamber_direction.cpp
   src/pcb/grasp_point.cpp

@@ -44,6 +44,7 @@ add_library(pickcell_drivers
   src/sim/food/food_batch.cpp
   src/sim/food/food_image.cpp
   src/sim/food/food_item.cpp
+  src/sim/food/food_scene.cpp
   src/sim/food/grasp_transition.cpp
   src/sim/pcb/belt_drag.cpp
   src/sim/pcb/chamber_seal.cpp

@@ -178,12 +178,14 @@ add_executable(food_core_tests
   core/food/inertia_vector_test.cpp
   core/food/product_blobs_test.cpp
   core/food/product_finder_test.cpp
+  core/food/product_split_test.cpp
 )
 target_link_libraries(food_core_tests PRIVATE pickcell_core pickcell_warnings GTest::gtest_main)
 target_compile_definitions(food_core_tests PRIVATE PICKCELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(food_core_tests DISCOVERY_TIMEOUT 60)
 # The food cell's sim (drivers/sim/food): products and their images.
-add_executable(food_drivers_tests drivers/food/food_image_test.cpp drivers/food/food_batch_test.cpp drivers/food/grasp_transition_test.cpp)
+add_executable(food_drivers_tests drivers/food/food_image_test.cpp drivers/food/food_batch_test.cpp drivers/food/grasp_transition_test.cpp
+  drivers/food/food_scene_test.cpp drivers/food/food_vision_accuracy_test.cpp)
 target_link_libraries(food_drivers_tests PRIVATE pickcell_drivers pickcell_warnings GTest::gtest_main)
 gtest_discover_tests(food_drivers_tests DISCOVERY_TIMEOUT 60)
 

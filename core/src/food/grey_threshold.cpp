@@ -35,7 +35,12 @@ GreyHistogram smoothed(const GreyHistogram& h) {
 
 /// Local maxima holding at least 1% of the image's pixels within ±8 levels,
 /// separated by a valley at most half the lower of the two (else merged).
-std::vector<int> modes(const GreyHistogram& h, double total) {
+/// A background mode (`background(level)`, where the border's pixels fall)
+/// and a product mode are never merged: under a lamp gradient the product's
+/// mode spreads and its valley to the belt's fills in, though the border
+/// shows where the belt begins.
+template <typename IsBackground>
+std::vector<int> modes(const GreyHistogram& h, double total, const IsBackground& background) {
   std::vector<int> peaks;
   for (int i = 0; i < 256; ++i) {
     const double left = i > 0 ? h[i - 1] : -1.0;
@@ -50,7 +55,7 @@ std::vector<int> modes(const GreyHistogram& h, double total) {
     if (!kept.empty()) {
       const int q = kept.back();
       const double valley = *std::min_element(h.begin() + q, h.begin() + p + 1);
-      if (valley > 0.5 * std::min(h[p], h[q])) {
+      if (valley > 0.5 * std::min(h[p], h[q]) && background(p) == background(q)) {
         if (h[p] > h[q]) kept.back() = p;
         continue;
       }
@@ -95,16 +100,16 @@ std::optional<GreyBounds> bounds_from_histogram(const cv::Mat& grey) {
   const GreyHistogram h = smoothed(grey_histogram(grey));
   const GreyHistogram border = grey_histogram(grey, true);
   const double total = static_cast<double>(grey.total());
-  const std::vector<int> peaks = modes(h, total);
-  if (peaks.size() < 2) return std::nullopt;
-
   // The background: every mode the border pixels fall in (a belt lit
   // unevenly spreads over several); the product: the highest mode left.
   const GreyHistogram border_smoothed = smoothed(border);
   const double border_peak = *std::max_element(border_smoothed.begin(), border_smoothed.end());
+  const auto background = [&](int level) { return border_smoothed[level] >= 0.1 * border_peak; };
+  const std::vector<int> peaks = modes(h, total, background);
+  if (peaks.size() < 2) return std::nullopt;
   std::optional<std::size_t> found;
   for (std::size_t i = 0; i < peaks.size(); ++i) {
-    if (border_smoothed[peaks[i]] >= 0.1 * border_peak) continue;
+    if (background(peaks[i])) continue;
     if (!found || h[peaks[i]] > h[peaks[*found]]) found = i;
   }
   if (!found) return std::nullopt;

@@ -1,5 +1,6 @@
 #include "pickcell/core/food/product_finder.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "pickcell/core/errors.hpp"
@@ -13,6 +14,8 @@ void validate(const VisionSettings& s) {
     throw InvalidInput("min_area_share must be between 0 and 1", "/min_area_share");
   if (!(s.max_area_share > 1.0 && s.max_area_share <= 10.0))
     throw InvalidInput("max_area_share must be above 1 and at most 10", "/max_area_share");
+  if (!(s.max_pair_share > 1.0 && s.max_pair_share <= 20.0))
+    throw InvalidInput("max_pair_share must be above 1 and at most 20", "/max_pair_share");
   if (s.bounds &&
       (s.bounds->lower < 0 || s.bounds->upper > 255 || s.bounds->lower > s.bounds->upper))
     throw InvalidInput("the grey bounds must satisfy 0 <= lower <= upper <= 255", "/bounds");
@@ -41,15 +44,41 @@ VisionResult find_products(const cv::Mat& grey, const VisionSettings& settings,
   const double standard_px =
       polygon_area(product_outline(settings.product, standard_dims(settings.product))) *
       settings.px_per_m * settings.px_per_m;
-  for (Blob& blob : find_blobs(binary, settings.min_area_share * standard_px)) {
-    if (blob.area_px > settings.max_area_share * standard_px) continue;
+  const auto add = [&](Blob& blob, bool split) {
     FoundProduct p;
     p.inertia_px = inertia_vector(blob.moments);
     p.grasp_px = online_grasp(p.inertia_px, grasp, settings.px_per_m);
     p.area_px = blob.area_px;
     p.touches_border = blob.touches_border;
     p.contour_px = std::move(blob.contour_px);
+    p.split = split;
     result.products.push_back(std::move(p));
+  };
+  SplitLimits limits;
+  limits.standard_area_px = standard_px;
+  limits.min_part_px = settings.min_area_share * standard_px;
+  limits.max_part_px = settings.max_area_share * standard_px;
+  limits.max_region_px = std::max(settings.max_pair_share, settings.max_area_share) * standard_px;
+  for (Blob& blob : find_blobs(binary, settings.min_area_share * standard_px)) {
+    if (blob.area_px <= limits.max_part_px) {
+      add(blob, false);
+      continue;
+    }
+    SplitResult split;
+    if (settings.split_touching)
+      split = split_touching_pair(blob, limits, binary.size());
+    else
+      split.refusal = SplitRefusal::kSplitOff;
+    if (split.parts.empty()) {
+      UnsplitRegion u;
+      u.centroid_px = {blob.moments.m10 / blob.moments.m00, blob.moments.m01 / blob.moments.m00};
+      u.area_px = blob.area_px;
+      u.touches_border = blob.touches_border;
+      u.reason = split.refusal;
+      result.unsplit.push_back(u);
+      continue;
+    }
+    for (Blob& part : split.parts) add(part, true);
   }
   return result;
 }

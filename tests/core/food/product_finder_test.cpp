@@ -21,7 +21,7 @@ TEST(ProductFinder, FindsProductsOfThePlausibleSizeAndFlagsTheCutOnes) {
   fill(grey, placed(burger, 1500.0, {120, 110}, 0.4), 70);
   fill(grey, placed(burger, 1500.0, {470, 120}, 2.2), 75);
   fill(grey, placed(burger, 1500.0, {15, 380}, 1.0), 72);  // cut by the left edge
-  // Two touching burgers: one region of twice the area, not a product.
+  // Two touching burgers, end to end: one region of twice the area, cut in two.
   fill(grey, placed(burger, 1500.0, {330, 360}, 0.0), 70);
   fill(grey, placed(burger, 1500.0, {330 + 1500 * 0.105, 360}, 0.0), 70);
   cv::circle(grey, {600, 440}, 6, 70, cv::FILLED);  // a crumb
@@ -29,11 +29,21 @@ TEST(ProductFinder, FindsProductsOfThePlausibleSizeAndFlagsTheCutOnes) {
 
   const VisionResult found = find_products(grey, settings, standard_grasp(product));
   EXPECT_LT(found.bounds.lower, found.bounds.upper);
-  ASSERT_EQ(found.products.size(), 3u);
-  int cut = 0;
+  ASSERT_EQ(found.products.size(), 5u);
+  EXPECT_TRUE(found.unsplit.empty());
+  int cut = 0, split = 0;
   for (const FoundProduct& p : found.products) {
     if (p.touches_border) {
       ++cut;
+      continue;
+    }
+    if (p.split) {
+      // Each half of the pair: its own burger's centre, the axis along x.
+      ++split;
+      const bool left = (p.inertia_px.origin - Vec2(330, 360)).norm() < 2.0;
+      const bool right = (p.inertia_px.origin - Vec2(330 + 1500 * 0.105, 360)).norm() < 2.0;
+      EXPECT_TRUE(left || right) << p.inertia_px.origin.transpose();
+      EXPECT_LT(std::abs(std::sin(p.inertia_px.angle_rad)), std::sin(2.0 * M_PI / 180.0));
       continue;
     }
     const double standard_px = polygon_area(burger) * 1500.0 * 1500.0;
@@ -45,6 +55,7 @@ TEST(ProductFinder, FindsProductsOfThePlausibleSizeAndFlagsTheCutOnes) {
     EXPECT_LT((p.grasp_px.origin - p.inertia_px.origin).norm(), 0.02 * 1500.0);
   }
   EXPECT_EQ(cut, 1);
+  EXPECT_EQ(split, 2);
 }
 
 TEST(ProductFinder, SaysWhenTheHistogramHasNoProduct) {
@@ -62,6 +73,9 @@ TEST(ProductFinder, RefusesSettingsOutOfRange) {
   EXPECT_THROW(validate(settings), InvalidInput);
   settings = {};
   settings.min_area_share = 1.2;
+  EXPECT_THROW(validate(settings), InvalidInput);
+  settings = {};
+  settings.max_pair_share = 0.9;
   EXPECT_THROW(validate(settings), InvalidInput);
   settings = {};
   settings.bounds = GreyBounds{200, 100};

@@ -10,6 +10,7 @@
 #include "pickcell/core/food/grasp_vector.hpp"
 #include "pickcell/core/food/grey_threshold.hpp"
 #include "pickcell/core/food/product_blobs.hpp"
+#include "pickcell/core/food/product_split.hpp"
 
 namespace pickcell::food {
 
@@ -23,6 +24,12 @@ struct VisionSettings {
   /// product's: smaller is debris or a fragment, larger is products touching.
   double min_area_share = 0.5;
   double max_area_share = 1.6;
+  /// A region larger than max_area_share and up to this share of the
+  /// standard product's area is taken for two products touching, and cut in
+  /// two (product_split); larger ones hold three or more and are reported
+  /// unsplit. At or below max_area_share, nothing is split.
+  double max_pair_share = 2.6;
+  bool split_touching = true;
 };
 
 /// Throws InvalidInput naming the first bad setting.
@@ -34,12 +41,25 @@ struct FoundProduct {
   PlanarVector grasp_px;    ///< V_g^C
   double area_px = 0.0;
   bool touches_border = false;  ///< cut by the border: measure it in the next frame
-  Polygon2 contour_px;
+  Polygon2 contour_px;          ///< a split product's is closed by the cut (a straight edge)
+  /// Cut from a region of two touching products: measured on its part of the
+  /// region, so less exactly than a product lying free.
+  bool split = false;
+};
+
+/// A region too large for one product that was not cut into two: not
+/// graspable as it lies, and left out of the products.
+struct UnsplitRegion {
+  Vec2 centroid_px = Vec2::Zero();
+  double area_px = 0.0;
+  bool touches_border = false;
+  SplitRefusal reason = SplitRefusal::kMoreThanTwo;
 };
 
 struct VisionResult {
   GreyBounds bounds;  ///< the bounds used, given or found
   std::vector<FoundProduct> products;
+  std::vector<UnsplitRegion> unsplit;
 };
 
 /// The off-line stage for a product: its standard outline's grasp, the first
