@@ -2,7 +2,9 @@
 // - Vision on one 640 × 480 frame with 5 products: double-bound threshold,
 //   regions, moments, inertia and grasp vectors (the issue's target: 1 ms or
 //   less; the paper's host took 0.9 s). Reference: the threshold pass alone,
-//   the least any such vision must do.
+//   the least any such vision must do. The same frame with two of its five
+//   products touching (one region, cut at its neck): printed against the
+//   frame whose products lie apart.
 // - The grasp deformation of one grasp on a measured contour (target: 50 us).
 //   Reference: one finger's ray against the contour.
 // - 500 food trials as `pickcell sim --recipe burger-belt-one --trials 500
@@ -12,6 +14,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "../core/food/food_images.hpp"
@@ -36,6 +39,27 @@ const cv::Mat& frame() {
         product_outline(FoodProduct::kBurger, standard_dims(FoodProduct::kBurger));
     const double poses[5][3] = {
         {110, 100, 0.3}, {320, 110, 1.9}, {530, 120, 0.9}, {200, 340, 2.6}, {450, 350, 4.1}};
+    for (const auto& p : poses)
+      test::fill(g, test::placed(burger, kPxPerM, {p[0], p[1]}, p[2]), 70);
+    test::add_noise(g, 8.0, 9);
+    return g;
+  }();
+  return grey;
+}
+
+/// The same five burgers, two of them end to end and pressed 3 px together.
+const cv::Mat& touching_frame() {
+  static const cv::Mat grey = [] {
+    cv::Mat g = test::light_table();
+    const Polygon2 burger =
+        product_outline(FoodProduct::kBurger, standard_dims(FoodProduct::kBurger));
+    const double pair = 0.2, apart_px = standard_dims(FoodProduct::kBurger).length_m * kPxPerM - 3;
+    const double poses[5][3] = {
+        {110, 100, 0.3},
+        {320, 110, 1.9},
+        {530, 120, 0.9},
+        {240, 350, pair},
+        {240 + apart_px * std::cos(pair), 350 + apart_px * std::sin(pair), pair}};
     for (const auto& p : poses)
       test::fill(g, test::placed(burger, kPxPerM, {p[0], p[1]}, p[2]), 70);
     test::add_noise(g, 8.0, 9);
@@ -69,6 +93,23 @@ void BM_VisionFrame(benchmark::State& state) { run_frame(state, false); }
 void BM_VisionFrame_histogram(benchmark::State& state) { run_frame(state, true); }
 BENCHMARK(BM_VisionFrame)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_VisionFrame_histogram)->Unit(benchmark::kMicrosecond);
+
+/// Five products of which two touch: the pair's region is cut in two.
+void BM_VisionFrame_touching(benchmark::State& state) {
+  const VisionSettings s = settings(false);
+  const ProductGrasp grasp = standard_grasp(FoodProduct::kBurger);
+  std::size_t found = 0, split = 0;
+  for (auto _ : state) {
+    const VisionResult r = find_products(touching_frame(), s, grasp);
+    found = r.products.size();
+    benchmark::DoNotOptimize(r.products.data());
+  }
+  for (const FoundProduct& p : find_products(touching_frame(), s, grasp).products) split += p.split;
+  if (found != 5 || split != 2) state.SkipWithError("the touching pair was not cut in two");
+  state.counters["products"] = static_cast<double>(found);
+  state.counters["split"] = static_cast<double>(split);
+}
+BENCHMARK(BM_VisionFrame_touching)->Unit(benchmark::kMicrosecond);
 
 /// The reference: the double-bound threshold over the frame, nothing else.
 void BM_ThresholdPass(benchmark::State& state) {
@@ -146,6 +187,14 @@ int main(int argc, char** argv) {
     if (!s) continue;
     std::printf("%-26s %8.1f us  = %5.3f of the 1 ms target", name, *s * 1e6, *s / 1e-3);
     if (ref && *ref > 0.0) std::printf(", %5.1f x the threshold pass alone", *s / *ref);
+    std::printf("\n");
+  }
+  const double* apart = times.seconds("BM_VisionFrame");
+  if (const double* touching = times.seconds("BM_VisionFrame_touching")) {
+    std::printf("%-26s %8.1f us  = %5.3f of the 1 ms target", "BM_VisionFrame_touching",
+                *touching * 1e6, *touching / 1e-3);
+    if (apart && *apart > 0.0)
+      std::printf(", %5.2f x the frame with all five apart", *touching / *apart);
     std::printf("\n");
   }
   const double* deform = times.seconds("BM_GraspDeformation");

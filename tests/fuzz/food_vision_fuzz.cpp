@@ -1,7 +1,9 @@
 // libFuzzer: any bytes as a small grey frame for the food cell's vision. The
 // first byte picks the width (4 to 67 pixels), the rest are the pixels, row
 // by row. Every product and threshold is tried, with bounds from the
-// histogram and from the frame's first two pixels: the vision must find
+// histogram and from the frame's first two pixels, with any region taken for
+// a product and with the cell's area shares (two products' worth of region
+// cut at its neck, larger ones reported unsplit): the vision must find
 // products or refuse with InvalidInput, never crash, and what it reports
 // must be finite and inside the frame.
 
@@ -36,19 +38,25 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (rows < 1) return 0;
   cv::Mat grey(rows, cols, CV_8UC1);
   for (int i = 0; i < rows * cols; ++i) grey.data[i] = data[1 + i];
-  for (int k = 0; k < 4; ++k) {
+  for (int k = 0; k < 8; ++k) {
     VisionSettings settings;
-    settings.product = kProducts[k];
+    settings.product = kProducts[k % 4];
     settings.px_per_m = 100.0;  // small products: a few pixels of area
-    settings.min_area_share = 0.01;
-    settings.max_area_share = 10.0;
+    if (k < 4) {
+      // Any region is a product.
+      settings.min_area_share = 0.01;
+      settings.max_area_share = 10.0;
+    } else {
+      // The cell's shares: regions of two products' area are cut at their neck.
+      settings.min_area_share = 0.3;
+    }
     for (int given = 0; given < 2; ++given) {
       if (given) {
         const int a = grey.data[0], b = grey.data[cols * rows - 1];
         settings.bounds = GreyBounds{std::min(a, b), std::max(a, b)};
       }
       try {
-        const VisionResult r = find_products(grey, settings, grasp_of(k));
+        const VisionResult r = find_products(grey, settings, grasp_of(k % 4));
         if (r.bounds.lower < 0 || r.bounds.upper > 255 || r.bounds.lower > r.bounds.upper)
           std::abort();
         for (const FoundProduct& p : r.products) {
@@ -58,6 +66,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
               o.y() > rows || !(p.area_px > 0))
             std::abort();
         }
+        for (const UnsplitRegion& u : r.unsplit)
+          if (!u.centroid_px.allFinite() || !(u.area_px > 0) || u.reason == SplitRefusal::kNone)
+            std::abort();
       } catch (const pickcell::InvalidInput&) {
       }
     }

@@ -113,11 +113,15 @@ std::optional<GreyBounds> bounds_from_histogram(const cv::Mat& grey) {
     if (!found || h[peaks[i]] > h[peaks[*found]]) found = i;
   }
   if (!found) return std::nullopt;
-  const std::size_t product = *found;
+  // Products under a lamp gradient fall in several modes (the ones in more
+  // light brighter): the product's band takes in the product modes next to
+  // the highest, up to the background's either side.
+  std::size_t low = *found, high = *found;
+  while (low > 0 && !background(peaks[low - 1])) --low;
+  while (high + 1 < peaks.size() && !background(peaks[high + 1])) ++high;
   GreyBounds bounds;
-  bounds.lower = product == 0 ? 0 : valley_between(h, peaks[product - 1], peaks[product]);
-  bounds.upper =
-      product + 1 == peaks.size() ? 255 : valley_between(h, peaks[product], peaks[product + 1]);
+  bounds.lower = low == 0 ? 0 : valley_between(h, peaks[low - 1], peaks[low]);
+  bounds.upper = high + 1 == peaks.size() ? 255 : valley_between(h, peaks[high], peaks[high + 1]);
   return bounds;
 }
 

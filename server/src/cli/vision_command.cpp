@@ -1,5 +1,7 @@
 // `pickcell vision`: the food cell's vision on one image file: the products
-// found, with their inertia and grasp vectors, as text or JSON.
+// found, with their inertia and grasp vectors, as text or JSON. Products cut
+// from a touching pair say so (`split`); a region too large for one product
+// that could not be cut is listed under `unsplit` with the reason.
 
 #include <cmath>
 #include <cstdio>
@@ -34,7 +36,15 @@ json product_json(const food::FoundProduct& p) {
           {"area_px", p.area_px},
           {"touches_border", p.touches_border},
           {"grasp_px", {p.grasp_px.origin.x(), p.grasp_px.origin.y()}},
-          {"grasp_deg", degrees(p.grasp_px.angle_rad)}};
+          {"grasp_deg", degrees(p.grasp_px.angle_rad)},
+          {"split", p.split}};
+}
+
+json unsplit_json(const food::UnsplitRegion& u) {
+  return {{"centroid_px", {u.centroid_px.x(), u.centroid_px.y()}},
+          {"area_px", u.area_px},
+          {"touches_border", u.touches_border},
+          {"reason", std::string(food::to_string(u.reason))}};
 }
 
 int run_vision(const VisionOptions& o) {
@@ -52,8 +62,11 @@ int run_vision(const VisionOptions& o) {
     if (o.json) {
       json products = json::array();
       for (const auto& p : result.products) products.push_back(product_json(p));
+      json unsplit = json::array();
+      for (const auto& u : result.unsplit) unsplit.push_back(unsplit_json(u));
       std::cout << json{{"products", products},
-                        {"thresholds", {result.bounds.lower, result.bounds.upper}}}
+                        {"thresholds", {result.bounds.lower, result.bounds.upper}},
+                        {"unsplit", unsplit}}
                        .dump(2)
                 << "\n";
       return 0;
@@ -63,11 +76,14 @@ int run_vision(const VisionOptions& o) {
     for (const auto& p : result.products) {
       std::printf(
           "  at (%.1f, %.1f) px  axis %.1f deg  area %.0f px  grasp (%.1f, %.1f) px "
-          "at %.1f deg%s\n",
+          "at %.1f deg%s%s\n",
           p.inertia_px.origin.x(), p.inertia_px.origin.y(), degrees(p.inertia_px.angle_rad),
           p.area_px, p.grasp_px.origin.x(), p.grasp_px.origin.y(), degrees(p.grasp_px.angle_rad),
-          p.touches_border ? "  (cut by the border)" : "");
+          p.touches_border ? "  (cut by the border)" : "", p.split ? "  (split from a pair)" : "");
     }
+    for (const auto& u : result.unsplit)
+      std::printf("  unsplit region at (%.1f, %.1f) px  area %.0f px: %s\n", u.centroid_px.x(),
+                  u.centroid_px.y(), u.area_px, std::string(food::to_string(u.reason)).c_str());
     return 0;
   } catch (const pickcell::Error& e) {
     std::cerr << "pickcell vision: " << e.what() << "\n";

@@ -83,5 +83,29 @@ TEST(GreyThreshold, HistogramBoundsHoldOnALowContrastBeltWithAGradient) {
   EXPECT_GT(agreement(binarize(grey, *bounds), truth), 0.95);
 }
 
+TEST(GreyThreshold, HistogramBoundsHoldWhenTheProductsShareTheLampGradient) {
+  // The products reflect the same lamps as the belt: their grey follows the
+  // gradient too (about 0.68 of the belt's), so their mode spreads until the
+  // valley to the belt's fills in above half its height. The border, all
+  // belt, still says where the belt's grey begins.
+  cv::Mat belt(480, 640, CV_8UC1), truth = cv::Mat::zeros(480, 640, CV_8UC1);
+  for (int x = 0; x < belt.cols; ++x) belt.col(x).setTo(150 + 55 * x / belt.cols);
+  const Polygon2 fish = product_outline(FoodProduct::kFillet, standard_dims(FoodProduct::kFillet));
+  for (const auto& [x, y, a] : {std::tuple{170.0, 150.0, 0.2}, {470.0, 330.0, 2.9}})
+    fill(truth, placed(fish, 1500.0, {x, y}, a), 255);
+  cv::Mat grey = belt.clone();
+  for (int y = 0; y < grey.rows; ++y)
+    for (int x = 0; x < grey.cols; ++x)
+      if (truth.at<std::uint8_t>(y, x))
+        grey.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(0.68 * belt.at<std::uint8_t>(y, x));
+  add_noise(grey, 6.0, 8);
+  const auto bounds = bounds_from_histogram(grey);
+  ASSERT_TRUE(bounds.has_value());
+  EXPECT_GT(bounds->upper, 0.68 * 195);
+  EXPECT_LT(bounds->upper, 150);
+  // The brightest product's lit end lies in the belt's darkest grey: some is lost.
+  EXPECT_GT(agreement(binarize(grey, *bounds), truth), 0.9);
+}
+
 }  // namespace
 }  // namespace pickcell::food

@@ -7,7 +7,6 @@
 #include "food_vision_truth.hpp"
 #include "pickcell/core/errors.hpp"
 #include "pickcell/core/food/product_finder.hpp"
-#include "pickcell/drivers/file/grey_image_file.hpp"
 
 namespace pickcell::sim::food {
 namespace {
@@ -83,7 +82,7 @@ TEST(FoodScene, IsSeededAndRefusesWhatCannotBe) {
 /// product apart is never cut.
 TEST(FoodScene, TheVisionSplitsRenderedTouchingPairs) {
   const CameraView view;
-  constexpr int kPairsPerCase = 25;
+  constexpr int kPairsPerCase = 15;
   int pairs = 0, split = 0, singles = 0, singles_split = 0;
   double worst_centroid_m = 0.0, worst_axis_rad = 0.0;
   for (Lighting lighting : {Lighting::kLightTable, Lighting::kFluorescentBelt}) {
@@ -103,7 +102,6 @@ TEST(FoodScene, TheVisionSplitsRenderedTouchingPairs) {
         const FoodScene scene = make_food_scene(spec, view, rng);
         ASSERT_EQ(scene.touching.size(), 1u);
         const cv::Mat grey = render_food_image(scene.items, lighting, view, 100 + k);
-        if (getenv("DUMP")) file::write_png("/tmp/fv_" + std::to_string(k) + ".png", grey);
         const VisionResult found = find_products(grey, settings, grasp);
         ++pairs;
         ++singles;

@@ -31,8 +31,11 @@ GreyHistogram grey_histogram(const cv::Mat& grey, bool border_only = false);
 
 /// The product's bounds from the histogram: the background is every mode the
 /// border pixels fall in (a belt lit unevenly has several); the product is
-/// the highest other mode, and its bounds are the valleys either side (the
-/// histogram's end where no valley lies beyond). Nothing when no mode is left.
+/// the highest other mode with the other modes next to it up to the
+/// background's (products under a lamp gradient spread over several), and
+/// its bounds are the valleys either side (the histogram's end where no
+/// valley lies beyond). A product mode is never merged into the background's,
+/// however shallow the valley between. Nothing when no mode is left.
 std::optional<GreyBounds> bounds_from_histogram(const cv::Mat& grey);
 
 }  // namespace pickcell::food
