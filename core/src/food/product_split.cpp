@@ -84,15 +84,25 @@ bool try_cut(const std::vector<cv::Point>& contour, int i, int j, const SplitLim
   if (i > j) std::swap(i, j);
   const int min_chain = std::max(3, static_cast<int>(kMinChainShare * n));
   if (j - i < min_chain || n - (j - i) < min_chain) return false;
-  // The cut must run inside the region: its middle is inside the outline.
-  const cv::Point2f mid = 0.5f * (cv::Point2f(contour[i]) + cv::Point2f(contour[j]));
-  if (cv::pointPolygonTest(contour, mid, false) < 0.0) return false;
+  // The cut must run inside the region (sampled along it): one that leaves
+  // it would make parts whose outlines cross themselves.
+  const cv::Point2f from(contour[i]), to(contour[j]);
+  for (int k = 1; k < 8; ++k)
+    if (cv::pointPolygonTest(contour, from + (to - from) * (k / 8.0f), false) < 0.0) return false;
   Blob a = part_blob(chain(contour, i, j), frame);
   Blob b = part_blob(chain(contour, j, i), frame);
-  for (const Blob* p : {&a, &b})
+  for (const Blob* p : {&a, &b}) {
     if (p->area_px < limits.min_part_px || p->area_px > limits.max_part_px ||
         !(std::abs(p->moments.m00) > 0.0))
       return false;
+    // A part's outline that still crosses itself (a ragged, pixel-thin
+    // region) has lobes of either sign, and a centre of mass outside it.
+    const double cx = p->moments.m10 / p->moments.m00, cy = p->moments.m01 / p->moments.m00;
+    const cv::Rect& box = p->box_px;
+    if (!(cx >= box.x && cy >= box.y && cx <= box.x + box.width - 1 &&
+          cy <= box.y + box.height - 1))
+      return false;
+  }
   parts = {std::move(a), std::move(b)};
   return true;
 }
