@@ -15,9 +15,10 @@
 // Printed with:
 //   build/release/tests/food_drivers_tests --gtest_filter='FoodVisionAccuracy*'
 // What it printed (seeded, 144 products per lighting): centroid rms 0.073 mm
-// on the light table and 0.163 mm under fluorescent light (one fillet near
-// the frame's dim corner, where the belt's own grey reaches the upper bound,
-// is 2.5 mm off), axis rms 0.067 and 0.069 deg: the 0.2 mm budget is 2.7x
+// on the light table and 0.163 mm under fluorescent light (one fillet on the
+// frame's lit side, whose texture rises above the upper bound where its tail
+// is thin, loses 1.2% of its area and is 2.5 mm off), axis rms 0.067 and
+// 0.069 deg: the 0.2 mm budget is 2.7x
 // and 1.2x the centroid's, the 0.3 deg one 4.5x and 4.3x the axis'. Most
 // products' errors are the same under both lightings: the renderer's
 // footprint has a sharp edge, both bounds keep all of it, and what is left

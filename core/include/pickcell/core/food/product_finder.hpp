@@ -1,7 +1,8 @@
 #pragma once
 // The food cell's vision, one frame at a time: double-bound threshold, the
-// connected regions, those of a plausible size for the product, and on each
-// its inertia vector and the grasp vector that follows from it (eq. 1).
+// connected regions, those of a plausible size for the product (a region of
+// two products touching cut in two, product_split), and on each its inertia
+// vector and the grasp vector that follows from it (eq. 1).
 
 #include <optional>
 #include <vector>
@@ -29,6 +30,7 @@ struct VisionSettings {
   /// two (product_split); larger ones hold three or more and are reported
   /// unsplit. At or below max_area_share, nothing is split.
   double max_pair_share = 2.6;
+  /// Off: a region above max_area_share is reported unsplit (kSplitOff).
   bool split_touching = true;
 };
 
