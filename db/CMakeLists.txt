@@ -6,6 +6,7 @@ add_library(pickcell_db
   src/access_store.cpp
   src/access_schema.cpp
   src/cycle_recovery.cpp
+  src/food_rows.cpp
   src/recipe_catalogue.cpp
   src/smart_cup_rows.cpp
   src/sqlite_common.cpp

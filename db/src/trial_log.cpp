@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cycle_recovery.hpp"
+#include "food_rows.hpp"
 #include "pickcell/db/trace_blob.hpp"
 #include "pickcell/db/trial_store.hpp"
 #include "smart_cup_rows.hpp"
@@ -287,6 +288,7 @@ void TrialStore::complete_trial(std::int64_t trial_id, const TrialRecord& record
       // keeps the chamber samples it streamed.
       chamber_chunks_to_trace(db_, trial_id);
     }
+    if (record.food) write_food(db_, trial_id, *record.food);
     queue_outbox(trial_id);  // the MQTT outbox's row commits with the trial, or neither does
     transaction.commit();
   });

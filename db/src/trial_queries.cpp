@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "food_rows.hpp"
 #include "pickcell/core/errors.hpp"
 #include "pickcell/db/trace_blob.hpp"
 #include "pickcell/db/trial_store.hpp"
@@ -323,6 +324,7 @@ std::optional<TrialDetail> TrialStore::trial(std::int64_t id) {
   if (plan_time.executeStep() && !plan_time.getColumn(0).isNull())
     detail.plan_time_s = plan_time.getColumn(0).getDouble();
   detail.smart_cup = read_smart_cup(db_, id);
+  if (detail.summary.kind == "food") detail.food = read_food(db_, id);
   return detail;
 }
 
@@ -375,8 +377,9 @@ std::optional<StoredSignals> TrialStore::trial_signals(std::int64_t id) {
   r.index = static_cast<std::uint64_t>(detail->summary.trial_index);
   r.recipe_name = detail->summary.recipe;
   r.end = detail->summary.state == "completed" ? TrialEnd::kCompleted : TrialEnd::kAborted;
-  r.kind = detail->summary.kind == "pcb" ? CellKind::kPcb : CellKind::kMeat;
+  r.kind = cell_kind_from_string(detail->summary.kind);
   if (detail->smart_cup) r.smart_cup = detail->smart_cup->trial;
+  r.food = detail->food;
   r.expected_mass_kg = row.getColumn(1).getDouble();
   r.phases = detail->events;
   if (!r.phases.empty()) {

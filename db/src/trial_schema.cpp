@@ -1,5 +1,6 @@
 // TrialStore: the trial tables' schema and its forward migrations.
 
+#include <SQLiteCpp/Statement.h>
 #include <SQLiteCpp/Transaction.h>
 
 #include <string>
@@ -261,8 +262,81 @@ const std::vector<const char*>& migrations() {
       DROP TABLE outcome_counts;
       ALTER TABLE outcome_counts_by_kind RENAME TO outcome_counts;
       )sql",
+      // 10 -> 11: the food cell. A food trial (a picked product) has its row
+      // of measured and executed vectors, imbalance, risk, presence, fingers
+      // and grey bounds; the products rejected at the camera or missed by the
+      // robot are no trials, but each has a row in food_unpicked, so that the
+      // console's counts survive a restart and the Statistics page can set
+      // the rejected sizes beside the failures. The trials' kind CHECK admits
+      // 'food' (widen_kind_check, after this step's SQL).
+      R"sql(
+      CREATE TABLE food_trials (
+        trial_id INTEGER PRIMARY KEY REFERENCES trials(id) ON DELETE CASCADE,
+        product TEXT NOT NULL,
+        product_index INTEGER NOT NULL,
+        capture_t_s REAL,
+        pick_t_s REAL,
+        size_deviation REAL,
+        inertia_x_m REAL,
+        inertia_y_m REAL,
+        inertia_angle_rad REAL,
+        planned_x_m REAL,
+        planned_y_m REAL,
+        planned_angle_rad REAL,
+        executed_x_m REAL,
+        executed_y_m REAL,
+        executed_angle_rad REAL,
+        force_x_n REAL,
+        force_y_n REAL,
+        moment_nm REAL,
+        risk_index REAL,
+        presence INTEGER NOT NULL CHECK (presence IN (0, 1)),
+        transition_end TEXT NOT NULL,
+        reason TEXT NOT NULL DEFAULT '',
+        fingers TEXT NOT NULL DEFAULT '[]',
+        threshold_lower INTEGER,
+        threshold_upper INTEGER
+      );
+      CREATE INDEX food_trials_by_deviation ON food_trials (size_deviation);
+      CREATE TABLE food_unpicked (
+        id INTEGER PRIMARY KEY,
+        cycle_id INTEGER REFERENCES cycles(id),
+        recipe_name TEXT NOT NULL,
+        product TEXT NOT NULL,
+        product_index INTEGER NOT NULL,
+        fate TEXT NOT NULL CHECK (fate IN ('rejected_size', 'rejected_risk', 'missed')),
+        size_deviation REAL,
+        recorded_utc TEXT NOT NULL
+      );
+      CREATE INDEX food_unpicked_by_cycle ON food_unpicked (cycle_id, fate);
+      )sql",
   };
   return steps;
+}
+
+/// SQLite cannot alter a CHECK; loosening one (a value more in the kind's
+/// list) does not change what is on disk, so the table's stored SQL is edited
+/// in place, as SQLite's ALTER TABLE page describes for removing constraints,
+/// and the schema cookie bumped so that every connection reloads it.
+void widen_kind_check(SQLite::Database& db) {
+  const std::string before = "CHECK (kind IN ('meat', 'pcb'))";
+  const std::string after = "CHECK (kind IN ('meat', 'pcb', 'food'))";
+  const std::string sql =
+      db.execAndGet("SELECT sql FROM sqlite_schema WHERE type = 'table' AND name = 'trials'")
+          .getString();
+  if (sql.find(before) == std::string::npos) {
+    throw InvalidInput("the trials table's kind check is not the one schema 10 made");
+  }
+  const int cookie = db.execAndGet("PRAGMA schema_version").getInt();
+  db.exec("PRAGMA writable_schema = ON");
+  SQLite::Statement edit(db,
+                         "UPDATE sqlite_schema SET sql = replace(sql, ?, ?) WHERE type = 'table' "
+                         "AND name = 'trials'");
+  edit.bind(1, before);
+  edit.bind(2, after);
+  edit.exec();
+  db.exec("PRAGMA schema_version = " + std::to_string(cookie + 1));
+  db.exec("PRAGMA writable_schema = OFF");
 }
 
 }  // namespace
@@ -278,6 +352,7 @@ void TrialStore::migrate() {
   for (int v = current; v < kSchemaVersion; ++v) {
     SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
     db_.exec(migrations()[static_cast<std::size_t>(v)]);
+    if (v == 10) widen_kind_check(db_);
     db_.exec("PRAGMA user_version = " + std::to_string(v + 1));
     transaction.commit();
   }

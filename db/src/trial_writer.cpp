@@ -7,8 +7,34 @@
 
 namespace pickcell::db {
 
+namespace {
+
+/// A food trial's outcome is the presence sensor's after the lift: held (S),
+/// or the grip never made or lost in the lift (FL, as `pickcell sim` counts).
+Classification classify_food_trial(const TrialRecord& record) {
+  Classification verdict;
+  if (record.end == TrialEnd::kAborted) {
+    verdict.outcome = TrialOutcome::kAborted;
+    verdict.reason = "aborted";
+    return verdict;
+  }
+  if (record.food && record.food->presence) {
+    verdict.reason = "the presence sensor saw the product after the lift";
+    return verdict;
+  }
+  verdict.outcome = TrialOutcome::kFL;
+  verdict.phase = Phase::kLift;
+  verdict.reason = record.food ? "no product on the presence sensor after the lift (" +
+                                     record.food->transition_end + ")"
+                               : "no food record";
+  return verdict;
+}
+
+}  // namespace
+
 Classification classify_for_store(const TrialRecord& record, const Recipe& recipe) {
   if (record.kind == CellKind::kPcb) return pcb::classify_smart_cup_trial(record, recipe.smart_cup);
+  if (record.kind == CellKind::kFood) return classify_food_trial(record);
   return classify_trial(record, recipe.signals);
 }
 
@@ -65,6 +91,8 @@ TrialWriter::TrialWriter(const std::filesystem::path& path, std::size_t capacity
           if (trial_id) store->append_samples(trial_id, samples->samples);
         } else if (auto* chambers = std::get_if<ChamberSamples>(&job)) {
           if (trial_id) store->append_chamber_samples(trial_id, chambers->samples);
+        } else if (auto* unpicked = std::get_if<FoodUnpicked>(&job)) {
+          store->add_food_unpicked(cycle_id, *unpicked);
         } else if (auto* change = std::get_if<StateChange>(&job)) {
           store->record_state(change->at_utc, change->state);
         } else if (auto* complete = std::get_if<CompleteTrial>(&job)) {
@@ -72,7 +100,7 @@ TrialWriter::TrialWriter(const std::filesystem::path& path, std::size_t capacity
           if (!trial_id) trial_id = store->begin_trial(cycle_id, version_id, recipe, record.index);
           const Classification verdict = classify_for_store(record, recipe);
           // The cup analytics are the piston cups' (a pcb trial has no cup traces).
-          const TrialAnalytics analytics = record.kind == CellKind::kPcb
+          const TrialAnalytics analytics = record.kind != CellKind::kMeat
                                                ? TrialAnalytics{}
                                                : analyse_traces(record, recipe.signals);
           store->complete_trial(trial_id, record, verdict, analytics);
@@ -165,6 +193,8 @@ void TrialWriter::on_chambers(std::uint64_t, const std::vector<pcb::ChamberSampl
 }
 
 void TrialWriter::on_trial(const TrialRecord& record) { enqueue(CompleteTrial{record}); }
+
+void TrialWriter::on_food_unpicked(FoodUnpicked product) { enqueue(std::move(product)); }
 
 void TrialWriter::record_state(PackmlState state, std::string at_utc) {
   enqueue(StateChange{state, std::move(at_utc)});

@@ -17,12 +17,13 @@
 #include "pickcell/core/meat/trial_classifier.hpp"
 #include "pickcell/core/plant/oee.hpp"
 #include "pickcell/core/recipe.hpp"
+#include "pickcell/db/food_store.hpp"
 #include "pickcell/db/wilson.hpp"
 
 namespace pickcell::db {
 
 /// The schema version this build writes; open() upgrades older files to it.
-inline constexpr int kSchemaVersion = 10;
+inline constexpr int kSchemaVersion = 11;
 
 /// One group of the failure-rate table (Table I of the meat paper).
 struct StatsRow {
@@ -119,6 +120,7 @@ struct TrialDetail {
   std::vector<StoredAttempt> released_attempts;  ///< oldest first; empty with one attempt
   std::optional<double> plan_time_s;             ///< wall-clock planning time, where recorded
   std::optional<StoredSmartCup> smart_cup;       ///< a pcb trial's; none for meat trials
+  std::optional<FoodTrialRecord> food;           ///< a food trial's (v11)
 };
 
 /// Which stored trials are classified again: UTC days inclusive and a recipe
@@ -282,6 +284,14 @@ class TrialStore {
   /// All completed trials as CSV (header first).
   std::string export_csv();
   long count_trials(const std::string& state = "");
+
+  // The food cell (food_rows.cpp, v11).
+  /// A product that did not become a trial, counted with its cycle.
+  void add_food_unpicked(std::int64_t cycle_id, const FoodUnpicked& product);
+  /// Picked, held, failed, rejected and missed products; cycle 0: every cycle.
+  FoodCounts food_counts(std::int64_t cycle_id = 0);
+  /// Failure against measured size deviation, from the food rows.
+  std::vector<FoodDeviationBin> food_size_deviation(const FoodDeviationQuery& query);
 
   // The plant side (issue 14; plant_store.cpp): the state history OEE reads
   // and the MQTT outbox. Their tables are made when missing, whatever the

@@ -72,6 +72,8 @@ class TrialWriter final : public CycleObserver {
   /// A PackML state change for the state history (OEE), written in order
   /// with the trials; few, so always queued.
   void record_state(PackmlState state, std::string at_utc);
+  /// A food product rejected or missed (no trial): counted with the cycle.
+  void on_food_unpicked(FoodUnpicked product);
   /// Trials stored without an MQTT outbox row because the outbox was full
   /// (StoreLimits::outbox_max_rows).
   std::int64_t outbox_refused() const;
@@ -114,7 +116,7 @@ class TrialWriter final : public CycleObserver {
     std::string at_utc;
   };
   using Job = std::variant<BeginCycle, EndCycle, BeginTrial, Samples, ChamberSamples, CompleteTrial,
-                           StateChange>;
+                           StateChange, FoodUnpicked>;
 
   void enqueue(Job job);
   void run();

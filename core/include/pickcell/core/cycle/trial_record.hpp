@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "pickcell/core/cell_kind.hpp"
+#include "pickcell/core/cycle/food_trial_record.hpp"
 #include "pickcell/core/meat/grasp_plan.hpp"
 #include "pickcell/core/pcb/smart_cup_trial.hpp"
 #include "pickcell/core/point_cloud.hpp"
@@ -94,6 +95,9 @@ struct TrialRecord {
   /// A smart-cup trial's attempts and chamber traces (kind kPcb); the meat
   /// fields above then hold only the phases, the times and the end.
   std::optional<pcb::SmartCupTrial> smart_cup;
+  /// A food trial's product, vectors and grasp (kind kFood); the meat fields
+  /// above then hold only the phases, the times and the end.
+  std::optional<FoodTrialRecord> food;
 
   double duration_s() const { return end_s - start_s; }
   int attempts() const { return static_cast<int>(released_attempts.size()) + 1; }
