@@ -14,6 +14,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_S
 add_library(pickcell_server
   src/api/admin_routes.cpp
   src/api/api_helpers.cpp
+  src/api/food_routes.cpp
   src/api/cell_routes.cpp
   src/api/cell_snapshot.cpp
   src/api/oee_routes.cpp
@@ -37,6 +38,7 @@ add_library(pickcell_server
   src/cell/pcb_device_factory.cpp
   src/cell/pcb_port_trial_source.cpp
   src/cell/pcb_trial_source.cpp
+  src/cell/food_trial_source.cpp
   src/cell/safety_watch.cpp
   src/cell/stream_pump.cpp
   src/cli/access_commands.cpp
@@ -86,7 +88,7 @@ target_include_directories(pickcell_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
 target_link_libraries(pickcell_server
   PUBLIC pickcell_core pickcell_drivers pickcell_db CLI11::CLI11 Boost::system spdlog::spdlog
          OpenSSL::SSL OpenSSL::Crypto
-  PRIVATE PkgConfig::SODIUM PahoMqttCpp::paho-mqttpp3 pickcell_warnings)
+  PRIVATE PkgConfig::SODIUM PahoMqttCpp::paho-mqttpp3 opencv_imgcodecs pickcell_warnings)
 
 # Beast speaks std::string_view, like the rest of the code.
 target_compile_definitions(pickcell_server PUBLIC BOOST_BEAST_USE_STD_STRING_VIEW)

@@ -156,6 +156,13 @@ pickcell_test(server_tests
   server/recipe_seeding_test.cpp
 )
 add_dependencies(server_tests pickcell)
+# The food cell in the server and the store (its own binary: it builds without
+# the rest of server_tests).
+pickcell_test(food_server_tests
+  db/food_trial_store_test.cpp
+  server/food_cell_runtime_test.cpp
+  server/food_routes_test.cpp
+)
 
 # The operator console in Debian's chromium (playwright-core from web/node_modules,
 # installed by scripts/web-build). Screenshots land in build/<preset>/screenshots.

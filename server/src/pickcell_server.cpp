@@ -9,6 +9,7 @@
 #include <mutex>
 
 #include "pickcell/core/errors.hpp"
+#include "pickcell/core/food/food_recipes.hpp"
 #include "pickcell/core/recipe_library.hpp"
 #include "pickcell/db/access_store.hpp"
 #include "pickcell/server/api/api.hpp"
@@ -42,7 +43,13 @@ void seed_recipes(LockedStore& store, const CellConfig& cell) {
         std::any_of(stored.begin(), stored.end(), [&](const auto& r) { return fits(r.recipe); }))
       return;
     int added = 0;
-    for (const Recipe& recipe : builtin_recipes()) {
+    // The food recipes are shipped for a food cell only (food_recipes.hpp):
+    // a meat or PCB line's catalogue does not fill up with recipes it refuses.
+    std::vector<Recipe> shipped = builtin_recipes();
+    if (cell_kind_of(cell.tool) == CellKind::kFood) {
+      for (Recipe& recipe : food::food_recipes()) shipped.push_back(std::move(recipe));
+    }
+    for (const Recipe& recipe : shipped) {
       if (!fresh && (!fits(recipe) || s.recipe_by_name(recipe.name))) continue;
       s.save_recipe(recipe);
       ++added;

@@ -1,7 +1,7 @@
-// Food recipes in a running server: a new database does not get them (the
-// server does not run a food cell yet), the catalogue keeps one a client
-// posts like any other, and a meat or PCB cell refuses to select or start
-// one with its 409.
+// Food recipes in a running server: a new meat or PCB database does not get
+// them (a food cell's does: food_routes_test), the catalogue keeps one a
+// client posts like any other, and a meat or PCB cell refuses to select or
+// start one with its 409.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

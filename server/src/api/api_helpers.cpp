@@ -13,6 +13,7 @@ Router api_router(ApiServices& services) {
   add_cell_routes(router, services);
   add_recipe_routes(router, services);
   add_trial_routes(router, services);
+  add_food_routes(router, services);
   add_admin_routes(router, services);
   add_oee_routes(router, services);
   return router;

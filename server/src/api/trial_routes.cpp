@@ -19,7 +19,7 @@ constexpr int kDefaultPage = 100;
 
 /// The cell kinds a trial or a stats row can be of.
 const std::vector<std::string>& kinds() {
-  static const std::vector<std::string> values = {"meat", "pcb"};
+  static const std::vector<std::string> values = {"meat", "pcb", "food"};
   return values;
 }
 
@@ -117,6 +117,40 @@ json smart_cup_json(const db::StoredSmartCup& stored) {
           {"chambers", {{"t_s", times}, {"vacuum_pa", vacuum}}}};
 }
 
+json food_vector_json(const FoodVector& v) {
+  return {{"origin_m", xy(v.origin_m)}, {"angle_rad", number(v.angle_rad)}};
+}
+
+/// The food part of a trial: SI units, the belt plane (the vectors at the
+/// capture, the executed grasp at the pick).
+json food_json(const FoodTrialRecord& f) {
+  json fingers = json::array();
+  for (const FoodFingerRecord& k : f.fingers) {
+    fingers.push_back({{"reach_m", number(k.reach_m)},
+                       {"d_r_m", number(k.d_r_m)},
+                       {"dtheta_c_rad", number(k.dtheta_c_rad)}});
+  }
+  json thresholds;
+  if (f.threshold_lower && f.threshold_upper)
+    thresholds = json::array({*f.threshold_lower, *f.threshold_upper});
+  return {{"product", f.product},
+          {"product_index", f.product_index},
+          {"capture_t_s", number(f.capture_t_s)},
+          {"pick_t_s", number(f.pick_t_s)},
+          {"size_deviation", number(f.size_deviation)},
+          {"inertia", food_vector_json(f.inertia)},
+          {"grasp_planned", food_vector_json(f.grasp_planned)},
+          {"grasp_executed", food_vector_json(f.grasp_executed)},
+          {"force_n", xy(f.force_n)},
+          {"moment_nm", number(f.moment_nm)},
+          {"risk_index", number(f.risk_index)},
+          {"presence", f.presence},
+          {"end", f.transition_end},
+          {"reason", f.reason},
+          {"fingers", fingers},
+          {"thresholds", thresholds}};
+}
+
 json events_json(const std::vector<PhaseMarker>& markers) {
   json events = json::array();
   for (const PhaseMarker& m : markers) {
@@ -183,6 +217,7 @@ json trial_detail_json(const db::TrialDetail& detail, bool with_traces) {
   out["traces"] = traces;
   out["released_attempts"] = released;
   if (detail.smart_cup) out["smart_cup"] = smart_cup_json(*detail.smart_cup);
+  if (detail.food) out["food"] = food_json(*detail.food);
   if (!with_traces) {
     // What a plant keeps per trial: the traces stay in the cell's own store.
     out.erase("traces");

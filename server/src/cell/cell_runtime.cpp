@@ -8,6 +8,7 @@
 #include "pickcell/core/utc_time.hpp"
 #include "pickcell/drivers/device_settings.hpp"
 #include "pickcell/server/cell/device_factory.hpp"
+#include "pickcell/server/cell/food_trial_source.hpp"
 #include "pickcell/server/cell/meat_trial_source.hpp"
 #include "pickcell/server/cell/pcb_port_trial_source.hpp"
 #include "pickcell/server/cell/pcb_trial_source.hpp"
@@ -21,7 +22,8 @@ namespace {
 std::unique_ptr<TrialSource> source_for(const CellRuntimeOptions& o,
                                         BoundedQueue<VacuumSample>& vacuum,
                                         BoundedQueue<pcb::ChamberSample>& chambers,
-                                        BoundedQueue<StreamEvent>& events) {
+                                        BoundedQueue<StreamEvent>& events, db::TrialWriter& writer,
+                                        std::shared_ptr<FoodLiveView>& food_live) {
   if (!fits(o.tool, o.station)) {
     throw InvalidInput("a " + std::string(to_string(o.tool)) + " cannot work over a " +
                            std::string(to_string(o.station)),
@@ -43,10 +45,18 @@ std::unique_ptr<TrialSource> source_for(const CellRuntimeOptions& o,
       return std::make_unique<PcbTrialSource>(o.seed, o.speed, o.station,
                                               PcbLiveQueues{chambers, events});
     case CellKind::kFood:
-      // The food cell runs in `pickcell sim` only, for now: no trial source
-      // of its kind in the server yet.
-      throw InvalidInput("the server runs no food cell yet; pickcell sim runs its recipes",
-                         "/cell");
+      // No real food device exists (no three-finger gripper, food camera or
+      // belt driver): a config naming one is refused rather than half run.
+      if (devices.any_real()) {
+        throw InvalidInput(
+            "the food cell runs on the simulated cell only: pickcell has no driver for a "
+            "three-finger gripper, a food camera or a food belt; set every drivers entry to sim",
+            "/drivers");
+      }
+      food_live = std::make_shared<FoodLiveView>();
+      return std::make_unique<FoodTrialSource>(
+          o.seed, o.speed, events, food_live,
+          [&writer](db::FoodUnpicked product) { writer.on_food_unpicked(std::move(product)); });
   }
   throw InvalidInput("no cell of that kind", "/cell");
 }
@@ -70,7 +80,7 @@ CellRuntime::CellRuntime(CellRuntimeOptions options)
   writer_.record_state(PackmlState::kIdle, utc_now());
   packml_.on_state_change(
       [this](PackmlState state, const std::string& at) { writer_.record_state(state, at); });
-  auto source = source_for(options_, live_samples_, live_chambers_, events_);
+  auto source = source_for(options_, live_samples_, live_chambers_, events_, writer_, food_live_);
   simulated_ = source->simulated();
   // Real devices run in real time, whatever the sim speed says.
   if (!simulated_) options_.speed = 1.0;

@@ -11,8 +11,8 @@ namespace pickcell::server {
 using json = nlohmann::json;
 
 const std::set<std::string>& stream_topics() {
-  static const std::set<std::string> topics = {"vacuum", "phase",    "trial",   "state",
-                                               "alarm",  "chambers", "attempt", "capture"};
+  static const std::set<std::string> topics = {"vacuum",   "phase",   "trial",   "state", "alarm",
+                                               "chambers", "attempt", "capture", "food"};
   return topics;
 }
 

@@ -1,11 +1,12 @@
 // The Run page: pick a recipe, start and command cycles, and watch the cell
 // live: the phase, progress and outcomes, and what the cell's kind measures
-// (the piston cups' vacuum traces and gauges, or the smart cup's chambers and
-// its attempts on the board).
+// (the piston cups' vacuum traces and gauges, the smart cup's chambers and
+// its attempts on the board, or the food cell's camera frame and grasp).
 
 import { api } from "./api.js";
 import { allow, el, outcomeChip } from "./dom.js";
 import { banner } from "./main.js";
+import { FoodLive } from "./food_live.js";
 import { MeatLive } from "./meat_live.js";
 import { SmartCupLive } from "./smart_cup_live.js";
 import { Stream } from "./stream.js";
@@ -32,7 +33,7 @@ export async function renderRun(view, session) {
     api("GET", "/trials?limit=12"),
   ]);
   let cell = cellInitial;
-  const Live = cell.kind === "pcb" ? SmartCupLive : MeatLive;
+  const Live = cell.kind === "pcb" ? SmartCupLive : cell.kind === "food" ? FoodLive : MeatLive;
   const recipes = recipeList.recipes.filter((r) => forCell(cell, r));
 
   // Controls.

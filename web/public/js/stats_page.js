@@ -1,9 +1,11 @@
 // The Statistics page: the failure-rate table in the shape of the meat paper's
 // Table I, per strategy and per recipe, with 95 % Wilson intervals, a stacked
-// bar chart of the same, over a chosen range of days.
+// bar chart of the same, over a chosen range of days; for the food cell, the
+// failure rate against the measured size deviation, in bins with their counts.
 
 import { api } from "./api.js";
 import { el, svg } from "./dom.js";
+import { foodDeviationSection } from "./food_stats.js";
 import { oeeSection } from "./oee_section.js";
 
 const classes = [["FL", "#b3261e"], ["FM", "#b35c00"], ["FML", "#6b3fa0"]];
@@ -64,7 +66,7 @@ function attemptsTable(label, groups) {
 export async function renderStats(view) {
   const from = el("input", { id: "stats-from", type: "date" });
   const to = el("input", { id: "stats-to", type: "date" });
-  const kind = el("select", { id: "stats-kind" }, ["", "meat", "pcb"].map((k) => el("option", { value: k }, k || "any")));
+  const kind = el("select", { id: "stats-kind" }, ["", "meat", "pcb", "food"].map((k) => el("option", { value: k }, k || "any")));
   const content = el("div");
   view.append(el("section", { class: "card", "aria-labelledby": "stats-title" },
     el("h2", { id: "stats-title" }, "Failure rates (Table I)"),
@@ -74,7 +76,8 @@ export async function renderStats(view) {
       el("div", {}, el("label", { for: "stats-kind" }, "Cell"), kind)),
     content));
   const oee = oeeSection(() => ({ from: from.value, to: to.value }));
-  view.append(oee.card);
+  const food = foodDeviationSection();
+  view.append(food.card, oee.card);
   const load = async () => {
     const query = new URLSearchParams();
     if (from.value) query.set("from", from.value);
@@ -95,5 +98,5 @@ export async function renderStats(view) {
   };
   for (const control of [from, to, kind]) control.addEventListener("change", load);
   for (const control of [from, to]) control.addEventListener("change", oee.load);
-  await Promise.all([load(), oee.load()]);
+  await Promise.all([load(), oee.load(), food.load()]);
 }

@@ -39,6 +39,7 @@ void add_cell_routes(Router& router, ApiServices& services);     // cell, cycles
 void add_recipe_routes(Router& router, ApiServices& services);
 void add_trial_routes(Router& router, ApiServices& services);  // trials, csv, stats
 void add_admin_routes(Router& router, ApiServices& services);  // users, tokens, audit
+void add_food_routes(Router& router, ApiServices& services);   // the food cell's live view, stats
 void add_oee_routes(Router& router, ApiServices& services);    // oee, packtags (issue 14)
 
 /// The whole table.

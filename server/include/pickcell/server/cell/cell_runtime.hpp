@@ -31,6 +31,8 @@ struct DeviceSettings;
 
 namespace pickcell::server {
 
+class FoodLiveView;  // food_trial_source.hpp
+
 struct CellRuntimeOptions {
   std::filesystem::path db;
   double speed = 1.0;  ///< sim time per wall time; 0 = as fast as possible
@@ -101,6 +103,8 @@ class CellRuntime {
   std::vector<TrialStart> recent_trial_starts() const;
   /// Phase events, state changes, alarms and stored trial results, for the stream.
   BoundedQueue<StreamEvent>& events() { return events_; }
+  /// A food cell's latest frame and rate for the console; null for other kinds.
+  std::shared_ptr<const FoodLiveView> food_live() const { return food_live_; }
 
  private:
   /// Throws StateError unless the recipe is for this cell's tool and station.
@@ -119,7 +123,8 @@ class CellRuntime {
   std::optional<std::chrono::steady_clock::time_point> last_poll_;
   std::int64_t outbox_refused_ = 0;  ///< as last seen by poll()
   LatencySummary plan_latency_;
-  std::unique_ptr<CycleWorker> worker_;  ///< last: its thread uses all the above
+  std::shared_ptr<FoodLiveView> food_live_;  ///< a food cell's; shared with its source
+  std::unique_ptr<CycleWorker> worker_;      ///< last: its thread uses all the above
 };
 
 }  // namespace pickcell::server
