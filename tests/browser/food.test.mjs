@@ -44,7 +44,7 @@ test("an operator runs the burger recipe and sees the camera frame, the vectors 
     const options = await page.getByLabel("Recipe").locator("option").allTextContents();
     assert.ok(options.some((o) => o.startsWith("burger-belt-one")), options.join(", "));
     assert.ok(!options.some((o) => o.startsWith("belly") || o.startsWith("pcb-")), "only the food recipes");
-    assert.match(await page.locator(".facts").first().textContent(), /food: three_finger over belt/);
+    assert.match(await page.locator("section[aria-labelledby=state-title] .facts").textContent(), /food: three_finger over belt/);
   });
   await t.test("run 6 trials: the frame, each product's vectors, the fingers and the counts", async () => {
     await page.getByLabel("Recipe").selectOption({ label: "burger-belt-one (v1)" });

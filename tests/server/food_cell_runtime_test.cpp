@@ -48,6 +48,7 @@ class FoodCellRuntime : public test::TempDirTest {
     return false;
   }
   /// The sim's record of the cell's first block, as the source draws it.
+  /// (Block 0's products are numbered from 0 by the cell too.)
   sim::food::FoodBatchRun first_block(const Recipe& recipe) {
     BoundedQueue<server::StreamEvent> events(16);
     server::FoodTrialSource source(options().seed, 0.0, events, nullptr, nullptr);
@@ -106,6 +107,7 @@ TEST_F(FoodCellRuntime, PickedProductsAreTrialsEqualToTheSimsRecord) {
   EXPECT_EQ(counts.rejected_risk, rejected_risk);
   EXPECT_EQ(counts.missed, missed);
 
+  int with_bounds = 0;
   const db::TrialPage page = store.list_trials({}, std::nullopt, 1000);
   ASSERT_EQ(page.trials.size(), static_cast<std::size_t>(kTrials));
   for (const db::TrialSummary& summary : page.trials) {
@@ -131,9 +133,14 @@ TEST_F(FoodCellRuntime, PickedProductsAreTrialsEqualToTheSimsRecord) {
     EXPECT_EQ(f.transition_end, sim::food::to_string(sim.transition.end));
     for (std::size_t k = 0; k < 3; ++k)
       EXPECT_DOUBLE_EQ(f.fingers[k].d_r_m, sim.transition.grasp.fingers[k].d_r_m);
-    ASSERT_TRUE(f.threshold_lower && f.threshold_upper);
-    EXPECT_LT(*f.threshold_lower, *f.threshold_upper);
+    // A trial whose frame was rendered (the first product's always is) keeps its bounds.
+    EXPECT_EQ(f.threshold_lower.has_value(), f.threshold_upper.has_value());
+    if (f.threshold_lower) {
+      ++with_bounds;
+      EXPECT_LT(*f.threshold_lower, *f.threshold_upper);
+    }
   }
+  EXPECT_GE(with_bounds, 1);
 }
 
 TEST_F(FoodCellRuntime, TheCountsAndTheProductStreamSurviveARestart) {

@@ -58,8 +58,11 @@ TEST_F(FoodCellServer, TrialDocumentsCarryTheFoodSection) {
     EXPECT_GE(f["risk_index"].get<double>(), 0.0);
     ASSERT_EQ(f["fingers"].size(), 3u);
     EXPECT_TRUE(f["fingers"][0]["d_r_m"].is_number());
-    ASSERT_EQ(f["thresholds"].size(), 2u);
-    EXPECT_LT(f["thresholds"][0].get<int>(), f["thresholds"][1].get<int>());
+    // Bounds where the trial's frame was rendered (at most 5 frames a second), else null.
+    if (!f["thresholds"].is_null()) {
+      ASSERT_EQ(f["thresholds"].size(), 2u);
+      EXPECT_LT(f["thresholds"][0].get<int>(), f["thresholds"][1].get<int>());
+    }
   }
   // The MQTT trial record is the same document without traces: it keeps the section.
   db::TrialStore store(config_.db);

@@ -37,7 +37,7 @@ json vector_json(const food::PlanarVector& v) {
 
 void FoodLiveView::publish(std::shared_ptr<const FoodFrame> frame, double products_per_min) {
   std::lock_guard lock(mutex_);
-  latest_ = std::move(frame);
+  if (frame) latest_ = std::move(frame);
   products_per_min_ = products_per_min;
 }
 
@@ -133,6 +133,10 @@ const sim::food::FoodTrial& FoodTrialSource::next_product(const Recipe& recipe) 
 
 std::shared_ptr<FoodFrame> FoodTrialSource::capture(const Recipe& recipe,
                                                     const sim::food::FoodTrial& product) {
+  const auto now = std::chrono::steady_clock::now();
+  if (last_frame_ && std::chrono::duration<double>(now - *last_frame_).count() < frame_period_s_)
+    return nullptr;
+  last_frame_ = now;
   auto frame = std::make_shared<FoodFrame>();
   frame->product = products_;
   frame->fate = std::string(sim::food::to_string(product.fate));
@@ -205,15 +209,16 @@ CycleSummary FoodTrialSource::run(const Recipe& recipe, int trials, std::uint64_
     const double done_s =
         std::max(cell_time_s_, picked ? block_base_s_ + product.pick_t_s : capture_s);
     std::shared_ptr<FoodFrame> frame = capture(recipe, product);
-    ++products_;
-    json event = {{"product", frame->product},
-                  {"fate", frame->fate},
+    const std::uint64_t arrival = products_++;
+    json event = {{"product", arrival},
+                  {"fate", std::string(sim::food::to_string(product.fate))},
+                  {"frame", frame != nullptr},
                   {"size_deviation", product.size_deviation},
                   {"inertia", vector_json(product.inertia_measured)},
                   {"grasp_planned", vector_json(product.grasp_planned)}};
     if (picked) {
       const std::uint64_t index = summary.next_index++;
-      frame->trial = index;
+      if (frame) frame->trial = index;
       observer.on_trial_begin(index, capture_s);
       observer.on_phase(index, {Phase::kCapture, capture_s, capture_s, 1});
       pacer.pace(done_s);
@@ -226,7 +231,8 @@ CycleSummary FoodTrialSource::run(const Recipe& recipe, int trials, std::uint64_
       record.phases.push_back({Phase::kCapture, capture_s, capture_s, 1});
       record.phases.push_back({Phase::kAttach, done_s, done_s, 1});
       record.food = food_trial_record(product, recipe.food.product);
-      if (!frame->vision_failed) {
+      record.food->product_index = static_cast<int>(arrival);
+      if (frame && !frame->vision_failed) {
         record.food->threshold_lower = frame->vision.bounds.lower;
         record.food->threshold_upper = frame->vision.bounds.upper;
       }
@@ -247,7 +253,7 @@ CycleSummary FoodTrialSource::run(const Recipe& recipe, int trials, std::uint64_
       db::FoodUnpicked unpicked;
       unpicked.recipe = recipe.name;
       unpicked.product = std::string(food::to_string(recipe.food.product));
-      unpicked.product_index = static_cast<int>(frame->product);
+      unpicked.product_index = static_cast<int>(arrival);
       unpicked.fate = product.fate == sim::food::FoodFate::kMissed ? db::FoodUnpickedFate::kMissed
                       : product.fate == sim::food::FoodFate::kRejectedRisk
                           ? db::FoodUnpickedFate::kRejectedRisk
@@ -258,7 +264,7 @@ CycleSummary FoodTrialSource::run(const Recipe& recipe, int trials, std::uint64_
     const double elapsed_s = cell_time_s_ - session_start_s_;
     const double per_min = elapsed_s > 0.0 ? 60.0 * static_cast<double>(picked_) / elapsed_s : 0.0;
     event["products_per_min"] = per_min;
-    if (live_) live_->publish(std::move(frame), per_min);
+    if (live_) live_->publish(std::move(frame), per_min);  // a null frame keeps the last one
     events_.push({"food", std::move(event)});
     if (abort_) return ended(CycleEnd::kAborted);
     if (stop_) return ended(CycleEnd::kStopped);

@@ -60,10 +60,10 @@ export class FoodLive {
     this.main = el("section", { class: "card", "aria-labelledby": "camera-title" },
       el("h2", { id: "camera-title" }, "Camera, binary overlay"),
       el("div", { class: "food-frame" }, this.image, this.overlay),
-      el("p", { class: "hint" }, el("span", { class: "legend-swatch", style: "background:#1f5fbf" }), "inertia vector V_I ",
-        el("span", { class: "legend-swatch", style: "background:#b35c00" }), "grasp vector V_g ",
-        el("span", { class: "legend-swatch", style: "background:#6b3fa0" }), "grasp ring r0 ",
-        el("span", { class: "legend-swatch", style: "background:#1e7b34" }), "fingers"));
+      el("p", { class: "hint" }, el("span", { class: "legend-swatch swatch-inertia" }), "inertia vector V_I ",
+        el("span", { class: "legend-swatch swatch-grasp" }), "grasp vector V_g ",
+        el("span", { class: "legend-swatch swatch-ring" }), "grasp ring r0 ",
+        el("span", { class: "legend-swatch swatch-finger" }), "fingers"));
     this.facts = el("dl", { class: "facts", id: "food-facts" });
     this.fingers = el("tbody");
     this.side = el("section", { class: "card", "aria-labelledby": "grasp-title" },

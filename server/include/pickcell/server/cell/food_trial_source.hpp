@@ -3,18 +3,24 @@
 // blocks of `run_food_batch_trials` (the sim's full record of each product),
 // one after another in cell time, paced to the runtime's speed. Each product
 // is the camera's frame at its capture (rendered, and thresholded by the
-// product finder: the bounds go with the trial); a picked product is a trial
+// product finder: the bounds go with the trial), at most one frame per
+// `frame_period_s` of wall time (rendering a frame costs tens of ms, the
+// rest of a product well under one: a cell at --speed max must not wait on
+// pictures; the sim's vision measures from the outline, so the trial's
+// vectors do not depend on it); a picked product is a trial
 // (S when the presence sensor sees it after the lift, else FL), a rejected or
 // missed one is counted through `on_unpicked` and is no trial. Hold, stop and
 // abort act between products. Real food devices do not exist: the runtime
 // refuses a food cell with any.
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <mutex>
 #include <opencv2/core.hpp>
+#include <optional>
 
 #include "pickcell/core/cycle/bounded_queue.hpp"
 #include "pickcell/core/food/product_finder.hpp"
@@ -70,11 +76,17 @@ class FoodTrialSource final : public TrialSource {
   /// Products of block b are the seeded batch `batch_options(b)`.
   static constexpr int kBlockProducts = 200;
 
+  /// The console's refresh is 0.4 s: five frames a second are plenty.
+  static constexpr double kFramePeriod_s = 0.2;
+
   using Unpicked = std::function<void(db::FoodUnpicked)>;
+  /// `frame_period_s`: the least wall time between two rendered frames (0: every product).
   FoodTrialSource(std::uint64_t seed, double speed, BoundedQueue<StreamEvent>& events,
-                  std::shared_ptr<FoodLiveView> live, Unpicked on_unpicked)
+                  std::shared_ptr<FoodLiveView> live, Unpicked on_unpicked,
+                  double frame_period_s = kFramePeriod_s)
       : seed_(seed),
         speed_(speed),
+        frame_period_s_(frame_period_s),
         events_(events),
         live_(std::move(live)),
         on_unpicked_(std::move(on_unpicked)) {}
@@ -97,10 +109,14 @@ class FoodTrialSource final : public TrialSource {
  private:
   /// The next product, drawing a new block when the last is used up.
   const sim::food::FoodTrial& next_product(const Recipe& recipe);
+  /// The product's frame, or null when the last one was rendered too recently.
   std::shared_ptr<FoodFrame> capture(const Recipe& recipe, const sim::food::FoodTrial& product);
 
   std::uint64_t seed_;
   double speed_;
+  double frame_period_s_;
+  /// When the last frame was rendered (wall time); none yet at first.
+  std::optional<std::chrono::steady_clock::time_point> last_frame_;
   BoundedQueue<StreamEvent>& events_;
   std::shared_ptr<FoodLiveView> live_;
   Unpicked on_unpicked_;
