@@ -85,6 +85,17 @@ test("an operator runs the burger recipe and sees the camera frame, the vectors 
       assert.equal(await page.locator("#food-force").textContent(), "–");
     }
   });
+  await t.test("a stored food trial shows its vectors, imbalance and fingers", async () => {
+    const login = await fetch(`${base}/api/v1/login`, { method: "POST", headers: { "Content-Type": "application/json" },
+      body: JSON.stringify({ username: "admin", password }) });
+    const cookie = login.headers.get("set-cookie").split(";")[0];
+    const list = await (await fetch(`${base}/api/v1/trials?kind=food&limit=10`, { headers: { Cookie: cookie } })).json();
+    assert.equal(list.trials.length, 6);
+    await page.goto(`${base}/#/trials/${list.trials[0].id}`);
+    await page.locator("#trial-food").waitFor();
+    assert.match(await page.locator("#trial-food .facts").textContent(), /Inertia vector V_I\(-?\d+\.\d, -?\d+\.\d\) mm at/);
+    assert.equal(await page.getByRole("table", { name: "Fingers" }).locator("tbody tr").count(), 3);
+  });
   await t.test("the statistics show failure against size deviation", async () => {
     await page.getByRole("link", { name: "Statistics" }).click();
     await page.getByRole("img", { name: "Failure rate against measured size deviation" }).waitFor();

@@ -182,8 +182,8 @@ CommandRunner add_stats_command(CLI::App& app) {
   stats->add_option("--db", options->db, "SQLite trial database")->required();
   stats->add_option("--group-by", options->group_by, "strategy, recipe, product, day or kind")
       ->check(CLI::IsMember({"strategy", "recipe", "product", "day", "kind"}));
-  stats->add_option("--kind", options->kind, "Only the trials of one cell kind: meat or pcb")
-      ->check(CLI::IsMember({"meat", "pcb"}));
+  stats->add_option("--kind", options->kind, "Only the trials of one cell kind: meat, pcb or food")
+      ->check(CLI::IsMember({"meat", "pcb", "food"}));
   stats->add_flag("--json", options->json, "Print JSON");
   return [options] { return run_stats(*options); };
 }

@@ -145,3 +145,26 @@ export class FoodLive {
     if (this.timer) clearTimeout(this.timer);
   }
 }
+
+/// A stored food trial's section (GET /trials/{id}'s `food`), for the Trials page.
+export function foodTrialDetail(f) {
+  const vec = (v) => `(${fmt(v.origin_m[0] * 1000, 1)}, ${fmt(v.origin_m[1] * 1000, 1)}) mm at ${fmt(v.angle_rad * 180 / Math.PI, 1)}°`;
+  const rows = {
+    Product: `${f.product} #${f.product_index}`,
+    "Size deviation": `${fmt(100 * f.size_deviation, 1)} %`,
+    "Inertia vector V_I": vec(f.inertia),
+    "Grasp vector, planned": vec(f.grasp_planned),
+    "Grasp, executed": vec(f.grasp_executed),
+    "Imbalance F": `(${fmt(f.force_n[0], 2)}, ${fmt(f.force_n[1], 2)}) N`,
+    "Moment M": `${fmt(f.moment_nm * 1000, 1)} N·mm`,
+    Risk: fmt(f.risk_index, 2),
+    Presence: `${f.presence ? "held" : "not held"} (${f.end.replace(/_/g, " ")})${f.reason ? `: ${f.reason}` : ""}`,
+    "Grey bounds": f.thresholds ? `${f.thresholds[0]}–${f.thresholds[1]}` : "– (frame not rendered)",
+  };
+  return el("div", { id: "trial-food" },
+    el("dl", { class: "facts" }, Object.entries(rows).flatMap(([k, v]) => [el("dt", {}, k), el("dd", {}, v)])),
+    el("table", { "aria-label": "Fingers" },
+      el("thead", {}, el("tr", {}, ["Finger", "Reach (mm)", "d_r (mm)", "dθc (°)"].map((h) => el("th", {}, h)))),
+      el("tbody", {}, f.fingers.map((k, i) => el("tr", {}, el("td", {}, i + 1), el("td", { class: "num" }, fmt(k.reach_m * 1000, 1)),
+        el("td", { class: "num" }, fmt(k.d_r_m * 1000, 1)), el("td", { class: "num" }, fmt(k.dtheta_c_rad * 180 / Math.PI, 1)))))));
+}

@@ -5,6 +5,7 @@
 import { api } from "./api.js";
 import { attemptSummary, boardTopView } from "./board_view.js";
 import { el, fmt, outcomeChip } from "./dom.js";
+import { foodTrialDetail } from "./food_live.js";
 import { planTopView } from "./plan_view.js";
 import { TraceChart, chamberAxis, chamberSeries, chamberThresholds, recipeThresholds } from "./trace_chart.js";
 
@@ -64,7 +65,7 @@ export async function renderTrials(view, session, [selectedId]) {
   const input = (id, label, node) => el("div", {}, el("label", { for: id }, label), node);
   const from = el("input", { id: "filter-from", type: "date" });
   const to = el("input", { id: "filter-to", type: "date" });
-  const kind = el("select", { id: "filter-kind" }, ["", "meat", "pcb"].map((s) => el("option", { value: s }, s || "any")));
+  const kind = el("select", { id: "filter-kind" }, ["", "meat", "pcb", "food"].map((s) => el("option", { value: s }, s || "any")));
   const recipe = el("select", { id: "filter-recipe" }, el("option", { value: "" }, "any"),
     recipes.map((r) => el("option", { value: r.name }, r.name)));
   const strategy = el("select", { id: "filter-strategy" }, ["", ...kStrategies].map((s) => el("option", { value: s }, s || "any")));
@@ -133,6 +134,11 @@ export async function renderTrials(view, session, [selectedId]) {
     return () => {};
   }
   const t = await api("GET", `/trials/${selectedId}`);
+  if (t.food) {
+    detail.append(el("h2", { id: "trial-title" }, `Trial ${t.id} `, t.outcome ? outcomeChip(t.outcome) : t.state),
+      el("p", {}, el("strong", {}, "Classification: "), t.reason || "–"), foodTrialDetail(t.food));
+    return () => {};
+  }
   if (t.smart_cup) {
     const { node, chart } = smartCupDetail(t);
     detail.append(el("h2", { id: "trial-title" }, `Trial ${t.id} `, t.outcome ? outcomeChip(t.outcome) : t.state),
