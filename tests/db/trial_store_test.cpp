@@ -224,10 +224,10 @@ TEST_F(TrialStoreTest, OlderSchemaVersionsAreUpgradedAndNewerRefused) {
   }
   EXPECT_EQ(db::TrialStore(path("v8.db")).schema_version(), db::kSchemaVersion);
   {
-    SQLite::Database raw(path("v11.db").string(), SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
-    raw.exec("PRAGMA user_version = 11");
+    SQLite::Database raw(path("newer.db").string(), SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
+    raw.exec("PRAGMA user_version = " + std::to_string(db::kSchemaVersion + 1));
   }
-  EXPECT_THROW(db::TrialStore store(path("v11.db")), InvalidInput);
+  EXPECT_THROW(db::TrialStore store(path("newer.db")), InvalidInput);
 }
 
 TEST_F(TrialStoreTest, VersionEightTrialsMigrateWithOneAttempt) {
