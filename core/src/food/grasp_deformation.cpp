@@ -60,7 +60,13 @@ double closed_radius(std::array<double, 3> reach, double k, double drive_n) {
   return reach[2];
 }
 
-constexpr double kHalfWindow_m = 0.0015;
+// The fingertip is a rubber pad about 10 mm wide: pressed into the product
+// it conforms to the edge under it and pushes along the mean of the normals
+// it covers, so a rough edge's lumps smaller than the pad (a cut fillet's
+// fibres, a crumb) do not turn the contact, while a curve or a corner
+// larger than it does. (A 1.5 mm window felt every pixel step and lump as a
+// turn of the contact normal.)
+constexpr double kHalfWindow_m = 0.005;
 
 }  // namespace
 

@@ -38,11 +38,15 @@ TransitionResult run(const Scene& s) {
   return simulate_transition(s.outline, s.grasp, s.params.gripper, s.params.mechanics, s.body);
 }
 
-TEST(GraspTransition, TheStandardBurgerIsBalancedAtOnceAndHeld) {
+TEST(GraspTransition, TheStandardBurgerBarelyMovesAndIsHeld) {
+  // The fixed vector's fingers reach the standard burger at one radius; the
+  // side tips' compliant contacts push a little off their axes, so it settles
+  // about a tenth of a millimetre over, against a 7% narrow burger's three.
   const TransitionResult r = run(burger(0.0));
   EXPECT_EQ(r.end, TransitionEnd::kHeld) << r.reason;
   EXPECT_TRUE(r.presence());
-  EXPECT_LT(r.peak_shift_m.norm(), 1e-5);
+  EXPECT_LT(r.peak_shift_m.norm(), 0.3e-3);
+  EXPECT_LT(r.peak_shift_m.norm(), 0.5 * run(burger(-0.07)).peak_shift_m.norm());
   EXPECT_GT(r.lift_capacity_n, r.lift_load_n);
 }
 
@@ -60,15 +64,17 @@ TEST(GraspTransition, AnImbalanceShiftsTheProductBeyondWhatTheBeltHolds) {
 
 TEST(GraspTransition, WhereTheSurfaceIsSlipperyTheSideFingersSlideOff) {
   // 7% narrow: the fixed vector puts the side fingers where the outline
-  // turns away, about 33° off their axes: within the gripper's 39° cone, but
-  // not where the product's surface is slippery (μ 0.45: 24°).
+  // turns away, about 33° off their axes. Their compliant contacts take
+  // (k_t/k_n) tan 33° ≈ 0.3 of their normal load across, and the product's
+  // shift under the stuck tips adds to it: a surface as slippery as μ 0.35
+  // there lets go, the rubber's 0.8 holds.
   Scene s = burger(-0.07);
-  s.body.contact_friction = {0.8, 0.45, 0.45};
+  s.body.contact_friction = {0.8, 0.35, 0.35};
   const TransitionResult r = run(s);
   EXPECT_EQ(r.end, TransitionEnd::kSlippedOut) << r.reason;
   EXPECT_FALSE(r.presence());
   EXPECT_GT(std::max(r.peak_friction_use[1], r.peak_friction_use[2]), 1.0);
-  s.body.contact_friction = {1.5, 1.5, 1.5};
+  s.body.contact_friction = {0.8, 0.8, 0.8};
   EXPECT_EQ(run(s).end, TransitionEnd::kHeld);
 }
 

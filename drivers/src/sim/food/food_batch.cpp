@@ -140,8 +140,14 @@ FoodBatchRun run_food_batch_trials(const FoodCellParams& params, const FoodBatch
     // robot put them: the predicted travel, the encoder's error, the arm's.
     const double travel = pick.pick_m.x() - tracked[k].at_capture_m.x();
     FoodItem at_pick = a.item;
-    at_pick.at_m =
-        predict_on_belt(a.item.at_m, along, travel * (1.0 + e.belt_travel_sd * unit(rng)));
+    // The travel the encoder gives: two latched counts (each within half a
+    // count), the capture latched a little late or early, and the belt's
+    // uncalibrated stretch.
+    const double count_error_m = e.belt_count_m * ((uniform(rng) - 0.5) - (uniform(rng) - 0.5));
+    const double latch_error_m = params.belt_speed_m_per_s * e.capture_latch_sd_s * unit(rng);
+    at_pick.at_m = predict_on_belt(
+        a.item.at_m, along,
+        travel * (1.0 + e.belt_travel_sd * unit(rng)) + count_error_m + latch_error_m);
     const PlanarVector executed = moved(
         a.grasp_planned, Vec2(travel, 0.0) + e.repeatability_sd_m * Vec2(unit(rng), unit(rng)));
     a.pick_t_s = pick.pick_s;

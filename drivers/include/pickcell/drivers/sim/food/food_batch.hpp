@@ -24,14 +24,29 @@ namespace pickcell::sim::food {
 
 using pickcell::food::FoodCellParams;
 
-/// The cell's error budget on where things are (1 sd each): the vision's
-/// centroid and axis from a 1.5 px/mm image, the belt's travel from its
-/// encoder, the Adept One's repeatability.
+/// The cell's error budget on where things are (1 sd each, except the
+/// encoder's count, which is a quantum). Each term is what a plant's own part
+/// gives, not a share fitted to a failure rate:
+/// - the vision: the centroid and axis that product_finder measures on the
+///   sim's own 1.5 px/mm frames are within 0.04 mm and 0.05° of the truth
+///   (measured over 100 burgers under either lighting); the camera-to-belt
+///   transform adds its fit's residual, about 0.1 mm over the belt plane;
+/// - the belt: the travel between the capture and the pick is a difference
+///   of two encoder counts, each latched to within half a count (the PCB
+///   cell's 2000-pulse encoder on a 50 mm roller: 0.079 mm a count), the
+///   camera's trigger latching the capture count within ~1 ms (0.1 mm at the
+///   belt's 0.1 m/s), and an uncalibrated share of the travel (the belt's
+///   stretch under a varying load: 0.01%). A relative error per trial, as
+///   before (0.05% of 0.5-1 m: 0.3-0.6 mm), is a scale error, which the
+///   belt's calibration takes out, not a trial-to-trial scatter;
+/// - the Adept One's repeatability, ±0.025 mm.
 struct FoodPlacementErrors {
-  double centroid_sd_m = 0.0002;
-  double axis_sd_rad = 0.3 * M_PI / 180.0;
-  double belt_travel_sd = 0.0005;  ///< relative to the travel
+  double centroid_sd_m = 0.0001;
+  double axis_sd_rad = 0.1 * M_PI / 180.0;
+  double belt_travel_sd = 0.0001;  ///< relative to the travel
   double repeatability_sd_m = 0.000025;
+  double belt_count_m = M_PI * 0.05 / 2000.0;  ///< one encoder count of travel
+  double capture_latch_sd_s = 0.001;           ///< the capture's count latched late or early
 };
 
 struct FoodBatchOptions {
@@ -66,7 +81,6 @@ struct FoodTrial {
   TransitionResult transition;                  ///< strike, transition, lift
   bool presence() const { return fate == FoodFate::kPicked && transition.presence(); }
 };
-
 
 struct FoodBatchResult {
   int trials = 0;

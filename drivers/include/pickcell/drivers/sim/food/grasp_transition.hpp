@@ -76,6 +76,10 @@ struct TransitionResult {
   std::array<double, 3> peak_friction_use{0.0, 0.0, 0.0};
   double lift_capacity_n = 0.0;  ///< friction left for the lift
   double lift_load_n = 0.0;      ///< m (g + a_lift)
+  /// The contacts' net force at the strike, before the product moved (the
+  /// static grasp's imbalance with each tip's force split by its compliance).
+  Vec2 strike_force_n = Vec2::Zero();
+  int steps = 0;  ///< of the transition's balance
   std::string reason;
   bool presence() const { return end == TransitionEnd::kHeld; }
 };
