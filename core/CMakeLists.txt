@@ -18,6 +18,7 @@ add_library(pickcell_core
   src/ports/lifecycle.cpp
   src/food/belt_calibration.cpp
   src/food/command_link.cpp
+  src/food/adaptive_grasp.cpp
   src/food/food_cell_params.cpp
   src/food/pick_pipeline.cpp
   src/food/scara_motion.cpp

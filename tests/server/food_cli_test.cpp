@@ -197,7 +197,11 @@ TEST_F(FoodSimCli, PrintsTheBatchsCountsAsJsonTheSameForTheSameSeed) {
   const auto j = nlohmann::json::parse(r.output);
   EXPECT_EQ(j["kind"], "food");
   EXPECT_EQ(j["trials"], 200);
-  const int picked = j["outcomes"]["S"].get<int>() + j["outcomes"]["F"].get<int>();
+  // The food outcomes are the meat and PCB cells' classes: a product the
+  // presence sensor misses after the lift is FL.
+  EXPECT_FALSE(j["outcomes"].contains("F"));
+  EXPECT_EQ(j["grasp"], "fixed");
+  const int picked = j["outcomes"]["S"].get<int>() + j["outcomes"]["FL"].get<int>();
   EXPECT_EQ(picked + j["rejected"].get<int>() + j["missed"].get<int>(), 200);
   EXPECT_GT(j["products_per_min"].get<double>(), 0.0);
   EXPECT_GT(j["comms_share"].get<double>(), 0.0);
@@ -229,10 +233,40 @@ TEST_F(FoodSimCli, ABadFoodRecipeFileExitsWith2AndNamesTheField) {
     const auto adaptive = file("adaptive.json");
     std::ofstream(adaptive) << R"({"name": "y", "tool": "three_finger", "station": "belt",
                                   "food": {"grasp": "adaptive"}})";
-    return test::run_cli("sim --recipe " + adaptive.string() + " --trials 5");
+    return test::run_cli("sim --recipe " + adaptive.string() + " --trials 5 --json");
   }();
-  EXPECT_EQ(adaptive_file.exit_code, 2);
-  EXPECT_THAT(adaptive_file.output, HasSubstr("adaptive"));
+  EXPECT_EQ(adaptive_file.exit_code, 0) << adaptive_file.output;
+  EXPECT_EQ(nlohmann::json::parse(adaptive_file.output)["grasp"], "adaptive");
+  const CliRun other_grasp = [&] {
+    const auto other = file("other.json");
+    std::ofstream(other) << R"({"name": "z", "tool": "three_finger", "station": "belt",
+                               "food": {"grasp": "wiggle"}})";
+    return test::run_cli("sim --recipe " + other.string() + " --trials 5");
+  }();
+  EXPECT_EQ(other_grasp.exit_code, 2);
+  EXPECT_THAT(other_grasp.output, HasSubstr("grasp"));
+}
+
+// --grasp runs a food recipe with the other grasp: on burgers 10% narrow the
+// adaptive one fails fewer (the batch's own tests say by how much).
+TEST_F(FoodSimCli, TheGraspOverrideRunsTheOtherGraspOnAFoodRecipe) {
+  const auto run = [](const std::string& grasp) {
+    const CliRun r = test::run_cli(
+        "sim --recipe burger-belt-adaptive --trials 300 --seed 1 --width-offset -0.10 --json "
+        "--grasp " +
+        grasp);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return nlohmann::json::parse(r.output);
+  };
+  const auto fixed = run("fixed"), adaptive = run("adaptive");
+  EXPECT_EQ(fixed["grasp"], "fixed");
+  EXPECT_EQ(adaptive["grasp"], "adaptive");
+  // The recipe's 12% limit rejects the same products for either grasp (the
+  // size is measured before the grasp is planned).
+  EXPECT_EQ(adaptive["rejected_size"], fixed["rejected_size"]);
+  EXPECT_LT(adaptive["outcomes"]["FL"].get<int>(), fixed["outcomes"]["FL"].get<int>());
+  EXPECT_EQ(test::run_cli("sim --recipe burger-belt-one --trials 5 --grasp wiggle").exit_code, 2);
+  EXPECT_EQ(test::run_cli("sim --recipe pcb-l1-belt-haptic --trials 1 --grasp fixed").exit_code, 2);
 }
 
 }  // namespace

@@ -18,6 +18,18 @@ Recipe food_recipe(std::string name, FoodProduct product, Handling handling,
   return r;
 }
 
+/// The burger one by one with the adaptive grasp (adaptive_grasp.hpp): it
+/// takes the size deviation out of the imbalance, so the rejection limit is
+/// looser than the paper's 7%. At 12% a batch of burgers 10% narrow fails no
+/// more often than the fixed vector's at 7% and rejects a tenth as many
+/// (food_batch_test; `pickcell sim --recipe burger-belt-adaptive`).
+Recipe adaptive_burgers() {
+  Recipe r = food_recipe("burger-belt-adaptive", FoodProduct::kBurger, Handling::kOneByOne);
+  r.food.grasp = GraspMode::kAdaptive;
+  r.food.reject_size_deviation = 0.12;
+  return r;
+}
+
 }  // namespace
 
 std::vector<Recipe> food_recipes() {
@@ -30,6 +42,7 @@ std::vector<Recipe> food_recipes() {
                   CommandLevel::kPrimitive),
       food_recipe("burger-belt-one-intermediate", FoodProduct::kBurger, Handling::kOneByOne,
                   CommandLevel::kIntermediate),
+      adaptive_burgers(),
   };
 }
 

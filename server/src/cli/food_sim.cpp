@@ -13,7 +13,9 @@ int run_food_sim(const Recipe& recipe, const FoodSimOptions& options) {
   batch.trials = options.trials;
   batch.seed = options.seed;
   batch.size_offset.width_m = options.width_offset;
-  const sim::food::FoodBatchResult r = sim::food::run_food_batch(recipe.food, batch);
+  food::FoodCellParams params = recipe.food;
+  if (!options.grasp.empty()) params.grasp = food::grasp_mode_from_string(options.grasp);
+  const sim::food::FoodBatchResult r = sim::food::run_food_batch(params, batch);
   if (options.json) {
     nlohmann::json failures = nlohmann::json::object();
     for (const auto& [end, n] : r.failures) failures[end] = n;
@@ -22,7 +24,10 @@ int run_food_sim(const Recipe& recipe, const FoodSimOptions& options) {
                                 {"trials", r.trials},
                                 {"seed", options.seed},
                                 {"width_offset", options.width_offset},
-                                {"outcomes", {{"S", r.held}, {"F", r.failed}}},
+                                {"grasp", std::string(food::to_string(params.grasp))},
+                                // The presence sensor checks after the lift: a
+                                // grip never made or lost on the way is FL.
+                                {"outcomes", {{"S", r.held}, {"FL", r.failed}}},
                                 {"failures", failures},
                                 {"rejected", r.rejected()},
                                 {"rejected_size", r.rejected_size},
@@ -38,14 +43,15 @@ int run_food_sim(const Recipe& recipe, const FoodSimOptions& options) {
     std::cout << out.dump(2) << "\n";
     return 0;
   }
-  std::printf("%-30s %6s %6s %6s %9s %8s %7s %9s %7s\n", "recipe", "trials", "S", "F", "F rate",
+  std::printf("%-30s %6s %6s %6s %9s %8s %7s %9s %7s\n", "recipe", "trials", "S", "FL", "FL rate",
               "rejected", "missed", "per min", "comms");
   std::printf("%-30s %6d %6d %6d %8.2f%% %8d %7d %9.1f %6.1f%%\n", recipe.name.c_str(), r.trials,
               r.held, r.failed, 100.0 * r.failure_rate(), r.rejected(), r.missed,
               r.products_per_min, 100.0 * r.comms_share);
   for (const auto& [end, n] : r.failures) std::printf("  failed: %s %d\n", end.c_str(), n);
-  std::printf("mean span %.2f m, mean imbalance %.2f N; outcomes from the presence sensor\n",
-              r.mean_span_m, r.mean_imbalance_n);
+  std::printf(
+      "%s grasp; mean span %.2f m, mean imbalance %.2f N; outcomes from the presence sensor\n",
+      std::string(food::to_string(params.grasp)).c_str(), r.mean_span_m, r.mean_imbalance_n);
   return 0;
 }
 

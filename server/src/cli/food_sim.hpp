@@ -3,6 +3,7 @@
 // the simulated belt, printed as the counts the food paper reports.
 
 #include <cstdint>
+#include <string>
 
 #include "pickcell/core/recipe.hpp"
 
@@ -13,6 +14,8 @@ struct FoodSimOptions {
   std::uint64_t seed = 1;
   bool json = false;
   double width_offset = 0.0;  ///< the products' mean width off the model's (relative)
+  /// "fixed" or "adaptive" instead of the recipe's grasp; empty keeps the recipe's.
+  std::string grasp;
 };
 
 /// Prints the batch; returns the exit code. Throws pickcell::Error for bad input.

@@ -38,6 +38,7 @@ struct SimOptions {
   bool verbose = false;
   bool classify = false;
   double width_offset = 0.0;  ///< food: the products' mean width (short axis) off the model's
+  std::string grasp;          ///< food: "fixed" or "adaptive" over the recipe's
 };
 
 /// The smart cup's trials, each recorded as the cell records it and
@@ -128,11 +129,12 @@ int run_sim(const SimOptions& options) {
             "--classify is for meat recipes; a food trial's outcome is its "
             "presence signal",
             "/classify");
-      return run_food_sim(
-          recipe, FoodSimOptions{options.trials, options.seed, options.json, options.width_offset});
+      return run_food_sim(recipe, FoodSimOptions{options.trials, options.seed, options.json,
+                                                 options.width_offset, options.grasp});
     }
     if (options.width_offset != 0.0)
       throw InvalidInput("--width-offset is for food recipes", "/width_offset");
+    if (!options.grasp.empty()) throw InvalidInput("--grasp is for food recipes", "/grasp");
     if (recipe.kind() == CellKind::kPcb) {
       if (options.classify)
         throw InvalidInput(
@@ -279,6 +281,10 @@ CommandRunner add_sim_command(CLI::App& app) {
                   "Food recipes: the products' mean width off the model's, e.g. 0.07 (the "
                   "paper's burgers with a short axis 7% off)")
       ->check(CLI::Range(-0.3, 0.3));
+  sim->add_option("--grasp", options->grasp,
+                  "Food recipes: fixed (the paper's grasp vector) or adaptive (searched on the "
+                  "measured outline), instead of the recipe's")
+      ->check(CLI::IsMember({"fixed", "adaptive"}));
   return [options] { return run_sim(*options); };
 }
 

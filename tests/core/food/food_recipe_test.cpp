@@ -118,8 +118,8 @@ TEST(FoodRecipe, TheShippedFoodFilesAreTheBuiltInRecipes) {
     EXPECT_EQ(recipe_to_json(file), recipe_to_json(*shipped)) << name;
     ++files;
   }
-  EXPECT_EQ(files, 6);
-  EXPECT_EQ(food::food_recipes().size(), 6u);
+  EXPECT_EQ(files, 7);
+  EXPECT_EQ(food::food_recipes().size(), 7u);
   for (const Recipe& r : food::food_recipes()) {
     EXPECT_EQ(r.kind(), CellKind::kFood);
     EXPECT_FALSE(builtin_recipe(r.name).has_value()) << r.name;
@@ -128,6 +128,12 @@ TEST(FoodRecipe, TheShippedFoodFilesAreTheBuiltInRecipes) {
             food::CommandLevel::kPrimitive);
   EXPECT_EQ(food::food_recipe("burger-belt-two")->food.handling, food::Handling::kTwoByTwo);
   EXPECT_FALSE(food::food_recipe("burger").has_value());
+  const auto adaptive = food::food_recipe("burger-belt-adaptive");
+  ASSERT_TRUE(adaptive.has_value());
+  EXPECT_EQ(adaptive->food.grasp, food::GraspMode::kAdaptive);
+  EXPECT_EQ(food::food_recipe("burger-belt-one")->food.grasp, food::GraspMode::kFixed);
+  EXPECT_GT(adaptive->food.reject_size_deviation,
+            food::food_recipe("burger-belt-one")->food.reject_size_deviation);
 }
 
 }  // namespace

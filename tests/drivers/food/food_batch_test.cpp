@@ -1,7 +1,9 @@
 // The food paper's calibration batches on the simulated cell (§4): seeded,
 // counted apart (rejected, missed, picked), and the picked products' outcome
-// from the transition's mechanism alone. The paper's failure rates are
-// printed by `pickcell sim`; README says how far the model is from them.
+// from the transition's mechanism alone, against the paper's failure rates
+// where the model reaches them (README says where it does not), and the
+// adaptive grasp against the fixed vector (§7). 2000 trials a batch, as the
+// issue asks; a fixed batch takes about 0.25 s, an adaptive one about 1.5 s.
 
 #include "pickcell/drivers/sim/food/food_batch.hpp"
 
@@ -11,6 +13,7 @@
 #include <map>
 
 #include "pickcell/core/errors.hpp"
+#include "pickcell/core/food/food_recipes.hpp"
 
 namespace pickcell::sim::food {
 namespace {
@@ -110,10 +113,91 @@ TEST(FoodBatch, ABurgersImbalanceAtSevenPercentIsThePapers) {
   EXPECT_GT(wide.mean_imbalance_n, standard.mean_imbalance_n + 0.5);
 }
 
-TEST(FoodBatch, TheAdaptiveGraspIsRefusedUntilItIsBuilt) {
-  FoodCellParams p = burgers(0.07);
+FoodBatchResult batch(FoodCellParams p, std::uint64_t seed, double width_offset) {
+  return run_food_batch(p, {2000, seed, {0.0, width_offset, 0.0}, {}});
+}
+
+TEST(FoodBatch, StandardBurgersFailUnderOneInAThousand) {
+  // The paper: "better than 0.1%" at standard size. No rejection limit, so
+  // every product of the natural 2% spread is picked.
+  for (const std::uint64_t seed : {1u, 2u}) {
+    const FoodBatchResult r = batch(burgers(0.0), seed, 0.0);
+    print(seed == 1 ? "standard, seed 1" : "standard, seed 2", r);
+    EXPECT_GT(r.picked(), 1000);
+    EXPECT_LT(r.failure_rate(), 0.001) << seed;
+  }
+}
+
+TEST(FoodBatch, BurgersWithAShortAxisSevenPercentNarrowFailAsThePapersDo) {
+  // The paper: 2.3 N of imbalance in y, a short axis 7% off: 0.6% (band
+  // 0.3-1.5%). The narrow burger's shove carries the side fingers' tips the
+  // way their inclination already shears them; the wide one's (+7%) against
+  // it, and on the wide side the model's failures stay near zero.
+  for (const std::uint64_t seed : {1u, 2u}) {
+    const FoodBatchResult narrow = batch(burgers(0.0), seed, -0.07);
+    const FoodBatchResult wide = batch(burgers(0.0), seed, 0.07);
+    print("short axis -7%", narrow);
+    print("short axis +7%", wide);
+    EXPECT_GE(narrow.failure_rate(), 0.003) << seed;
+    EXPECT_LE(narrow.failure_rate(), 0.015) << seed;
+    EXPECT_LT(wide.failure_rate(), narrow.failure_rate()) << seed;
+    // Their failures are the transition's: a contact let go as the product moved.
+    EXPECT_EQ(narrow.failures.count("no_grasp"), 0u);
+  }
+}
+
+TEST(FoodBatch, WithTheSevenPercentLimitThePickedFailAtMostSixInAThousand) {
+  // A batch of twice the natural spread: a sixth of it beyond 7%.
+  for (const std::uint64_t seed : {1u, 2u}) {
+    FoodCellParams p = burgers(0.07);
+    p.size_sd = 0.04;
+    const FoodBatchResult limited = batch(p, seed, 0.0);
+    p.reject_size_deviation = 0.0;
+    const FoodBatchResult all = batch(p, seed, 0.0);
+    print("spread 4%, limit 7%", limited);
+    print("spread 4%, no limit", all);
+    EXPECT_GT(limited.rejected_size, 200) << seed;
+    EXPECT_LE(limited.failure_rate(), 0.006) << seed;
+    EXPECT_GT(all.failure_rate(), limited.failure_rate()) << seed;
+  }
+}
+
+FoodCellParams adaptive(FoodCellParams p) {
   p.grasp = pickcell::food::GraspMode::kAdaptive;
-  EXPECT_THROW(run_food_batch(p, {10, 1, {}, {}}), InvalidInput);
+  return p;
+}
+
+TEST(FoodBatch, OnBurgersTenPercentOffTheAdaptiveGraspFailsAtMostHalfAsOften) {
+  // 10% narrow: the fixed vector's grasp is deformed and fails a few per
+  // cent; the adaptive grasp, searched on the measured outline, takes the
+  // size's share of the imbalance out. (10% wide: neither fails, printed.)
+  const FoodBatchResult fixed = batch(burgers(0.0), 1, -0.10);
+  const FoodBatchResult searched = batch(adaptive(burgers(0.0)), 1, -0.10);
+  print("-10%, fixed", fixed);
+  print("-10%, adaptive", searched);
+  print("+10%, fixed", batch(burgers(0.0), 1, 0.10));
+  print("+10%, adaptive", batch(adaptive(burgers(0.0)), 1, 0.10));
+  EXPECT_GT(fixed.failed, 20);
+  EXPECT_LE(searched.failure_rate(), 0.5 * fixed.failure_rate());
+  EXPECT_LT(searched.mean_imbalance_n, 0.5 * fixed.mean_imbalance_n);
+  EXPECT_EQ(searched.picked(), fixed.picked());
+}
+
+TEST(FoodBatch, AtTheFailureRateTheSevenPercentLimitKeepsTheAdaptiveGraspRejectsFewer) {
+  // The 7% limit is there to keep the picked products' failures at the
+  // paper's 0.6% or below. On burgers 10% narrow the fixed vector needs it
+  // and rejects nearly all; the adaptive grasp keeps the picked at or below
+  // that with its recipe's 12% limit, and rejects a small share.
+  const FoodBatchResult fixed = batch(burgers(0.07), 1, -0.10);
+  const Recipe shipped = *pickcell::food::food_recipe("burger-belt-adaptive");
+  const FoodBatchResult searched = batch(shipped.food, 1, -0.10);
+  print("-10%, fixed, limit 7%", fixed);
+  print("-10%, adaptive, limit 12%", searched);
+  EXPECT_LE(fixed.failure_rate(), 0.006);
+  EXPECT_LE(searched.failure_rate(), 0.006);
+  EXPECT_GT(fixed.rejected(), 1500);
+  EXPECT_LT(searched.rejected(), fixed.rejected() / 4);
+  EXPECT_GT(searched.held, 5 * fixed.held);
 }
 
 }  // namespace

@@ -1,10 +1,12 @@
 #include "pickcell/drivers/sim/food/food_batch.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <random>
 
 #include "pickcell/core/errors.hpp"
+#include "pickcell/core/food/adaptive_grasp.hpp"
 #include "pickcell/core/food/belt_calibration.hpp"
 #include "pickcell/core/food/product_finder.hpp"
 
@@ -60,8 +62,6 @@ FoodBatchResult run_food_batch(const FoodCellParams& params, const FoodBatchOpti
 
 FoodBatchRun run_food_batch_trials(const FoodCellParams& params, const FoodBatchOptions& options) {
   validate(params);
-  if (params.grasp == GraspMode::kAdaptive)
-    throw InvalidInput("the adaptive grasp is not built yet; use \"fixed\"", "/food/grasp");
   if (options.trials < 1 || options.trials > 1000000)
     throw InvalidInput("trials must be 1 to 1000000", "/trials");
   std::mt19937_64 rng(options.seed);
@@ -95,20 +95,44 @@ FoodBatchRun run_food_batch_trials(const FoodCellParams& params, const FoodBatch
     a.capture_t_s = t_s;
     // The camera site: the inertia vector as measured, and the size check.
     const Polygon2 seen = belt_outline(a.item);
-    PlanarVector inertia = inertia_vector(seen);
-    inertia.origin += e.centroid_sd_m * Vec2(unit(rng), unit(rng));
-    inertia.angle_rad = wrap_angle(inertia.angle_rad + e.axis_sd_rad * unit(rng));
+    // What the camera measured: the outline as it is, shifted by the
+    // centroid's error and turned by the axis's about its centre, so that its
+    // inertia vector is the measured V_I^C.
+    const PlanarVector truth = inertia_vector(seen);
+    const Vec2 centroid_error = e.centroid_sd_m * Vec2(unit(rng), unit(rng));
+    const double axis_error = e.axis_sd_rad * unit(rng);
+    const Eigen::Rotation2Dd turn(axis_error);
+    Polygon2 measured;
+    measured.reserve(seen.size());
+    for (const Vec2& p : seen)
+      measured.push_back(truth.origin + centroid_error + turn * (p - truth.origin));
+    PlanarVector inertia = truth;
+    inertia.origin += centroid_error;
+    inertia.angle_rad = wrap_angle(inertia.angle_rad + axis_error);
     a.inertia_measured = inertia;
     a.grasp_planned = online_grasp(inertia, grasp, 1.0);
-    a.size_deviation = size_deviation(seen, params.product);
+    a.size_deviation = size_deviation(measured, params.product);
     if (params.reject_size_deviation > 0.0 && a.size_deviation > params.reject_size_deviation) {
       a.fate = FoodFate::kRejectedSize;
       ++out.rejected_size;
-    } else if (simulate_grasp(seen, a.grasp_planned, params.gripper, params.mechanics).risk_index >
-               params.risk_limit) {
-      // The grasp simulated on what the camera saw, before it is executed.
-      a.fate = FoodFate::kRejectedRisk;
-      ++out.rejected_risk;
+    } else {
+      // The grasp simulated on what the camera saw, before it is executed;
+      // the adaptive grasp searched about the fixed vector's there.
+      GraspDeformation planned;
+      if (params.grasp == GraspMode::kAdaptive) {
+        const AdaptiveGrasp adaptive = adaptive_grasp(measured, a.grasp_planned, params.gripper,
+                                                      params.mechanics, AdaptiveSearch{});
+        a.adaptive_offset_m = adaptive.offset_m;
+        a.adaptive_turn_rad = adaptive.turn_rad;
+        a.grasp_planned = adaptive.grasp;
+        planned = adaptive.deformation;
+      } else {
+        planned = simulate_grasp(measured, a.grasp_planned, params.gripper, params.mechanics);
+      }
+      if (planned.risk_index > params.risk_limit) {
+        a.fate = FoodFate::kRejectedRisk;
+        ++out.rejected_risk;
+      }
     }
     if (a.fate == FoodFate::kPicked) {
       tracked.push_back({t_s, a.item.at_m});

@@ -13,9 +13,9 @@
 
 namespace pickcell::food {
 
-/// The grasp vector fixed off-line (the paper), or searched on the measured
-/// contour (its future work; not built yet: a recipe may name it, the cell
-/// refuses to run it).
+/// The grasp vector fixed off-line (the paper), or searched about it on the
+/// measured contour for the smallest imbalance (its future work:
+/// adaptive_grasp.hpp).
 enum class GraspMode { kFixed, kAdaptive };
 
 std::string_view to_string(GraspMode mode);

@@ -2,7 +2,7 @@
 // The food cell's shipped recipes (data/recipes/*-belt-*.json): the burger
 // one by one and two by two, the trapezoidal fish portion, the fillet, and
 // the burger at the primitive and intermediate command levels (the
-// operational level is the default).
+// operational level is the default), and the burger with the adaptive grasp.
 //
 // They are not among the built-in recipes a new database gets
 // (recipe_library.hpp) until the server runs a food cell: `pickcell sim`

@@ -6,7 +6,8 @@
 // risk index is above its limit, are rejected and counted apart; the rest
 // queue for the robot (pick_pipeline), which misses those it cannot reach
 // in time; each one picked is grasped with the fixed grasp vector (eq. 1) at
-// its predicted position, and its outcome is the transition's
+// its predicted position (or the adaptive grasp searched about it on the
+// measured outline, for a recipe that asks for it), and its outcome is the transition's
 // (grasp_transition): the presence sensor's signal after the lift.
 
 #include <cmath>
@@ -73,6 +74,10 @@ struct FoodTrial {
   pickcell::food::PlanarVector inertia_measured;  ///< V_I^C as the camera measured it
   pickcell::food::PlanarVector grasp_planned;     ///< V_g^C at the capture (eq. 1)
   double size_deviation = 0.0;                    ///< measured at the camera
+  /// The adaptive grasp's correction of the fixed vector's (zero for a fixed
+  /// recipe): its centre's offset on the belt plane and its turn.
+  Vec2 adaptive_offset_m = Vec2::Zero();
+  double adaptive_turn_rad = 0.0;
   FoodFate fate = FoodFate::kPicked;
   // Picked only:
   double pick_t_s = 0.0;                        ///< when the fingers closed
@@ -104,8 +109,9 @@ struct FoodBatchRun {
   std::vector<FoodTrial> trials;  ///< one per product, in arrival order
 };
 
-/// Runs one seeded batch. Throws InvalidInput for bad parameters, and for a
-/// recipe asking for the adaptive grasp, which is not built.
+/// Runs one seeded batch. Throws InvalidInput for bad parameters. A recipe
+/// with the adaptive grasp plans each product's grasp by adaptive_grasp on
+/// the outline the camera measured, and executes it at the predicted pose.
 FoodBatchResult run_food_batch(const FoodCellParams& params, const FoodBatchOptions& options);
 
 /// The same batch, with every product's record.
