@@ -168,3 +168,71 @@ int main(int argc, char** argv) {
   benchmark::Shutdown();
   return 0;
 }
+
+// Appended for the adaptive grasp (issue 12 §7; core/food/adaptive_grasp):
+// - one adaptive search on the measured contour, its counter `x_deformation`
+//   its time over one grasp deformation measured in the same run (the search
+//   simulates some 70-80 grasps);
+// - 500 trials of `burger-belt-adaptive` (target: 10 s), its counter
+//   `x_fixed` its time over 500 trials of `burger-belt-one` in the same run.
+#include <chrono>
+
+#include "pickcell/core/food/adaptive_grasp.hpp"
+
+namespace {
+
+/// Seconds per call of `f`, over `n` calls.
+template <class F>
+double seconds_each(int n, F&& f) {
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < n; ++i) f();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / n;
+}
+
+void BM_AdaptiveGrasp(benchmark::State& state) {
+  const ProductGrasp grasp = standard_grasp(FoodProduct::kBurger);
+  const ThreeFingerGripper gripper = standard_gripper(grasp);
+  const ProductMechanics mechanics = standard_mechanics(FoodProduct::kBurger);
+  const auto& m = measured();
+  const double one_deformation = seconds_each(2000, [&] {
+    benchmark::DoNotOptimize(simulate_grasp(m.contour_px, m.grasp_px, gripper, mechanics).force_n);
+  });
+  int evaluations = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::int64_t runs = 0;
+  for (auto _ : state) {
+    const AdaptiveGrasp a = adaptive_grasp(m.contour_px, m.grasp_px, gripper, mechanics);
+    evaluations = a.evaluations;
+    benchmark::DoNotOptimize(a.imbalance_n);
+    ++runs;
+  }
+  const double each =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / runs;
+  state.counters["grasps_simulated"] = evaluations;
+  state.counters["x_deformation"] = each / one_deformation;
+}
+BENCHMARK(BM_AdaptiveGrasp)->Unit(benchmark::kMicrosecond);
+
+void BM_AdaptiveFoodTrials500(benchmark::State& state) {
+  const Recipe fixed = *food_recipe("burger-belt-one");
+  const Recipe adaptive = *food_recipe("burger-belt-adaptive");
+  const double fixed_s = seconds_each(1, [&] {
+    benchmark::DoNotOptimize(pickcell::sim::food::run_food_batch(fixed.food, {500, 1, {}, {}}));
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  std::int64_t runs = 0;
+  int picked = 0;
+  for (auto _ : state) {
+    picked = pickcell::sim::food::run_food_batch(adaptive.food, {500, 1, {}, {}}).picked();
+    benchmark::DoNotOptimize(picked);
+    ++runs;
+  }
+  const double each =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / runs;
+  state.counters["picked"] = picked;
+  state.counters["of_10s_target"] = each / 10.0;
+  state.counters["x_fixed"] = each / fixed_s;
+}
+BENCHMARK(BM_AdaptiveFoodTrials500)->Unit(benchmark::kMillisecond);
+
+}  // namespace

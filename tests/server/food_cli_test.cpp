@@ -265,7 +265,16 @@ TEST_F(FoodSimCli, TheGraspOverrideRunsTheOtherGraspOnAFoodRecipe) {
   // size is measured before the grasp is planned).
   EXPECT_EQ(adaptive["rejected_size"], fixed["rejected_size"]);
   EXPECT_LT(adaptive["outcomes"]["FL"].get<int>(), fixed["outcomes"]["FL"].get<int>());
+  // --reject-size 0 picks them all; the size limit is the recipe's otherwise.
+  const CliRun none = test::run_cli(
+      "sim --recipe burger-belt-adaptive --trials 300 --seed 1 --width-offset -0.10 --json "
+      "--reject-size 0");
+  ASSERT_EQ(none.exit_code, 0) << none.output;
+  EXPECT_EQ(nlohmann::json::parse(none.output)["rejected_size"], 0);
+  EXPECT_GT(adaptive["rejected_size"].get<int>(), 0);
+  EXPECT_EQ(adaptive["reject_size_deviation"], 0.12);
   EXPECT_EQ(test::run_cli("sim --recipe burger-belt-one --trials 5 --grasp wiggle").exit_code, 2);
+  EXPECT_EQ(test::run_cli("sim --recipe burger-belt-one --trials 5 --reject-size 2").exit_code, 2);
   EXPECT_EQ(test::run_cli("sim --recipe pcb-l1-belt-haptic --trials 1 --grasp fixed").exit_code, 2);
 }
 

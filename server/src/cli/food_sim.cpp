@@ -15,6 +15,8 @@ int run_food_sim(const Recipe& recipe, const FoodSimOptions& options) {
   batch.size_offset.width_m = options.width_offset;
   food::FoodCellParams params = recipe.food;
   if (!options.grasp.empty()) params.grasp = food::grasp_mode_from_string(options.grasp);
+  if (options.reject_size_deviation >= 0.0)
+    params.reject_size_deviation = options.reject_size_deviation;
   const sim::food::FoodBatchResult r = sim::food::run_food_batch(params, batch);
   if (options.json) {
     nlohmann::json failures = nlohmann::json::object();
@@ -25,6 +27,7 @@ int run_food_sim(const Recipe& recipe, const FoodSimOptions& options) {
                                 {"seed", options.seed},
                                 {"width_offset", options.width_offset},
                                 {"grasp", std::string(food::to_string(params.grasp))},
+                                {"reject_size_deviation", params.reject_size_deviation},
                                 // The presence sensor checks after the lift: a
                                 // grip never made or lost on the way is FL.
                                 {"outcomes", {{"S", r.held}, {"FL", r.failed}}},

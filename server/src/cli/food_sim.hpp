@@ -16,6 +16,9 @@ struct FoodSimOptions {
   double width_offset = 0.0;  ///< the products' mean width off the model's (relative)
   /// "fixed" or "adaptive" instead of the recipe's grasp; empty keeps the recipe's.
   std::string grasp;
+  /// The size rejection limit instead of the recipe's (0: reject none); negative keeps the
+  /// recipe's.
+  double reject_size_deviation = -1.0;
 };
 
 /// Prints the batch; returns the exit code. Throws pickcell::Error for bad input.

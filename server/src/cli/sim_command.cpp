@@ -39,6 +39,7 @@ struct SimOptions {
   bool classify = false;
   double width_offset = 0.0;  ///< food: the products' mean width (short axis) off the model's
   std::string grasp;          ///< food: "fixed" or "adaptive" over the recipe's
+  double reject_size = -1.0;  ///< food: the size rejection limit over the recipe's
 };
 
 /// The smart cup's trials, each recorded as the cell records it and
@@ -129,12 +130,15 @@ int run_sim(const SimOptions& options) {
             "--classify is for meat recipes; a food trial's outcome is its "
             "presence signal",
             "/classify");
-      return run_food_sim(recipe, FoodSimOptions{options.trials, options.seed, options.json,
-                                                 options.width_offset, options.grasp});
+      return run_food_sim(
+          recipe, FoodSimOptions{options.trials, options.seed, options.json, options.width_offset,
+                                 options.grasp, options.reject_size});
     }
     if (options.width_offset != 0.0)
       throw InvalidInput("--width-offset is for food recipes", "/width_offset");
     if (!options.grasp.empty()) throw InvalidInput("--grasp is for food recipes", "/grasp");
+    if (options.reject_size >= 0.0)
+      throw InvalidInput("--reject-size is for food recipes", "/reject_size");
     if (recipe.kind() == CellKind::kPcb) {
       if (options.classify)
         throw InvalidInput(
@@ -285,6 +289,10 @@ CommandRunner add_sim_command(CLI::App& app) {
                   "Food recipes: fixed (the paper's grasp vector) or adaptive (searched on the "
                   "measured outline), instead of the recipe's")
       ->check(CLI::IsMember({"fixed", "adaptive"}));
+  sim->add_option("--reject-size", options->reject_size,
+                  "Food recipes: reject products whose measured size is off by more than this "
+                  "share instead of the recipe's limit, e.g. 0.07; 0 rejects none")
+      ->check(CLI::Range(0.0, 0.5));
   return [options] { return run_sim(*options); };
 }
 

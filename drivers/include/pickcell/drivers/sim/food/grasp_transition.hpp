@@ -6,31 +6,36 @@
 // the presence sensor on the gripper says whether it came along.
 //
 // The model, on the true outline at the executed grasp:
-//  1. The strike (simulate_grasp): the coupled fingers close until the
-//     product's indentations balance the drive; each finger's force, the
-//     imbalance wrench (F, M) about the centre of mass. A fingertip outside
-//     the grasp ring (landing on the product, or closed to its stop), or a
-//     touching finger outside its friction cone, holds nothing.
-//  2. The transition: the product moves by what the belt's Coulomb friction
+//  1. The strike (simulate_grasp): where each finger meets the outline, its
+//     reach and the contact normal a 10 mm rubber pad feels. A finger that
+//     meets no edge, or a fingertip outside the grasp ring (landing on the
+//     product, or closed to its stop), holds nothing. (The static model's
+//     friction cone, a force along the finger's axis, is the planner's
+//     criterion; here a contact holds while its own load stays within its
+//     friction.)
+//  2. The contacts: each tip sticks where it first touched. What it presses
+//     on the product is its travel relative to that material point: along
+//     the finger by how far the coupled fingers closed past it, less the
+//     point's motion with the product. The normal part indents the product
+//     (k), the tangential part shears the contact and bends the finger
+//     (k_t: Mindlin's 2/3 k for a nearly incompressible food in series with
+//     the finger's bending), so a tip meeting a surface inclined by dθ_c
+//     shears it by (k_t/k) tan dθ_c of its normal load. The fingers close
+//     until their pushes along their axes take the piston's drive.
+//  3. The transition: the product moves by what the belt's Coulomb friction
 //     (μ_b m g, its torque μ_b m g ρ with ρ the mean arm of a disc of the
-//     product's area) cannot hold, against the grasp's stiffness (each
-//     finger: k along its axis, the indentation; k_t across it, the finger's
-//     bending in series with the product's shear under the tip, k/3 for a
-//     nearly incompressible food), and the fingers close on it anew where it
-//     now is; again, until it is balanced. A finger that did not touch at the
-//     strike meets it on the way, or the product slips out between the other
-//     two. Leaving the ring or a cone on the way, it slips out.
-//  3. The strike brings the fingers in at full speed, so the way back to
+//     product's area) cannot hold of the contacts' wrench, the fingers
+//     closing on it anew, until it is balanced again (Newton steps on the
+//     linear contact springs). Pushed off the ring on the way, it slips out.
+//  4. The strike brings the fingers in at full speed, so the way back to
 //     balance is a step load on a damped spring-mass: it overshoots by
-//     exp(-ζπ/√(1-ζ²)). At the peak each contact carries the fingers' push,
-//     less the overshoot's unloading, and the bending of a tip that stuck
-//     where it first touched and was carried along. A contact whose normal
-//     load falls to zero, or whose force leaves its own friction cone (the
-//     surface friction where that finger touches, which varies over a food
+//     exp(-ζπ/√(1-ζ²)). At the peak, a contact whose normal load falls to
+//     zero, or whose tangential load leaves its own friction (the surface
+//     friction where that finger touches, which varies over a food
 //     product's surface), lets go: the product slips out.
-//  4. Balanced again, the gripper lifts: the fingers' remaining friction,
+//  5. Balanced again, the gripper lifts: the fingers' remaining friction,
 //     after what the in-plane load uses, must carry m (g + a_lift) and the
-//     part of the imbalance the belt held.
+//     part of the contacts' wrench the belt held.
 // Everything is deterministic: what varies from trial to trial is the
 // product (its size, edge, mass, surface and the belt under it) and where the
 // robot put the gripper, never a chance of success.
@@ -60,7 +65,7 @@ struct TransitionBody {
 
 enum class TransitionEnd {
   kHeld,          ///< balanced again and lifted: the presence sensor sees it
-  kNoGrasp,       ///< the static grasp was infeasible
+  kNoGrasp,       ///< a finger met no edge or landed off the grasp ring
   kSlippedOut,    ///< a contact let go in the transition
   kDroppedOnLift  ///< balanced, but the friction left could not carry it up
 };
