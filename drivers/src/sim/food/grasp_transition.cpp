@@ -106,9 +106,9 @@ TransitionResult simulate_transition(const Polygon2& outline, const PlanarVector
   // normal part indents the product (k_n), its tangential part shears the
   // contact and bends the finger (k_t). So a finger that meets a surface
   // inclined by dθ_c to its axis presses it with a tangential share of only
-  // (k_t/k_n) tan dθ_c, not the tan dθ_c of a force along the finger: the
-  // friction a contact uses comes from the product moving under the tips, not
-  // from where the fixed vector put them.
+  // (k_t/k_n) tan dθ_c, not the tan dθ_c of a force along the finger; what
+  // the product's shift under the stuck tip adds (or takes away, by its
+  // direction) is the imbalance's share.
   struct Contact {
     Vec2 at = Vec2::Zero();
     Vec2 normal = Vec2::Zero();
