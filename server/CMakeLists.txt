@@ -49,6 +49,7 @@ add_library(pickcell_server
   src/cli/reclassify_command.cpp
   src/cli/serve_command.cpp
   src/cli/sim_command.cpp
+  src/cli/sim_plant_command.cpp
   src/cli/synth_command.cpp
   src/cli/vision_command.cpp
   src/http/connection_slots.cpp
@@ -70,6 +71,7 @@ add_library(pickcell_server
   src/plant/mqtt_publisher.cpp
   src/plant/oee_report.cpp
   src/plant/plant_config.cpp
+  src/plant/sim_plant.cpp
   src/json_file.cpp
   src/recipe_file.cpp
   src/server_config.cpp

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   commands["deform"] = pickcell::cli::add_deform_command(app);
   commands["calibrate"] = pickcell::cli::add_calibrate_command(app);
   commands["plant-sink"] = pickcell::cli::add_plant_sink_command(app);
+  commands["sim-plant"] = pickcell::cli::add_sim_plant_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

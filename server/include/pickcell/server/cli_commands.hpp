@@ -32,5 +32,6 @@ CommandRunner add_vision_command(CLI::App& app);     ///< the food cell's vision
 CommandRunner add_deform_command(CLI::App& app);     ///< the three-finger grasp imbalance
 CommandRunner add_calibrate_command(CLI::App& app);  ///< the food cell's camera to belt
 CommandRunner add_plant_sink_command(CLI::App& app);  ///< MQTT trial records into PostgreSQL
+CommandRunner add_sim_plant_command(CLI::App& app);   ///< N simulated cells publishing to MQTT
 
 }  // namespace pickcell::cli
