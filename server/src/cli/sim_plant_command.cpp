@@ -140,8 +140,9 @@ CommandRunner add_sim_plant_command(CLI::App& app) {
       ->capture_default_str();
   command->add_option("--report-s", flags->report_s, "seconds between progress lines")
       ->capture_default_str();
-  command->add_option("--drain-s", flags->drain_s,
-                      "after the trials, how long the outboxes may take to drain")
+  command
+      ->add_option("--drain-s", flags->drain_s,
+                   "after the trials, how long the outboxes may take to drain")
       ->capture_default_str();
   return [flags, command] { return run_sim_plant(*flags, *command); };
 }

@@ -189,8 +189,7 @@ void SimPlant::stop(double grace_s, double drain_s) {
   if (started_) {
     // A pass of each publisher's loop sees the last trials first.
     std::this_thread::sleep_for(std::chrono::milliseconds(150));
-    const auto deadline =
-        std::chrono::steady_clock::now() + std::chrono::duration<double>(drain_s);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(drain_s);
     while (std::chrono::steady_clock::now() < deadline && outbox_pending() > 0)
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }

@@ -23,14 +23,14 @@ namespace pickcell::server {
 /// What sim-plant runs. `validate_sim_plant_options` checks it all.
 struct SimPlantOptions {
   int cells = 0;
-  double speed = 0.0;    ///< sim time per wall time; 0: as fast as the machine goes
-  std::string mqtt_uri;  ///< tcp://host:port or ssl://host:port
+  double speed = 0.0;             ///< sim time per wall time; 0: as fast as the machine goes
+  std::string mqtt_uri;           ///< tcp://host:port or ssl://host:port
   std::filesystem::path ca_file;  ///< ssl:// only
   /// Trials each cell runs; none: until stop().
   std::optional<long> trials_per_cell;
-  std::filesystem::path dir;                 ///< the cells' stores: <dir>/cell-NN.db
+  std::filesystem::path dir;                  ///< the cells' stores: <dir>/cell-NN.db
   std::string path_prefix = "sim/area/line";  ///< site/area/line
-  std::string recipe = "belly-flat";         ///< a built-in recipe or a recipe file
+  std::string recipe = "belly-flat";          ///< a built-in recipe or a recipe file
   std::uint64_t seed = 1;                     ///< cell k runs on seed + k
   int cycle_trials = 100;                     ///< trials per cycle (cycles follow each other)
   std::int64_t outbox_max_rows = 100000;
