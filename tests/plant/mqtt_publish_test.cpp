@@ -10,9 +10,11 @@
 
 #include "cli_run.hpp"
 #include "eventually.hpp"
-#include "mosquitto_fixture.hpp"
+#include "mosquitto_broker.hpp"
+#include "mqtt_subscriber.hpp"
 #include "pickcell/db/trial_store.hpp"
 #include "server/server_fixture.hpp"
+#include "test_certificates.hpp"
 
 namespace pickcell {
 namespace {
@@ -28,6 +30,9 @@ class MqttPublishTest : public test::ServerTest {
  protected:
   /// Lines for mosquitto.conf beyond the fixture's; empty: none.
   virtual std::string broker_conf() const { return ""; }
+  virtual bool persistent_broker() const { return false; }
+  /// A TLS listener too (its files made in the broker's folder); none by default.
+  virtual std::optional<test::BrokerTls> broker_tls() const { return std::nullopt; }
   virtual bool start_broker() const { return true; }
   virtual void adjust_mqtt(json& /*mqtt*/) const {}
   /// Files the broker needs before it starts, in its folder.
@@ -36,12 +41,16 @@ class MqttPublishTest : public test::ServerTest {
 
   void SetUp() override {
     broker_dir_ =
-        std::filesystem::temp_directory_path() /
-        ("pickcell-mqtt-" + std::to_string(getpid()) + "-" + std::to_string(test::free_port()));
+        std::filesystem::temp_directory_path() / ("pickcell-mqtt-" + std::to_string(getpid()) +
+                                                  "-" + std::to_string(test::free_loopback_port()));
     std::filesystem::create_directories(broker_dir_);
     prepare_broker();
-    broker_ = std::make_unique<test::Mosquitto>(broker_dir_, broker_conf());
-    if (start_broker()) ASSERT_TRUE(broker_->start()) << "mosquitto did not start";
+    test::BrokerSettings settings;
+    settings.extra = broker_conf();
+    settings.persistent = persistent_broker();
+    settings.tls = broker_tls();
+    settings.start = start_broker();
+    broker_ = std::make_unique<test::MosquittoBroker>(broker_dir_, settings);
     test::ServerTest::SetUp();
   }
   void TearDown() override {
@@ -79,7 +88,7 @@ class MqttPublishTest : public test::ServerTest {
   }
 
   std::filesystem::path broker_dir_;
-  std::unique_ptr<test::Mosquitto> broker_;
+  std::unique_ptr<test::MosquittoBroker> broker_;
 };
 
 TEST_F(MqttPublishTest, ACyclesTrialsArriveOnceEachInOrderWithStateTagsAndOee) {
@@ -121,10 +130,7 @@ TEST_F(MqttPublishTest, ACyclesTrialsArriveOnceEachInOrderWithStateTagsAndOee) {
 // accepted; the publisher's own side is the outbox.
 class MqttOutageTest : public MqttPublishTest {
  protected:
-  std::string broker_conf() const override {
-    return "persistence true\nautosave_interval 1\npersistence_location " +
-           (broker_dir_.string() + "/") + "\n";
-  }
+  bool persistent_broker() const override { return true; }
   double speed() const override { return 5.0; }
 };
 
@@ -134,14 +140,14 @@ TEST_F(MqttOutageTest, TheBrokerKilledMidCycleLosesNoTrial) {
   const int kTrials = 10;
   run_cycle(kTrials, "");
   ASSERT_TRUE(test::eventually([&] { return trial_ids(*sub).size() >= 2; }, 60s));
-  broker_->kill(SIGKILL);
+  broker_->kill_now();
   // Trials go on being stored while the broker is away.
   const long before = json_of(as_admin(verb::get, "/api/v1/cell"))["cycle"]["trials_done"];
   ASSERT_TRUE(test::eventually([&] { return outbox_pending() >= 2; }, 60s, 50ms))
       << "no trial was stored during the outage (the cycle was at " << before << ")";
   EXPECT_EQ(json_of(as_admin(verb::get, "/api/v1/cell"))["state"], "Execute");
   ASSERT_TRUE(test::eventually([&] { return !server_->mqtt_status()->connected; }, 10s));
-  ASSERT_TRUE(broker_->start());
+  broker_->start();
   wait_for_state("Complete", 120.0);
   ASSERT_TRUE(test::eventually(
       [&] {
@@ -211,7 +217,7 @@ TEST_F(MqttBacklogTest, ABacklogDrainsInOrderWhenTheBrokerComesAndItsRateIsPrint
   const int kTrials = 200;
   run_cycle(kTrials);
   ASSERT_EQ(outbox_pending(), kTrials);
-  ASSERT_TRUE(broker_->start());
+  broker_->start();
   test::Subscriber sub(broker_->uri());
   std::optional<std::chrono::steady_clock::time_point> first;
   ASSERT_TRUE(test::eventually(
@@ -258,6 +264,60 @@ TEST_F(MqttCredentialsTest, BadCredentialsAreARetriedStateWithAClearReason) {
   EXPECT_NE(status->last_error.find("refused"), std::string::npos) << status->last_error;
   // The cell runs all the same.
   run_cycle(2);
+}
+
+// ssl:// with the config's ca_file against a TLS listener whose CA and
+// server certificate the test made with the openssl CLI.
+class MqttTlsTest : public MqttPublishTest {
+ protected:
+  std::optional<test::BrokerTls> broker_tls() const override {
+    return test::make_test_certificates(broker_dir_ / "tls");
+  }
+  /// The CA the cell is given: the broker's own.
+  virtual std::filesystem::path cell_ca() const { return broker_dir_ / "tls" / "ca.pem"; }
+  void adjust_mqtt(json& mqtt) const override {
+    mqtt["uri"] = broker_->tls_uri();
+    mqtt["ca_file"] = cell_ca().string();
+  }
+};
+
+TEST_F(MqttTlsTest, TrialsArriveOverTls) {
+  // The test listens on the plain listener of the same broker.
+  test::Subscriber sub(broker_->uri());
+  ASSERT_TRUE(test::eventually([&] { return server_->mqtt_status()->connected; }, 10s))
+      << server_->mqtt_status()->last_error;
+  run_cycle(4);
+  ASSERT_TRUE(test::eventually([&] { return trial_ids(sub).size() >= 4; }, 20s))
+      << trial_ids(sub).size() << " trials arrived";
+  EXPECT_EQ(trial_ids(sub), (std::vector<std::int64_t>{1, 2, 3, 4}));
+  EXPECT_EQ(outbox_pending(), 0);
+}
+
+class MqttWrongCaTest : public MqttTlsTest {
+ protected:
+  std::filesystem::path cell_ca() const override {
+    return test::make_test_certificates(broker_dir_ / "other-ca").ca;
+  }
+};
+
+TEST_F(MqttWrongCaTest, AnUntrustedBrokerIsARetriedStateInWordsAndTheCellRuns) {
+  std::optional<server::MqttPublisherStatus> status;
+  ASSERT_TRUE(test::eventually(
+      [&] {
+        status = server_->mqtt_status();
+        return status && status->connection_failures >= 2;
+      },
+      15s, 20ms));
+  EXPECT_FALSE(status->connected);
+  EXPECT_EQ(status->last_error,
+            "the TLS handshake failed: the broker's certificate is not trusted (it is not signed "
+            "by the CA in ca_file, or not issued for this host)");
+  // Words of ours, not OpenSSL's.
+  EXPECT_EQ(status->last_error.find("error:"), std::string::npos);
+  EXPECT_EQ(status->last_error.find("SSL"), std::string::npos);
+  run_cycle(3);
+  EXPECT_EQ(outbox_pending(), 3);
+  EXPECT_FALSE(server_->mqtt_status()->connected);
 }
 
 TEST(MqttConfigCli, AMalformedMqttSectionStopsTheStartWithExit2) {

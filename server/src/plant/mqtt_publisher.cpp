@@ -54,8 +54,22 @@ std::string connect_failure(const mqtt::exception& e) {
   }
   if (e.get_return_code() == MQTTASYNC_FAILURE)
     return "no connection (the broker is unreachable, or the TLS handshake failed)";
-  return "the connection failed (" + e.get_error_str() + ", paho code " +
-         std::to_string(e.get_return_code()) + ")";
+  // The code, not paho's text: the status is shown to clients.
+  return "the connection failed (paho code " + std::to_string(e.get_return_code()) + ")";
+}
+
+/// What a TLS failure means, in words (the library's own text goes to the
+/// log only): paho reports OpenSSL's error queue through the handler.
+std::string tls_failure(const std::string& library_text) {
+  if (library_text.find("certificate verify failed") != std::string::npos ||
+      library_text.find("unable to get") != std::string::npos) {
+    return "the TLS handshake failed: the broker's certificate is not trusted (it is not signed "
+           "by the CA in ca_file, or not issued for this host)";
+  }
+  if (library_text.find("wrong version number") != std::string::npos ||
+      library_text.find("packet length too long") != std::string::npos)
+    return "the TLS handshake failed: the broker does not speak TLS on that port";
+  return "the TLS handshake failed";
 }
 
 json state_json(PackmlState state) {
@@ -129,13 +143,18 @@ void MqttPublisher::run() {
     options.set_user_name(config_.username);
     options.set_password(password_);
   }
+  // Set by paho's thread during a connection attempt, read after it.
+  std::mutex tls_mutex;
   std::string tls_error;
   if (config_.tls()) {
     mqtt::ssl_options ssl;
     if (!config_.ca_file.empty()) ssl.set_trust_store(config_.ca_file.string());
     ssl.set_enable_server_cert_auth(true);
     ssl.set_verify(true);
-    ssl.set_error_handler([&tls_error](const std::string& text) { tls_error = text; });
+    ssl.set_error_handler([&tls_error, &tls_mutex](const std::string& text) {
+      std::lock_guard lock(tls_mutex);
+      if (tls_error.empty()) tls_error = text;
+    });
     options.set_ssl(std::move(ssl));
   }
 
@@ -165,12 +184,20 @@ void MqttPublisher::run() {
   while (!stopping()) {
     // Connect, backing off while the broker is away.
     try {
-      tls_error.clear();
+      {
+        std::lock_guard lock(tls_mutex);
+        tls_error.clear();
+      }
       client.connect(options)->wait_for(kConnectTimeout + std::chrono::seconds(1));
       if (!client.is_connected()) throw mqtt::exception(MQTTASYNC_FAILURE);
     } catch (const mqtt::exception& e) {
       std::string why = connect_failure(e);
-      if (!tls_error.empty()) why += " (TLS: " + tls_error + ")";
+      std::string library_text;
+      {
+        std::lock_guard lock(tls_mutex);
+        library_text = tls_error;
+      }
+      if (!library_text.empty()) why = tls_failure(library_text);
       {
         std::lock_guard lock(mutex_);
         status_.connected = false;
@@ -179,8 +206,9 @@ void MqttPublisher::run() {
         status_.pending = store.outbox_pending_count();
       }
       if (why != last_logged) {
-        spdlog::warn("mqtt: cannot connect to {}: {}; retrying (up to every {} s)", config_.uri,
-                     why, config_.reconnect_max_s);
+        spdlog::warn("mqtt: cannot connect to {}: {}{}; retrying (up to every {} s)", config_.uri,
+                     why, library_text.empty() ? "" : " (" + library_text + ")",
+                     config_.reconnect_max_s);
         last_logged = why;
       }
       if (!pause(backoff_s)) break;
