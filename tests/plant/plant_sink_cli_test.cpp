@@ -33,6 +33,10 @@ TEST_F(PlantSinkCli, BadFlagsExit2WithTheReason) {
       {"--mqtt tcp://broker:1883 --postgres 'host=db' --group 'a/b'", "--group must be"},
       {"--mqtt tcp://broker:1883 --postgres 'host=db' --metrics-port -5", "--metrics-port"},
       {"--mqtt tcp://broker:1883 --postgres 'host=db' --batch many", "batch"},
+      {"--mqtt tcp://broker:1883 --mqtt-ca /etc/hostname --postgres 'host=db'",
+       "--mqtt-ca needs an ssl://"},
+      {"--mqtt ssl://broker:8883 --mqtt-ca /nonexistent.pem --postgres 'host=db'",
+       "cannot be read"},
   };
   for (const Case& c : cases) {
     const auto run = test::run_cli("plant-sink " + c.args);

@@ -20,6 +20,7 @@
 #include "mosquitto_broker.hpp"
 #include "pickcell/db/wilson.hpp"
 #include "postgres_server.hpp"
+#include "test_certificates.hpp"
 #include "trial_publisher.hpp"
 
 namespace pickcell {
@@ -376,6 +377,35 @@ TEST_F(PlantSinkTest, UnreachableDatabaseIsRetriedAndWhatCameMeanwhileIsStored) 
   }
   ASSERT_TRUE(eventually([&] { return sink.stats().inserted == 30; }, 10s)) << sink.metrics_text();
   EXPECT_TRUE(sink.stats().database_connected);
+}
+
+// --mqtt ssl:// with --mqtt-ca against a TLS listener (certificates made by
+// the openssl CLI); a CA that did not sign the broker's is named in words.
+TEST_F(PlantSinkTest, ASinkOverTlsStoresRecordsAndAWrongCaIsNamed) {
+  const auto tls = test::make_test_certificates(dir_ / "tls");
+  test::BrokerSettings settings;
+  settings.tls = tls;
+  broker_ = std::make_unique<test::MosquittoBroker>(dir_ / "tls-broker", settings);
+  plant::SinkOptions o = options();
+  o.mqtt_uri = broker_->tls_uri();
+  o.mqtt_ca_file = tls.ca;
+  plant::validate_sink_options(o);
+  {
+    plant::PlantSink sink(o);
+    ASSERT_TRUE(eventually([&] { return connected(sink); }, 10s)) << sink.stats().broker_error;
+    test::TrialPublisher publisher(broker_->uri());
+    for (long id = 1; id <= 6; ++id) publisher.publish_trial("s/a/l/tls", id);
+    publisher.wait_all();
+    EXPECT_TRUE(eventually([&] { return rows() == 6; }, 10s)) << rows();
+  }
+  o.mqtt_ca_file = test::make_test_certificates(dir_ / "other-ca").ca;
+  o.client_id = "sink-wrong-ca";
+  plant::PlantSink wrong(o);
+  ASSERT_TRUE(eventually([&] { return wrong.stats().broker_errors >= 2; }, 10s));
+  EXPECT_FALSE(wrong.stats().broker_connected);
+  EXPECT_EQ(wrong.stats().broker_error,
+            "failed the TLS handshake: its certificate is not trusted (not signed by the CA of "
+            "--mqtt-ca, or not issued for this host)");
 }
 
 }  // namespace

@@ -26,8 +26,14 @@ std::string seconds_text(std::chrono::milliseconds d) {
   return out.str();
 }
 
-// paho's codes in words an operator can act on.
-std::string broker_failure(const mqtt::exception& e) {
+// paho's codes in words an operator can act on; `tls_text` is OpenSSL's
+// (for the log only).
+std::string broker_failure(const mqtt::exception& e, const std::string& tls_text) {
+  if (tls_text.find("certificate verify failed") != std::string::npos ||
+      tls_text.find("unable to get") != std::string::npos)
+    return "failed the TLS handshake: its certificate is not trusted (not signed by the CA of "
+           "--mqtt-ca, or not issued for this host)";
+  if (!tls_text.empty()) return "failed the TLS handshake";
   const int reason = e.get_reason_code();
   if (reason == mqtt::ReasonCode::BAD_USER_NAME_OR_PASSWORD ||
       reason == mqtt::ReasonCode::NOT_AUTHORIZED || e.get_return_code() == 4 ||
@@ -126,7 +132,21 @@ bool PlantSink::connect_broker() {
             .keep_alive_interval(std::chrono::seconds(10))
             .connect_timeout(kBrokerTimeout)
             .automatic_reconnect(false);
-    if (options_.mqtt_uri.rfind("ssl://", 0) == 0) builder.ssl(mqtt::ssl_options());
+    {
+      std::lock_guard lock(tls_mutex_);
+      tls_error_.clear();
+    }
+    if (options_.mqtt_uri.rfind("ssl://", 0) == 0) {
+      mqtt::ssl_options ssl;
+      if (!options_.mqtt_ca_file.empty()) ssl.set_trust_store(options_.mqtt_ca_file.string());
+      ssl.set_enable_server_cert_auth(true);
+      ssl.set_verify(true);
+      ssl.set_error_handler([this](const std::string& text) {
+        std::lock_guard lock(tls_mutex_);
+        if (tls_error_.empty()) tls_error_ = text;
+      });
+      builder.ssl(std::move(ssl));
+    }
     auto token = client_->connect(builder.finalize());
     if (!token->wait_for(kBrokerTimeout + std::chrono::seconds(1)))
       throw mqtt::exception(MQTTASYNC_FAILURE, "no answer");
@@ -146,6 +166,7 @@ bool PlantSink::connect_broker() {
       std::lock_guard lock(mutex_);
       broker_lost_ = false;
       broker_connected_ = true;
+      broker_error_.clear();
     }
     spdlog::info("plant-sink: connected to {} as {} ({}), subscribed to {}", options_.mqtt_uri,
                  options_.client_id, session_present ? "session resumed" : "new session", shared);
@@ -156,7 +177,17 @@ bool PlantSink::connect_broker() {
       if (client_->is_connected()) client_->disconnect()->wait_for(kBrokerTimeout);
     } catch (const mqtt::exception&) {
     }
-    last_broker_error_ = broker_failure(e);
+    std::string tls_text;
+    {
+      std::lock_guard lock(tls_mutex_);
+      tls_text = tls_error_;
+    }
+    last_broker_error_ = broker_failure(e, tls_text);
+    if (!tls_text.empty()) spdlog::debug("plant-sink: TLS: {}", printable(tls_text, 300));
+    {
+      std::lock_guard lock(mutex_);
+      broker_error_ = last_broker_error_;
+    }
     return false;
   }
 }
@@ -311,6 +342,7 @@ SinkStats PlantSink::stats() const {
   {
     std::lock_guard lock(mutex_);
     s.queued = static_cast<long>(queue_.size()) + in_batch_;
+    s.broker_error = broker_error_;
   }
   s.broker_connected = broker_connected_;
   s.database_connected = database_connected_;

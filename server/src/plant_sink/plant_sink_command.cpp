@@ -34,6 +34,7 @@ int run_plant_sink(const PlantSinkFlags& flags, CLI::App& command) {
     // Flags given on the command line win over the file.
     const plant::SinkOptions& f = flags.options;
     if (command.count("--mqtt")) options.mqtt_uri = f.mqtt_uri;
+    if (command.count("--mqtt-ca")) options.mqtt_ca_file = f.mqtt_ca_file;
     if (command.count("--postgres")) options.postgres = f.postgres;
     if (command.count("--group")) options.group = f.group;
     if (command.count("--client-id")) options.client_id = f.client_id;
@@ -76,6 +77,8 @@ CommandRunner add_plant_sink_command(CLI::App& app) {
       "plant-sink", "collect the cells' trial records from MQTT into the plant PostgreSQL");
   plant::SinkOptions& o = flags->options;
   command->add_option("--mqtt", o.mqtt_uri, "broker URI, tcp://host:port or ssl://host:port");
+  command->add_option("--mqtt-ca", o.mqtt_ca_file,
+                      "PEM CA file the broker's certificate is checked with (ssl:// only)");
   command->add_option("--postgres", o.postgres, "libpq conninfo, e.g. \"host=db dbname=plant\"");
   command->add_option("--config", flags->config, "JSON file with the same settings (flags win)");
   command->add_option("--group", o.group, "MQTT 5 share group; sinks in one group split the load")

@@ -5,6 +5,7 @@
 #include <libpq-fe.h>
 #include <unistd.h>
 
+#include <fstream>
 #include <limits>
 #include <regex>
 
@@ -47,6 +48,8 @@ void apply_sink_config_file(const std::filesystem::path& path, SinkOptions& opti
   for (const auto& [key, value] : config.items()) {
     if (key == "mqtt")
       options.mqtt_uri = string_key(value, key);
+    else if (key == "mqtt_ca_file")
+      options.mqtt_ca_file = string_key(value, key);
     else if (key == "postgres")
       options.postgres = string_key(value, key);
     else if (key == "group")
@@ -66,10 +69,11 @@ void apply_sink_config_file(const std::filesystem::path& path, SinkOptions& opti
     else if (key == "session_expiry_s")
       options.session_expiry = std::chrono::seconds(integer_key(value, key, 0, 4294967295LL));
     else
-      throw InvalidInput(path.string() + ": unknown key \"" + printable(key, 64) +
-                             "\"; known: mqtt, postgres, group, client_id, metrics_host, "
-                             "metrics_port, batch, linger_ms, queue, session_expiry_s",
-                         key);
+      throw InvalidInput(
+          path.string() + ": unknown key \"" + printable(key, 64) +
+              "\"; known: mqtt, mqtt_ca_file, postgres, group, client_id, metrics_host, "
+              "metrics_port, batch, linger_ms, queue, session_expiry_s",
+          key);
   }
 }
 
@@ -83,6 +87,14 @@ void validate_sink_options(SinkOptions& options) {
     throw InvalidInput("--mqtt \"" + printable(options.mqtt_uri, 128) +
                            "\" is not a broker URI; expected tcp://host:port or ssl://host:port",
                        "mqtt");
+  if (!options.mqtt_ca_file.empty()) {
+    if (options.mqtt_uri.rfind("ssl://", 0) != 0)
+      throw InvalidInput("--mqtt-ca needs an ssl:// broker URI", "mqtt_ca_file");
+    if (!std::ifstream(options.mqtt_ca_file))
+      throw InvalidInput(
+          "--mqtt-ca " + printable(options.mqtt_ca_file.string(), 256) + " cannot be read",
+          "mqtt_ca_file");
+  }
   if (options.postgres.find_first_not_of(" \t\r\n") == std::string::npos)
     throw InvalidInput("--postgres is required (a libpq conninfo, e.g. \"host=db dbname=plant\")",
                        "postgres");

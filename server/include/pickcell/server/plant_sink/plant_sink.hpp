@@ -54,6 +54,7 @@ struct SinkStats {
   bool broker_connected = false;
   bool database_connected = false;
   double last_commit_s = 0.0;  ///< the last batch's transaction time
+  std::string broker_error;    ///< why the last connection to the broker failed, in words
 };
 
 /// Called on the writer thread after each commit with the trials it held
@@ -104,7 +105,10 @@ class PlantSink {
   bool stopping_ = false;      ///< no more broker connects
   bool input_closed_ = false;  ///< the broker is disconnected: drain and end
   bool broker_lost_ = false;
-  std::string last_broker_error_;                            ///< the broker thread's own
+  std::string last_broker_error_;  ///< the broker thread's own
+  std::string broker_error_;       ///< the same for stats(), under mutex_
+  std::mutex tls_mutex_;           ///< paho's thread sets tls_error_ during a connect
+  std::string tls_error_;
   std::chrono::steady_clock::time_point writer_deadline_{};  ///< for an unreachable db at stop
 
   std::atomic<long> received_{0}, inserted_{0}, duplicates_{0}, documents_{0}, bad_{0}, batches_{0},

@@ -10,7 +10,10 @@ namespace pickcell::plant {
 
 /// The sink's settings. `validate_sink_options` checks them all at once.
 struct SinkOptions {
-  std::string mqtt_uri;         ///< tcp://host:port or ssl://host:port
+  std::string mqtt_uri;  ///< tcp://host:port or ssl://host:port
+  /// PEM CA the broker's certificate is checked with (ssl:// only; without
+  /// it, the system's CAs).
+  std::filesystem::path mqtt_ca_file;
   std::string postgres;         ///< a libpq conninfo ("host=... port=... dbname=...") or URI
   std::string group = "plant";  ///< the MQTT 5 share group: sinks in one group split the load
   std::string client_id;        ///< stable across restarts (the broker keeps its session)
@@ -25,7 +28,7 @@ struct SinkOptions {
   std::chrono::milliseconds backoff_max{10000};  ///< to at most this
 };
 
-/// Reads a JSON config file into `options`: keys mqtt, postgres, group,
+/// Reads a JSON config file into `options`: keys mqtt, mqtt_ca_file, postgres, group,
 /// client_id, metrics_host, metrics_port, batch, linger_ms, queue,
 /// session_expiry_s. Throws InvalidInput (unknown key, wrong type, not JSON)
 /// or IoError (unreadable).
