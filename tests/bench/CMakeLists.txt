@@ -62,3 +62,11 @@ add_test(NAME bench_smoke_stop COMMAND stop_bench --runs 1)
 add_executable(plant_sink_bench plant_sink_bench.cpp)
 target_link_libraries(plant_sink_bench PRIVATE pickcell_plant_sink pickcell_warnings)
 add_test(NAME bench_smoke_plant_sink COMMAND plant_sink_bench --cells 4 --trials 400 --fast-db)
+
+# The plant from real cells' outboxes (issue 14): sim-plant's cells -> Mosquitto
+# -> 2 sinks -> PostgreSQL 15, live, a filled outbox's drain, and a broker outage.
+# Numbers: build/release/tests/bench/plant_sim_bench --cells 50 --outage-s 60
+add_executable(plant_sim_bench plant_sim_bench.cpp)
+target_link_libraries(plant_sim_bench PRIVATE pickcell_plant_sink pickcell_warnings)
+add_test(NAME bench_smoke_plant_sim
+         COMMAND plant_sim_bench --cells 3 --live 4 --backlog 6 --outage-s 2 --fast-db)

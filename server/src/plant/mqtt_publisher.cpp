@@ -26,6 +26,8 @@ constexpr double kLoopPeriodS = 0.05;
 constexpr double kTagsPeriodS = 1.0;
 constexpr double kTagsRefreshS = 60.0;
 constexpr double kOeePeriodS = 60.0;
+/// A trial no subscriber took is offered again after this.
+constexpr double kNoSubscriberRetryS = 0.2;
 
 /// The broker's refusal in words: MQTT 3.1.1 CONNACK codes (paho passes
 /// them as the return code) and MQTT 5 reason codes; else paho's failure.
@@ -131,10 +133,12 @@ void MqttPublisher::run() {
   const std::string prefix = config_.topic_prefix();
   const std::string cell =
       config_.site + "/" + config_.area + "/" + config_.line + "/" + config_.cell;
-  mqtt::async_client client(config_.uri, config_.client_id);
+  // MQTT 5: its PUBACK says when no subscriber took a message (below).
+  mqtt::async_client client(config_.uri, config_.client_id, mqtt::create_options(MQTTVERSION_5));
 
   mqtt::connect_options options;
-  options.set_clean_session(true);  // the outbox, not the broker's session, keeps what is unsent
+  options.set_mqtt_version(MQTTVERSION_5);
+  options.set_clean_start(true);  // the outbox, not the broker's session, keeps what is unsent
   options.set_keep_alive_interval(std::chrono::seconds(10));
   options.set_connect_timeout(kConnectTimeout);
   options.set_will(mqtt::will_options(prefix + "state", json{{"state", "offline"}}.dump(), kQos,
@@ -275,38 +279,74 @@ void MqttPublisher::run() {
           std::lock_guard lock(mutex_);
           status_.trials_sent += static_cast<std::int64_t>(acked.size());
         };
+        bool unsubscribed = false;
         try {
-          for (auto& [id, token] : in_flight) {
-            if (!token->wait_for(kAckTimeout)) throw mqtt::exception(MQTTASYNC_FAILURE);
-            acked.push_back(id);
+          try {
+            for (auto& [id, token] : in_flight) {
+              if (!token->wait_for(kAckTimeout)) throw mqtt::exception(MQTTASYNC_FAILURE);
+              acked.push_back(id);
+            }
+          } catch (const mqtt::exception& e) {
+            // "No matching subscribers": the broker took the trial and gave
+            // it to nobody (no sink subscribed yet, or its subscriptions lost
+            // in a restart). Not sent: it stays in the outbox and is tried
+            // again, with the rows after it (a copy of one that did arrive
+            // meanwhile is a duplicate, which the sink skips).
+            if (e.get_reason_code() != mqtt::ReasonCode::NO_MATCHING_SUBSCRIBERS) throw;
+            unsubscribed = true;
           }
         } catch (...) {
           mark_acked();
           throw;
         }
         mark_acked();
+        if (unsubscribed && !stop_now) {
+          {
+            std::lock_guard lock(mutex_);
+            status_.last_error =
+                "no subscriber takes the trials (is a plant sink subscribed?); they wait in the "
+                "outbox";
+          }
+          if (last_logged != "unsubscribed") {
+            spdlog::warn("mqtt: {} has no subscriber for the trials; they wait in the outbox",
+                         config_.uri);
+            last_logged = "unsubscribed";
+          }
+          pause(kNoSubscriberRetryS);  // the next pass sees a stop
+          continue;
+        }
+        if (last_logged == "unsubscribed") last_logged.clear();
         {
           std::lock_guard lock(mutex_);
           status_.pending = store.outbox_pending_count();
         }
         if (stop_now) {
           // Stopping: drain what is left for a while, then say offline.
+          // A refusal (no subscriber, a lost connection) ends the drain: the
+          // rest stays in the outbox for the next start.
           const auto deadline = Clock::now() + std::chrono::duration<double>(drain_s_);
-          while (Clock::now() < deadline) {
-            const auto rest = store.outbox_pending(kOutboxBatch);
-            if (rest.empty()) break;
-            for (const db::OutboxEntry& row : rest) {
-              const auto detail = store.trial(row.trial_id);
-              json doc = detail ? trial_detail_json(*detail, false) : json{{"id", row.trial_id}};
-              doc["cell"] = cell;
-              doc["trial_id"] = row.trial_id;
-              if (publish("trial/" + std::to_string(row.trial_id), doc.dump(), false)
-                      ->wait_for(kAckTimeout))
-                store.mark_outbox_sent({row.id});
+          try {
+            while (Clock::now() < deadline) {
+              const auto rest = store.outbox_pending(kOutboxBatch);
+              if (rest.empty()) break;
+              for (const db::OutboxEntry& row : rest) {
+                const auto detail = store.trial(row.trial_id);
+                json doc = detail ? trial_detail_json(*detail, false) : json{{"id", row.trial_id}};
+                doc["cell"] = cell;
+                doc["trial_id"] = row.trial_id;
+                if (publish("trial/" + std::to_string(row.trial_id), doc.dump(), false)
+                        ->wait_for(kAckTimeout))
+                  store.mark_outbox_sent({row.id});
+              }
             }
+          } catch (const mqtt::exception&) {
           }
-          publish("state", json{{"state", "offline"}, {"at_utc", utc_now()}}.dump(), true)
-              ->wait_for(kAckTimeout);
+          try {
+            // Retained: kept by the broker whether or not anyone listens now.
+            publish("state", json{{"state", "offline"}, {"at_utc", utc_now()}}.dump(), true)
+                ->wait_for(kAckTimeout);
+          } catch (const mqtt::exception&) {
+          }
           client.disconnect()->wait_for(kAckTimeout);
           std::lock_guard lock(mutex_);
           status_.connected = false;

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -131,6 +132,12 @@ void SimPlant::start() {
   if (started_) return;
   started_ = true;
   for (auto& cell : cells_) cell->publisher->start();
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.connect_wait_s);
+  while (std::chrono::steady_clock::now() < deadline &&
+         !std::all_of(cells_.begin(), cells_.end(),
+                      [](const auto& c) { return c->publisher->status().connected; }))
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   step();
 }
 

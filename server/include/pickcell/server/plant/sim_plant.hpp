@@ -35,6 +35,9 @@ struct SimPlantOptions {
   int cycle_trials = 100;                     ///< trials per cycle (cycles follow each other)
   std::int64_t outbox_max_rows = 100000;
   double reconnect_max_s = 2.0;
+  /// How long start() waits for the publishers to connect before the first
+  /// cycles (they run without a broker too: the outboxes keep the trials).
+  double connect_wait_s = 5.0;
 };
 
 /// Throws InvalidInput naming the flag (`--cells`, `--mqtt`, `--path-prefix`,
@@ -58,7 +61,8 @@ class SimPlant {
   SimPlant(const SimPlant&) = delete;
   SimPlant& operator=(const SimPlant&) = delete;
 
-  /// Starts the publishers and the cells' first cycles.
+  /// Starts the publishers, waits up to connect_wait_s for them to connect,
+  /// and starts the cells' first cycles.
   void start();
   /// Keeps the cells going (call every few tens of ms): settles their states,
   /// starts the next cycle of a cell that finished one and has trials left,
