@@ -16,6 +16,7 @@
 //
 //   plant_sim_bench [--cells 50] [--live 40] [--backlog 40] [--outage-s 60]
 //                   [--sinks 2] [--batch 200] [--fast-db] [--kill] [--persistent-broker]
+//                   [--live-speed 0 (max; or a multiple of real time, for the live phase)]
 //                   [--recipe belly-flat]
 
 #include <spdlog/spdlog.h>
@@ -55,6 +56,7 @@ struct Args {
   bool fast_db = false;
   bool kill = false;
   bool persistent_broker = false;
+  double live_speed = 0;  ///< the live phase's sim speed; 0: max
   std::string recipe = "belly-flat";
 };
 
@@ -149,6 +151,14 @@ class Commits {
   std::map<std::string, Phase> phases_;
 };
 
+/// All of a phase's `stored` trials committed, or the cells' outboxes empty
+/// and nothing committed for 5 s (what is missing then is lost).
+bool settled(Commits& commits, const std::string& phase, long stored, const SimPlant& plant) {
+  if (commits.count(phase) >= stored) return true;
+  return plant.outbox_pending() == 0 && commits.count(phase) > 0 &&
+         Clock::now() - commits.last_commit(phase) > 5s;
+}
+
 bool wait_until(const std::function<bool()>& done, std::chrono::seconds timeout,
                 const std::function<void()>& meanwhile = {}) {
   const auto end = Clock::now() + timeout;
@@ -213,6 +223,8 @@ int main(int argc, char** argv) {
       a.kill = true;
     else if (arg == "--persistent-broker")
       a.persistent_broker = true;
+    else if (arg == "--live-speed")
+      a.live_speed = std::max(0.0, std::stod(next()));
     else if (arg == "--recipe")
       a.recipe = next();
     else {
@@ -277,6 +289,7 @@ int main(int argc, char** argv) {
   {
     SimPlantOptions o = cells_options(a, broker.uri(), dir, "live");
     o.trials_per_cell = a.live;
+    o.speed = a.live_speed;
     o.cycle_trials = static_cast<int>(std::min(a.live, 1000L));
     SimPlant plant(o);
     const auto t0 = Clock::now();
@@ -284,12 +297,14 @@ int main(int argc, char** argv) {
     wait_until([&] { return plant.step(); }, 3600s);
     const double sim_s = seconds_since(t0);
     const long stored = plant.trials_stored();
-    const bool all = wait_until([&] { return commits.count("live") >= stored; }, 300s);
+    const bool all = wait_until([&] { return settled(commits, "live", stored, plant); }, 300s);
     const double e2e_s = std::chrono::duration<double>(commits.last_commit("live") - t0).count();
     plant.stop(1.0, 10.0);
     const auto latency = commits.latency_s("live");
-    std::printf("live: %ld trials stored by %d cells in %.2f s (the sim: %.0f trials/s)\n", stored,
-                a.cells, sim_s, stored / sim_s);
+    std::printf(
+        "live: %ld trials stored by %d cells at speed %s in %.2f s (the sim: %.0f trials/s)\n",
+        stored, a.cells, a.live_speed > 0 ? std::to_string(a.live_speed).c_str() : "max", sim_s,
+        stored / sim_s);
     std::printf("  end to end: %.0f trials/s (%ld committed %.2f s after the start)%s\n",
                 commits.count("live") / e2e_s, commits.count("live"), e2e_s,
                 all ? "" : " -- NOT ALL ARRIVED");
@@ -314,7 +329,7 @@ int main(int argc, char** argv) {
     const long stored = plant.trials_stored();
     const auto up = Clock::now();
     broker.start();
-    const bool all = wait_until([&] { return commits.count("drain") >= stored; }, 600s);
+    const bool all = wait_until([&] { return settled(commits, "drain", stored, plant); }, 600s);
     const double drain_s = std::chrono::duration<double>(commits.last_commit("drain") - up).count();
     plant.stop(1.0, 10.0);
     std::printf("drain: %ld trials in %d outboxes (filled in %.1f s with the broker down)\n",
@@ -346,25 +361,39 @@ int main(int argc, char** argv) {
     const auto up = Clock::now();
     broker.start();
     auto report_at = Clock::now() + 10s;
-    const bool drained =
-        wait_until([&] { return commits.has_all("outage", stored_at_restart); }, 900s,
-                   [&] {
-                     step();
-                     if (Clock::now() < report_at) return;
-                     report_at += 10s;
-                     int connected = 0;
-                     for (const auto& c : plant.status()) connected += c.mqtt.connected ? 1 : 0;
-                     const auto missing = commits.first_missing("outage", stored_at_restart);
-                     long bad = 0;
-                     for (const auto& s : sinks) bad += s->stats().bad;
-                     std::printf(
-                         "  ... %.0f s after the restart: %ld committed, %ld in "
-                         "the outboxes, %d cells connected; waiting for cell %ld "
-                         "trial %ld; %ld bad\n",
-                         seconds_since(up), commits.count("outage"), plant.outbox_pending(),
-                         connected, missing.first + 1, missing.second, bad);
-                   });
-    const double drain_s = seconds_since(up);
+    // A trial that stays missing for 15 s while later ones arrive is lost:
+    // the drain is over without it (the count in PostgreSQL says so).
+    std::pair<long, long> stuck{-1, 0};
+    auto missing_since = Clock::now();
+    const bool drained = wait_until(
+        [&] {
+          if (commits.has_all("outage", stored_at_restart)) return true;
+          const auto now_missing = commits.first_missing("outage", stored_at_restart);
+          if (now_missing != stuck) {
+            stuck = now_missing;
+            missing_since = Clock::now();
+          }
+          return Clock::now() - missing_since > 15s && plant.outbox_pending() < 2L * a.cells;
+        },
+        900s,
+        [&] {
+          step();
+          if (Clock::now() < report_at) return;
+          report_at += 10s;
+          int connected = 0;
+          for (const auto& c : plant.status()) connected += c.mqtt.connected ? 1 : 0;
+          const auto missing = commits.first_missing("outage", stored_at_restart);
+          long bad = 0;
+          for (const auto& s : sinks) bad += s->stats().bad;
+          std::printf(
+              "  ... %.0f s after the restart: %ld committed, %ld in "
+              "the outboxes, %d cells connected; waiting for cell %ld "
+              "trial %ld; %ld bad\n",
+              seconds_since(up), commits.count("outage"), plant.outbox_pending(), connected,
+              missing.first + 1, missing.second, bad);
+        });
+    const bool complete = commits.has_all("outage", stored_at_restart);
+    const double drain_s = seconds_since(up) - (complete ? 0.0 : 15.0);
     const long live_during_drain = plant.trials_stored() - backlog_stored;
     plant.stop(1.0, 60.0);
     const long stored = plant.trials_stored();
@@ -375,8 +404,9 @@ int main(int argc, char** argv) {
     std::printf(
         "  backlog at the restart %ld trials: all committed %.2f s after the restart (%.0f "
         "trials/s, with %ld new trials from the running cells)%s\n",
-        backlog, drain_s, backlog / drain_s, live_during_drain, drained ? "" : " -- NOT DRAINED");
-    ok = check_rows(postgres.conninfo(), "outage", stored) && all && drained && ok;
+        backlog, drain_s, backlog / drain_s, live_during_drain,
+        complete ? "" : " -- SOME NEVER CAME");
+    ok = check_rows(postgres.conninfo(), "outage", stored) && all && drained && complete && ok;
   }
   for (auto& s : sinks) s->stop();
   return ok ? 0 : 1;
