@@ -69,4 +69,4 @@ add_test(NAME bench_smoke_plant_sink COMMAND plant_sink_bench --cells 4 --trials
 add_executable(plant_sim_bench plant_sim_bench.cpp)
 target_link_libraries(plant_sim_bench PRIVATE pickcell_plant_sink pickcell_warnings)
 add_test(NAME bench_smoke_plant_sim
-         COMMAND plant_sim_bench --cells 3 --live 4 --backlog 6 --outage-s 2 --fast-db)
+         COMMAND plant_sim_bench --cells 3 --live 4 --backlog 6 --outage-s 2 --outage-speed 0 --fast-db)

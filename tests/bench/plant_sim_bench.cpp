@@ -17,6 +17,7 @@
 //   plant_sim_bench [--cells 50] [--live 40] [--backlog 40] [--outage-s 60]
 //                   [--sinks 2] [--batch 200] [--fast-db] [--kill] [--persistent-broker]
 //                   [--live-speed 0 (max; or a multiple of real time, for the live phase)]
+//                   [--outage-speed 1 (real time; the cells run on through the outage)]
 //                   [--recipe belly-flat]
 
 #include <spdlog/spdlog.h>
@@ -56,7 +57,8 @@ struct Args {
   bool fast_db = false;
   bool kill = false;
   bool persistent_broker = false;
-  double live_speed = 0;  ///< the live phase's sim speed; 0: max
+  double live_speed = 0;    ///< the live phase's sim speed; 0: max
+  double outage_speed = 1;  ///< the outage phase's: real time, as a plant's cells run
   std::string recipe = "belly-flat";
 };
 
@@ -225,6 +227,8 @@ int main(int argc, char** argv) {
       a.persistent_broker = true;
     else if (arg == "--live-speed")
       a.live_speed = std::max(0.0, std::stod(next()));
+    else if (arg == "--outage-speed")
+      a.outage_speed = std::max(0.0, std::stod(next()));
     else if (arg == "--recipe")
       a.recipe = next();
     else {
@@ -342,10 +346,11 @@ int main(int argc, char** argv) {
   // 3. Outage: the broker down mid-run for outage_s, the cells running on.
   {
     SimPlantOptions o = cells_options(a, broker.uri(), dir, "outage");
+    o.speed = a.outage_speed;
     SimPlant plant(o);  // no trial limit: they run until stopped
     plant.start();
     const auto step = [&] { plant.step(); };
-    wait_until([&] { return plant.trials_stored() >= a.cells * 4L; }, 600s, step);
+    wait_until([&] { return plant.trials_stored() >= a.cells; }, 600s, step);
     const long before = plant.trials_stored();
     if (a.kill)
       broker.kill_now();
@@ -398,9 +403,12 @@ int main(int argc, char** argv) {
     plant.stop(1.0, 60.0);
     const long stored = plant.trials_stored();
     const bool all = wait_until([&] { return commits.count("outage") >= stored; }, 120s);
-    std::printf("outage: the broker %s for %.0f s after %ld trials; %ld trials stored meanwhile\n",
-                a.kill ? "killed (SIGKILL)" : "stopped (SIGTERM)", a.outage_s, before,
-                backlog_stored - before);
+    std::printf(
+        "outage: cells at speed %s, the broker %s for %.0f s after %ld trials; %ld trials "
+        "stored meanwhile\n",
+        a.outage_speed > 0 ? std::to_string(a.outage_speed).c_str() : "max",
+        a.kill ? "killed (SIGKILL)" : "stopped (SIGTERM)", a.outage_s, before,
+        backlog_stored - before);
     std::printf(
         "  backlog at the restart %ld trials: all committed %.2f s after the restart (%.0f "
         "trials/s, with %ld new trials from the running cells)%s\n",
