@@ -191,16 +191,39 @@ TEST_F(FoodCellRuntime, ServeStopsAtStartForAFoodCellOnARealDevice) {
   EXPECT_THAT(run.output, HasSubstr("simulated cell only"));
 }
 
-TEST_F(FoodCellRuntime, TheAdaptiveGraspIsRefusedBeforeTheCycleRuns) {
-  server::CellRuntime cell(options());
-  Recipe recipe = *food::food_recipe("burger-belt-one");
-  recipe.food.grasp = food::GraspMode::kAdaptive;
-  cell.start_cycle(1, 1, recipe, 5);
-  ASSERT_TRUE(wait_for(cell, PackmlState::kAborted));
-  EXPECT_EQ(cell.counters().trials, 0);
-  const auto alarms = cell.view().alarms;
-  ASSERT_FALSE(alarms.empty());
-  EXPECT_THAT(alarms.back().message, HasSubstr("adaptive grasp is not built"));
+TEST_F(FoodCellRuntime, TheAdaptiveRecipeRunsAndStoresTheGraspItSearched) {
+  const Recipe recipe = *food::food_recipe("burger-belt-adaptive");
+  ASSERT_EQ(recipe.food.grasp, food::GraspMode::kAdaptive);
+  const sim::food::FoodBatchRun expected = first_block(recipe);
+  constexpr int kTrials = 20;
+  std::vector<const sim::food::FoodTrial*> picked;
+  for (const auto& t : expected.trials)
+    if (t.fate == FoodFate::kPicked && static_cast<int>(picked.size()) < kTrials)
+      picked.push_back(&t);
+  ASSERT_EQ(static_cast<int>(picked.size()), kTrials);
+  {
+    server::CellRuntime cell(options());
+    cell.start_cycle(1, 1, recipe, kTrials);
+    ASSERT_TRUE(wait_for(cell, PackmlState::kComplete));
+    cell.shutdown(2.0);
+    EXPECT_EQ(cell.counters().trials, kTrials);
+  }
+  db::TrialStore store(file("cell.db"));
+  const db::TrialPage page = store.list_trials({}, std::nullopt, 1000);
+  ASSERT_EQ(page.trials.size(), static_cast<std::size_t>(kTrials));
+  int moved = 0;
+  for (const db::TrialSummary& summary : page.trials) {
+    const auto detail = store.trial(summary.id);
+    ASSERT_TRUE(detail && detail->food);
+    const sim::food::FoodTrial& sim = *picked.at(static_cast<std::size_t>(summary.trial_index));
+    // The executed grasp is the searched one, not eq. 1's vector carried along the belt.
+    EXPECT_DOUBLE_EQ(detail->food->grasp_executed.origin_m.y(), sim.grasp_executed.origin.y());
+    EXPECT_DOUBLE_EQ(detail->food->grasp_executed.angle_rad, sim.grasp_executed.angle_rad);
+    moved += sim.adaptive_offset_m.norm() > 1e-6 || std::abs(sim.adaptive_turn_rad) > 1e-6;
+  }
+  // The search moved at least some grasps off the fixed vector, or the
+  // comparison above could not tell the two apart.
+  EXPECT_GT(moved, 0);
 }
 
 }  // namespace

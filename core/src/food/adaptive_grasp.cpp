@@ -60,7 +60,7 @@ AdaptiveGrasp adaptive_grasp(const Polygon2& outline, const PlanarVector& fixed,
   // best that improves, or halve the steps. An infeasible start moves to the
   // first feasible neighbour found (its cost is finite, the start's is not).
   double step_c = 0.001, step_a = M_PI / 180.0;
-  const double min_c = step_c / 32.0, min_a = step_a / 32.0;
+  const double min_c = step_c / 32.0;  // the angle's step halves with the centre's
   if (search.centre_range_m > 0.0 || search.angle_range_rad > 0.0) {
     while (step_c >= min_c && out.evaluations < 200) {
       Point next = best;

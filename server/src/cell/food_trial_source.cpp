@@ -102,9 +102,6 @@ sim::food::FoodBatchOptions FoodTrialSource::batch_options(std::uint64_t block) 
 void FoodTrialSource::prepare(const Recipe& recipe) {
   if (recipe.kind() != CellKind::kFood)
     throw InvalidInput(recipe.name + " is no food recipe", "/tool");
-  // The sim refuses what it cannot run (the adaptive grasp) before the cycle starts.
-  if (recipe.food.grasp == food::GraspMode::kAdaptive)
-    throw InvalidInput("the adaptive grasp is not built yet; use \"fixed\"", "/food/grasp");
   food::validate(recipe.food);
   prepared_ = true;
 }
