@@ -57,7 +57,11 @@ class FoodCellRuntime : public test::TempDirTest {
 };
 
 TEST_F(FoodCellRuntime, PickedProductsAreTrialsEqualToTheSimsRecord) {
-  const Recipe recipe = *food::food_recipe("burger-belt-one");
+  // Burgers spread 6% per axis and no size limit: the narrow ones slip out
+  // (standard ones fail under one in a thousand, too rare to see here).
+  Recipe recipe = *food::food_recipe("burger-belt-one");
+  recipe.food.size_sd = 0.06;
+  recipe.food.reject_size_deviation = 0.0;
   const sim::food::FoodBatchRun expected = first_block(recipe);
   constexpr int kTrials = 60;
   // The products the cell passes on its way to 60 trials, from the sim's record.
