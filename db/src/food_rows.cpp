@@ -10,6 +10,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "nullable_numbers.hpp"
 #include "pickcell/core/errors.hpp"
 #include "pickcell/core/utc_time.hpp"
 #include "pickcell/db/trial_store.hpp"
@@ -19,24 +20,6 @@ namespace pickcell::db {
 namespace {
 
 using json = nlohmann::json;
-
-/// A number as SQLite keeps it: NaN is stored as NULL, which reads back as NaN.
-void bind_real(SQLite::Statement& s, int index, double value) {
-  if (std::isfinite(value)) {
-    s.bind(index, value);
-  } else {
-    s.bind(index);
-  }
-}
-
-double real_or_nan(const SQLite::Column& c) {
-  return c.isNull() ? std::numeric_limits<double>::quiet_NaN() : c.getDouble();
-}
-
-json number(double v) { return std::isfinite(v) ? json(v) : json(); }
-double number_of(const json& v) {
-  return v.is_number() ? v.get<double>() : std::numeric_limits<double>::quiet_NaN();
-}
 
 /// [[reach_m, d_r_m, dtheta_c_rad] x 3]
 std::string fingers_text(const std::array<FoodFingerRecord, 3>& fingers) {

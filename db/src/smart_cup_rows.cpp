@@ -6,6 +6,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "nullable_numbers.hpp"
 #include "pickcell/core/errors.hpp"
 #include "pickcell/db/trace_blob.hpp"
 
@@ -15,26 +16,6 @@ namespace {
 using json = nlohmann::json;
 
 constexpr int kChambers = 4;
-
-/// A number as SQLite keeps it: NaN is stored as NULL, which reads back as NaN.
-void bind_real(SQLite::Statement& s, int index, double value) {
-  if (std::isfinite(value)) {
-    s.bind(index, value);
-  } else {
-    s.bind(index);
-  }
-}
-
-double real_or_nan(const SQLite::Column& c) {
-  return c.isNull() ? std::numeric_limits<double>::quiet_NaN() : c.getDouble();
-}
-
-/// JSON has no NaN: a reading that is not a number is written as null and read back as NaN.
-json number(double v) { return std::isfinite(v) ? json(v) : json(); }
-
-double number_of(const json& v) {
-  return v.is_number() ? v.get<double>() : std::numeric_limits<double>::quiet_NaN();
-}
 
 std::string four(const std::array<double, 4>& pa) {
   json out = json::array();

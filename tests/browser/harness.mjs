@@ -48,3 +48,22 @@ export function launchChromium() {
       "--disable-background-networking", "--disable-component-update", "--disable-sync"],
   });
 }
+
+/// A page in a fresh 1280 × 900 context that may reach nothing but the server
+/// at `base`, and that collects the console's errors into `errors`.
+export async function consolePage(browser, base, errors) {
+  const context = await browser.newContext({ viewport: { width: 1280, height: 900 } });
+  const page = await context.newPage();
+  page.on("console", (m) => m.type() === "error" && errors.push(`${m.text()} (${page.url()})`));
+  page.on("pageerror", (e) => errors.push(`${e.message} (${page.url()})`));
+  await page.route("**/*", (route) => (route.request().url().startsWith(base) ? route.continue() : route.abort()));
+  return page;
+}
+
+/// Logs in as admin from the Run page.
+export async function logInAsAdmin(page, base, password) {
+  await page.goto(`${base}/#/run`);
+  await page.getByLabel("Username").fill("admin");
+  await page.getByLabel("Password").fill(password);
+  await page.getByRole("button", { name: "Log in" }).click();
+}

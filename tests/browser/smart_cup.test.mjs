@@ -8,7 +8,7 @@ import { mkdirSync } from "node:fs";
 import { join } from "node:path";
 import { after, before, test } from "node:test";
 
-import { launchChromium, root, startServer } from "./harness.mjs";
+import { consolePage, launchChromium, logInAsAdmin, root, startServer } from "./harness.mjs";
 
 const shots = process.env.PICKCELL_SCREENSHOTS || join(root, "build", "release", "screenshots");
 const password = "browser-test-pw";
@@ -29,17 +29,10 @@ after(async () => {
 });
 
 test("an operator runs the smart cup on raw boards and follows the jumps", async (t) => {
-  const context = await browser.newContext({ viewport: { width: 1280, height: 900 } });
-  const page = await context.newPage();
-  page.on("console", (m) => m.type() === "error" && errors.push(`${m.text()} (${page.url()})`));
-  page.on("pageerror", (e) => errors.push(`${e.message} (${page.url()})`));
-  await page.route("**/*", (route) => (route.request().url().startsWith(base) ? route.continue() : route.abort()));
+  const page = await consolePage(browser, base, errors);
 
   await t.test("log in and see a smart-cup cell with only its recipes", async () => {
-    await page.goto(`${base}/#/run`);
-    await page.getByLabel("Username").fill("admin");
-    await page.getByLabel("Password").fill(password);
-    await page.getByRole("button", { name: "Log in" }).click();
+    await logInAsAdmin(page, base, password);
     await page.getByRole("img", { name: "Chamber vacuum trace" }).waitFor();
     const options = await page.getByLabel("Recipe").locator("option").allTextContents();
     assert.ok(options.some((o) => o.startsWith("pcb-l2-table-haptic")), options.join(", "));
@@ -96,7 +89,7 @@ test("an operator runs the smart cup on raw boards and follows the jumps", async
     assert.match(await table.textContent(), /pcb/);
     await page.screenshot({ path: join(shots, "statistics-smart-cup.png"), fullPage: true });
   });
-  await context.close();
+  await page.context().close();
 });
 
 test("no console errors on the smart-cup pages", () => {

@@ -24,6 +24,12 @@ bool cell_eventually(server::CellRuntime& cell, Pred done, double timeout_s) {
       std::chrono::milliseconds(2));
 }
 
+/// Polls the cell until it is in `state`, or `timeout_s` passed.
+inline bool cell_reaches(server::CellRuntime& cell, PackmlState state, double timeout_s = 60) {
+  return cell_eventually(
+      cell, [&] { return cell.state() == state; }, timeout_s);
+}
+
 /// The device `role` as GET /cell lists it, or null.
 inline nlohmann::json cell_device(const server::CellRuntime& cell, const std::string& role) {
   const nlohmann::json snapshot = server::cell_snapshot(cell.view());

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <thread>
 
+#include "cell_runtime_probe.hpp"
 #include "cli_run.hpp"
 #include "pickcell/core/errors.hpp"
 #include "pickcell/core/food/food_recipes.hpp"
@@ -38,14 +39,7 @@ class FoodCellRuntime : public test::TempDirTest {
     return o;
   }
   static bool wait_for(server::CellRuntime& cell, PackmlState state, double timeout_s = 60) {
-    const auto deadline =
-        std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    while (std::chrono::steady_clock::now() < deadline) {
-      cell.poll();
-      if (cell.state() == state) return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
-    return false;
+    return test::cell_reaches(cell, state, timeout_s);
   }
   /// The sim's record of the cell's first block, as the source draws it.
   /// (Block 0's products are numbered from 0 by the cell too.)

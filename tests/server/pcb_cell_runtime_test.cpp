@@ -9,6 +9,7 @@
 #include <set>
 #include <thread>
 
+#include "cell_runtime_probe.hpp"
 #include "pickcell/core/errors.hpp"
 #include "pickcell/core/recipe_library.hpp"
 #include "pickcell/server/api/cell_snapshot.hpp"
@@ -44,14 +45,7 @@ class PcbCellRuntime : public test::TempDirTest {
     return o;
   }
   static bool wait_for(server::CellRuntime& cell, PackmlState state, double timeout_s = 60) {
-    const auto deadline =
-        std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    while (std::chrono::steady_clock::now() < deadline) {
-      cell.poll();
-      if (cell.state() == state) return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
-    return false;
+    return test::cell_reaches(cell, state, timeout_s);
   }
 };
 

@@ -7,6 +7,7 @@
 #include "pickcell/core/errors.hpp"
 #include "pickcell/core/ports/lifecycle.hpp"
 #include "pickcell/drivers/sim/sim_pacer.hpp"
+#include "sim_drivers_json.hpp"
 
 namespace pickcell::server {
 
@@ -270,21 +271,11 @@ CycleSummary FoodTrialSource::run(const Recipe& recipe, int trials, std::uint64_
 }
 
 json FoodTrialSource::drivers() const {
-  json drivers = json::array();
-  if (!prepared_) return drivers;
-  const std::string active(to_string(LifecycleState::kActive));
-  auto add = [&](const std::string& device, const std::string& name) {
-    drivers.push_back({{"device", device},
-                       {"name", name},
-                       {"driver", "sim"},
-                       {"state", active},
-                       {"message", ""}});
-  };
-  add("robot", "sim_scara");
-  add("gripper", "three_finger");
-  add("camera", "food_camera");
-  add("conveyor", "conveyor");
-  return drivers;
+  if (!prepared_) return json::array();
+  return sim_drivers_json({{"robot", "sim_scara"},
+                           {"gripper", "three_finger"},
+                           {"camera", "food_camera"},
+                           {"conveyor", "conveyor"}});
 }
 
 }  // namespace pickcell::server

@@ -7,6 +7,7 @@
 #include "pickcell/core/ports/lifecycle.hpp"
 #include "pickcell/drivers/sim/pcb/pcb_trials.hpp"
 #include "pickcell/drivers/sim/sim_pacer.hpp"
+#include "sim_drivers_json.hpp"
 
 namespace pickcell::server {
 
@@ -143,23 +144,15 @@ CycleSummary PcbTrialSource::run(const Recipe& recipe, int trials, std::uint64_t
 }
 
 json PcbTrialSource::drivers() const {
-  json drivers = json::array();
-  if (!prepared_) return drivers;
-  const std::string active(to_string(LifecycleState::kActive));
-  auto add = [&](const std::string& device, const std::string& name) {
-    drivers.push_back({{"device", device},
-                       {"name", name},
-                       {"driver", "sim"},
-                       {"state", active},
-                       {"message", ""}});
-  };
-  // The sim's devices are rebuilt with each board and cannot fail; a real
-  // station's will report their own states here.
-  add("robot", "sim_robot");
-  add("chambers", "chamber_sensor");
-  add("camera", "color_camera");
-  if (station_ == StationKind::kBelt) add("conveyor", "conveyor");
-  return drivers;
+  if (!prepared_) return json::array();
+  // A real station's devices report their own states (PcbPortTrialSource).
+  if (station_ == StationKind::kBelt)
+    return sim_drivers_json({{"robot", "sim_robot"},
+                             {"chambers", "chamber_sensor"},
+                             {"camera", "color_camera"},
+                             {"conveyor", "conveyor"}});
+  return sim_drivers_json(
+      {{"robot", "sim_robot"}, {"chambers", "chamber_sensor"}, {"camera", "color_camera"}});
 }
 
 }  // namespace pickcell::server
