@@ -16,7 +16,6 @@ using json = nlohmann::json;
 namespace {
 
 /// How long a held cell waits between looks at its commands (cell time).
-constexpr double kHeldPoll_s = 0.05;
 /// The camera's view of the belt: ±16 cm along it, ±22 cm across, at
 /// 1.2 px/mm (the paper's camera: 1.5 px/mm), so that the longest product
 /// (the 19 cm fillet) captured anywhere the sim places it is in the frame.
@@ -107,12 +106,7 @@ void FoodTrialSource::prepare(const Recipe& recipe) {
   prepared_ = true;
 }
 
-void FoodTrialSource::arm() {
-  hold_ = false;
-  held_ = false;
-  stop_ = false;
-  abort_ = false;
-}
+void FoodTrialSource::arm() { reset_controls(); }
 
 const sim::food::FoodTrial& FoodTrialSource::next_product(const Recipe& recipe) {
   // A recipe change starts a fresh stream of that recipe's products.
@@ -183,21 +177,13 @@ CycleSummary FoodTrialSource::run(const Recipe& recipe, int trials, std::uint64_
   CycleSummary summary;
   summary.next_index = first_index;
   const auto ended = [&](CycleEnd end) {
-    held_ = false;
+    end_held();
     summary.end = end;
     return summary;
   };
   if (session_start_s_ < 0.0) session_start_s_ = cell_time_s_;
   while (summary.trials_run < trials) {
-    while (hold_ && !stop_ && !abort_) {
-      held_ = true;
-      cell_time_s_ += kHeldPoll_s;
-      pacer.pace(cell_time_s_);
-      pacer.idle(kHeldPoll_s);
-    }
-    held_ = false;
-    if (abort_) return ended(CycleEnd::kAborted);
-    if (stop_) return ended(CycleEnd::kStopped);
+    if (const auto end = wait_while_held(pacer, cell_time_s_)) return ended(*end);
 
     const sim::food::FoodTrial& product = next_product(recipe);
     const double capture_s = block_base_s_ + product.capture_t_s;
@@ -264,8 +250,7 @@ CycleSummary FoodTrialSource::run(const Recipe& recipe, int trials, std::uint64_
     event["products_per_min"] = per_min;
     if (live_) live_->publish(std::move(frame), per_min);  // a null frame keeps the last one
     events_.push({"food", std::move(event)});
-    if (abort_) return ended(CycleEnd::kAborted);
-    if (stop_) return ended(CycleEnd::kStopped);
+    if (const auto end = interrupted()) return ended(*end);
   }
   return ended(CycleEnd::kCompleted);
 }

@@ -16,7 +16,6 @@ using json = nlohmann::json;
 namespace {
 
 /// How long a held cell waits between looks at its commands (cell time).
-constexpr double kHeldPoll_s = 0.05;
 
 json xy(const Vec2& v) { return json::array({v.x(), v.y()}); }
 
@@ -74,7 +73,7 @@ class PcbTrialSource::Relay final : public sim::pcb::PcbTrialObserver {
   }
   bool on_time(double t_s) override {
     pacer_.pace(t_s);
-    return !source_.abort_;
+    return !source_.aborting();
   }
 
  private:
@@ -95,12 +94,7 @@ void PcbTrialSource::prepare(const Recipe& recipe) {
   prepared_ = true;
 }
 
-void PcbTrialSource::arm() {
-  hold_ = false;
-  held_ = false;
-  stop_ = false;
-  abort_ = false;
-}
+void PcbTrialSource::arm() { reset_controls(); }
 
 CycleSummary PcbTrialSource::run(const Recipe& recipe, int trials, std::uint64_t first_index,
                                  CycleObserver& observer) {
@@ -110,22 +104,14 @@ CycleSummary PcbTrialSource::run(const Recipe& recipe, int trials, std::uint64_t
   CycleSummary summary;
   summary.next_index = first_index;
   const auto ended = [&](CycleEnd end) {
-    held_ = false;
+    end_held();
     summary.end = end;
     return summary;
   };
   TrialEndRule ends;
   while (summary.trials_run < trials) {
     // Held: between trials, with no board on the cup. Cell time goes on.
-    while (hold_ && !stop_ && !abort_) {
-      held_ = true;
-      cell_time_s_ += kHeldPoll_s;
-      pacer.pace(cell_time_s_);
-      pacer.idle(kHeldPoll_s);
-    }
-    held_ = false;
-    if (abort_) return ended(CycleEnd::kAborted);
-    if (stop_) return ended(CycleEnd::kStopped);
+    if (const auto end = wait_while_held(pacer, cell_time_s_)) return ended(*end);
 
     const std::uint64_t index = summary.next_index++;
     observer.on_trial_begin(index, cell_time_s_);
@@ -137,8 +123,7 @@ CycleSummary PcbTrialSource::run(const Recipe& recipe, int trials, std::uint64_t
     ++summary.trials_run;
     observer.on_trial(record);
     if (const auto end = ends.after(record.end)) return ended(*end);
-    if (abort_) return ended(CycleEnd::kAborted);
-    if (stop_) return ended(CycleEnd::kStopped);
+    if (const auto end = interrupted()) return ended(*end);
   }
   return ended(CycleEnd::kCompleted);
 }

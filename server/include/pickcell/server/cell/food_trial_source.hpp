@@ -27,8 +27,8 @@
 #include "pickcell/db/food_store.hpp"
 #include "pickcell/drivers/sim/food/food_batch.hpp"
 #include "pickcell/drivers/sim/food/food_image.hpp"
+#include "pickcell/server/cell/sim_trial_controls.hpp"
 #include "pickcell/server/cell/stream_event.hpp"
-#include "pickcell/server/cell/trial_source.hpp"
 
 namespace pickcell::server {
 
@@ -71,7 +71,7 @@ food::VisionSettings food_vision_settings(food::FoodProduct product);
 /// The sim record of a product as the trial record keeps it.
 FoodTrialRecord food_trial_record(const sim::food::FoodTrial& trial, food::FoodProduct product);
 
-class FoodTrialSource final : public TrialSource {
+class FoodTrialSource final : public SimTrialControls {
  public:
   /// Products of block b are the seeded batch `batch_options(b)`.
   static constexpr int kBlockProducts = 200;
@@ -98,11 +98,6 @@ class FoodTrialSource final : public TrialSource {
   void arm() override;
   CycleSummary run(const Recipe& recipe, int trials, std::uint64_t first_index,
                    CycleObserver& observer) override;
-  void hold() override { hold_ = true; }
-  void resume() override { hold_ = false; }
-  void stop() override { stop_ = true; }
-  void abort() override { abort_ = true; }
-  bool held() const override { return held_; }
   nlohmann::json drivers() const override;
   void renew() override {}  // the belt brings products without end
 
@@ -131,10 +126,6 @@ class FoodTrialSource final : public TrialSource {
   std::uint64_t picked_ = 0;    ///< this session
   double session_start_s_ = -1.0;
   bool prepared_ = false;
-  std::atomic<bool> hold_{false};
-  std::atomic<bool> held_{false};
-  std::atomic<bool> stop_{false};
-  std::atomic<bool> abort_{false};
 };
 
 }  // namespace pickcell::server

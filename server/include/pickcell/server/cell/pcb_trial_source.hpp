@@ -9,8 +9,8 @@
 #include "pickcell/core/cell_kind.hpp"
 #include "pickcell/core/cycle/bounded_queue.hpp"
 #include "pickcell/core/pcb/smart_cup_trial.hpp"
+#include "pickcell/server/cell/sim_trial_controls.hpp"
 #include "pickcell/server/cell/stream_event.hpp"
-#include "pickcell/server/cell/trial_source.hpp"
 
 namespace pickcell::server {
 
@@ -25,7 +25,7 @@ struct PcbLiveQueues {
 nlohmann::json capture_event(std::uint64_t trial, const pcb::SmartCupTrial& capture);
 nlohmann::json attempt_event(std::uint64_t trial, const pcb::SmartCupAttempt& attempt);
 
-class PcbTrialSource final : public TrialSource {
+class PcbTrialSource final : public SimTrialControls {
  public:
   /// Trial i's board is drawn from seed + i (as `pickcell sim` draws them).
   PcbTrialSource(std::uint64_t seed, double speed, StationKind station, PcbLiveQueues live)
@@ -35,11 +35,6 @@ class PcbTrialSource final : public TrialSource {
   void arm() override;
   CycleSummary run(const Recipe& recipe, int trials, std::uint64_t first_index,
                    CycleObserver& observer) override;
-  void hold() override { hold_ = true; }
-  void resume() override { hold_ = false; }
-  void stop() override { stop_ = true; }
-  void abort() override { abort_ = true; }
-  bool held() const override { return held_; }
   nlohmann::json drivers() const override;
   void renew() override {}  // every trial draws its own board: nothing runs out
 
@@ -56,10 +51,6 @@ class PcbTrialSource final : public TrialSource {
   /// Cell time goes on from trial to trial and from cycle to cycle.
   double cell_time_s_ = 0.0;
   bool prepared_ = false;
-  std::atomic<bool> hold_{false};
-  std::atomic<bool> held_{false};
-  std::atomic<bool> stop_{false};
-  std::atomic<bool> abort_{false};
 };
 
 }  // namespace pickcell::server
