@@ -4,35 +4,24 @@
 //   node --test tests/browser/        (PICKCELL_BIN, PICKCELL_SCREENSHOTS optional)
 
 import assert from "node:assert/strict";
-import { mkdirSync } from "node:fs";
 import { join } from "node:path";
-import { after, before, test } from "node:test";
+import { test } from "node:test";
 
-import { launchChromium, root, startServer } from "./harness.mjs";
+import { consolePage } from "./harness.mjs";
+import { apiSession, password, serveForTests, shots } from "./test_server.mjs";
 
-const shots = process.env.PICKCELL_SCREENSHOTS || join(root, "build", "release", "screenshots");
-const password = "browser-test-pw";
-
-let server, base, browser;
+const served = serveForTests({ speed: "20" });
 const consoleErrors = [];
 let expectedStatus = 0; // a status the step provokes on purpose, not an error of the page
 
-async function newPage(width = 1280, height = 800) {
-  const context = await browser.newContext({ viewport: { width, height } });
-  const page = await context.newPage();
-  page.on("console", (m) => {
-    if (m.type() !== "error") return;
-    if (expectedStatus && m.text().includes(`status of ${expectedStatus}`)) return;
-    consoleErrors.push(`${m.text()} (${page.url()})`);
+function newPage(width = 1280, height = 800) {
+  return consolePage(served.browser, served.base, consoleErrors, {
+    width, height, ignore: (text) => expectedStatus && text.includes(`status of ${expectedStatus}`),
   });
-  page.on("pageerror", (e) => consoleErrors.push(`${e.message} (${page.url()})`));
-  // Everything must come from pickcell itself.
-  await page.route("**/*", (route) => (route.request().url().startsWith(base) ? route.continue() : route.abort()));
-  return page;
 }
 
 async function logIn(page, user, pass) {
-  await page.goto(`${base}/#/run`);
+  await page.goto(`${served.base}/#/run`);
   await page.getByLabel("Username").fill(user);
   await page.getByLabel("Password").fill(pass);
   await page.getByRole("button", { name: "Log in" }).click();
@@ -45,32 +34,16 @@ let adminSession = null;
 
 async function adminApi(method, path, body) {
   if (!adminSession) {
-    const login = await fetch(`${base}/api/v1/login`, {
-      method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify({ username: "admin", password }),
-    });
-    const answer = await login.json();
-    assert.equal(answer.token, undefined);
-    adminSession = { cookie: login.headers.get("set-cookie").split(";")[0], csrf: answer.csrf };
+    adminSession = await apiSession(served.base);
+    assert.equal(adminSession.answer.token, undefined);
   }
-  const response = await fetch(`${base}/api/v1${path}`, {
+  const response = await fetch(`${served.base}/api/v1${path}`, {
     method,
     headers: { "Content-Type": "application/json", Cookie: adminSession.cookie, "X-CSRF-Token": adminSession.csrf },
     body: body && JSON.stringify(body),
   });
   return response.status === 204 ? null : response.json();
 }
-
-before(async () => {
-  mkdirSync(shots, { recursive: true });
-  server = await startServer({ speed: "20", adminPassword: password });
-  base = server.base;
-  browser = await launchChromium();
-});
-
-after(async () => {
-  await browser?.close();
-  server?.stop();
-});
 
 test("an operator runs three trials and follows them to the trial record", async (t) => {
   const page = await newPage();
@@ -174,7 +147,7 @@ test("an operator runs three trials and follows them to the trial record", async
     assert.equal(trials.length, 12);
     const regrasped = trials.find((t) => t.attempts > 1);
     assert.ok(regrasped, "no trial of 12 needed a second attempt");
-    await page.goto(`${base}/#/trials/${regrasped.id}`);
+    await page.goto(`${served.base}/#/trials/${regrasped.id}`);
     const attempts = page.locator("#trial-attempts");
     await attempts.waitFor();
     assert.match(await attempts.textContent(), new RegExp(`Attempts: ${regrasped.attempts}`));

@@ -4,31 +4,18 @@
 //   node --test tests/browser/food.test.mjs
 
 import assert from "node:assert/strict";
-import { mkdirSync } from "node:fs";
 import { join } from "node:path";
-import { after, before, test } from "node:test";
+import { test } from "node:test";
 
-import { consolePage, launchChromium, logInAsAdmin, root, startServer } from "./harness.mjs";
+import { consolePage, logInAsAdmin } from "./harness.mjs";
+import { apiSession, password, serveForTests, shots } from "./test_server.mjs";
 
-const shots = process.env.PICKCELL_SCREENSHOTS || join(root, "build", "release", "screenshots");
-const password = "browser-test-pw";
-
-let server, base, browser;
 const errors = [];
 
-before(async () => {
-  mkdirSync(shots, { recursive: true });
-  server = await startServer({ speed: "10", adminPassword: password, config: { cell: { tool: "three_finger", station: "belt" } } });
-  base = server.base;
-  browser = await launchChromium();
-});
-
-after(async () => {
-  await browser?.close();
-  server?.stop();
-});
+const served = serveForTests({ speed: "10", config: { cell: { tool: "three_finger", station: "belt" } } });
 
 test("an operator runs the burger recipe and sees the camera frame, the vectors and the grasp", async (t) => {
+  const { base, browser } = served;
   const page = await consolePage(browser, base, errors);
 
   await t.test("log in and see a food cell with only its recipes", async () => {
@@ -63,9 +50,7 @@ test("an operator runs the burger recipe and sees the camera frame, the vectors 
   });
   await t.test("a picked product shows the three fingers on the grasp ring and its imbalance", async () => {
     // The latest product may have been rejected; follow the live view until a picked one is shown.
-    const login = await fetch(`${base}/api/v1/login`, { method: "POST", headers: { "Content-Type": "application/json" },
-      body: JSON.stringify({ username: "admin", password }) });
-    const cookie = login.headers.get("set-cookie").split(";")[0];
+    const { cookie } = await apiSession(base);
     const live = await (await fetch(`${base}/api/v1/cell/food`, { headers: { Cookie: cookie } })).json();
     if (live.frame.current.grasp) {
       assert.equal(await page.locator("#food-overlay circle.finger").count(), 3);
@@ -79,9 +64,7 @@ test("an operator runs the burger recipe and sees the camera frame, the vectors 
     }
   });
   await t.test("a stored food trial shows its vectors, imbalance and fingers", async () => {
-    const login = await fetch(`${base}/api/v1/login`, { method: "POST", headers: { "Content-Type": "application/json" },
-      body: JSON.stringify({ username: "admin", password }) });
-    const cookie = login.headers.get("set-cookie").split(";")[0];
+    const { cookie } = await apiSession(base);
     const list = await (await fetch(`${base}/api/v1/trials?kind=food&limit=10`, { headers: { Cookie: cookie } })).json();
     assert.equal(list.trials.length, 6);
     await page.goto(`${base}/#/trials/${list.trials[0].id}`);

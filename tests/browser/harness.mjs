@@ -49,12 +49,13 @@ export function launchChromium() {
   });
 }
 
-/// A page in a fresh 1280 × 900 context that may reach nothing but the server
-/// at `base`, and that collects the console's errors into `errors`.
-export async function consolePage(browser, base, errors) {
-  const context = await browser.newContext({ viewport: { width: 1280, height: 900 } });
+/// A page in a fresh context (1280 × 900 unless told) that may reach nothing
+/// but the server at `base`, and that collects the console's errors into
+/// `errors`, but for those `ignore(text)` says a step provoked on purpose.
+export async function consolePage(browser, base, errors, { width = 1280, height = 900, ignore = () => false } = {}) {
+  const context = await browser.newContext({ viewport: { width, height } });
   const page = await context.newPage();
-  page.on("console", (m) => m.type() === "error" && errors.push(`${m.text()} (${page.url()})`));
+  page.on("console", (m) => m.type() === "error" && !ignore(m.text()) && errors.push(`${m.text()} (${page.url()})`));
   page.on("pageerror", (e) => errors.push(`${e.message} (${page.url()})`));
   await page.route("**/*", (route) => (route.request().url().startsWith(base) ? route.continue() : route.abort()));
   return page;

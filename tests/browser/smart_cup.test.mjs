@@ -4,31 +4,18 @@
 //   node --test tests/browser/smart_cup.test.mjs
 
 import assert from "node:assert/strict";
-import { mkdirSync } from "node:fs";
 import { join } from "node:path";
-import { after, before, test } from "node:test";
+import { test } from "node:test";
 
-import { consolePage, launchChromium, logInAsAdmin, root, startServer } from "./harness.mjs";
+import { consolePage, logInAsAdmin } from "./harness.mjs";
+import { apiSession, password, serveForTests, shots } from "./test_server.mjs";
 
-const shots = process.env.PICKCELL_SCREENSHOTS || join(root, "build", "release", "screenshots");
-const password = "browser-test-pw";
-
-let server, base, browser;
 const errors = [];
 
-before(async () => {
-  mkdirSync(shots, { recursive: true });
-  server = await startServer({ speed: "10", adminPassword: password, config: { cell: { tool: "smart_cup", station: "table" } } });
-  base = server.base;
-  browser = await launchChromium();
-});
-
-after(async () => {
-  await browser?.close();
-  server?.stop();
-});
+const served = serveForTests({ speed: "10", config: { cell: { tool: "smart_cup", station: "table" } } });
 
 test("an operator runs the smart cup on raw boards and follows the jumps", async (t) => {
+  const { base, browser } = served;
   const page = await consolePage(browser, base, errors);
 
   await t.test("log in and see a smart-cup cell with only its recipes", async () => {
@@ -57,9 +44,7 @@ test("an operator runs the smart cup on raw boards and follows the jumps", async
     await page.screenshot({ path: join(shots, "run-smart-cup.png") });
   });
   await t.test("a trial with jumps shows its attempts, arrows and chamber trace", async () => {
-    const login = await fetch(`${base}/api/v1/login`, { method: "POST", headers: { "Content-Type": "application/json" },
-      body: JSON.stringify({ username: "admin", password }) });
-    const cookie = login.headers.get("set-cookie").split(";")[0];
+    const { cookie } = await apiSession(base);
     const list = await (await fetch(`${base}/api/v1/trials?kind=pcb&limit=10`, { headers: { Cookie: cookie } })).json();
     assert.equal(list.trials.length, 4);
     const jumped = list.trials.find((t) => t.jumps > 0) || list.trials[0];
