@@ -60,7 +60,7 @@ add_test(NAME bench_smoke_stop COMMAND stop_bench --runs 1)
 # The plant sink end to end (issue 14): cells -> Mosquitto -> 2 sinks -> PostgreSQL 15.
 # Numbers: build/release/tests/bench/plant_sink_bench --cells 50 --trials 20000
 add_executable(plant_sink_bench plant_sink_bench.cpp)
-target_link_libraries(plant_sink_bench PRIVATE pickcell_plant_sink pickcell_warnings)
+target_link_libraries(plant_sink_bench PRIVATE pickcell_plant_sink CLI11::CLI11 pickcell_warnings)
 add_test(NAME bench_smoke_plant_sink COMMAND plant_sink_bench --cells 4 --trials 400 --fast-db)
 
 # The plant from real cells' outboxes (issue 14): sim-plant's cells -> Mosquitto

@@ -13,6 +13,7 @@
 #include <mqtt/async_client.h>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
@@ -91,25 +92,27 @@ double publish_all(const Args& a, const std::string& uri,
 
 int main(int argc, char** argv) {
   Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto next = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string("0"); };
-    if (arg == "--cells")
-      a.cells = std::max(1, std::stoi(next()));
-    else if (arg == "--trials")
-      a.trials = std::max(1L, std::stol(next()));
-    else if (arg == "--sinks")
-      a.sinks = std::max(1, std::stoi(next()));
-    else if (arg == "--batch")
-      a.batch = std::max(1, std::stoi(next()));
-    else if (arg == "--rate")
-      a.rate = std::stod(next());
-    else if (arg == "--fast-db")
-      a.fast_db = true;
-    else {
-      std::fprintf(stderr, "unknown argument %s\n", arg.c_str());
-      return 2;
-    }
+  CLI::App app{
+      "MQTT into PostgreSQL: K cells publish, S sinks store; trials/s, lost, duplicated, p99"};
+  app.add_option("--cells", a.cells, "publishing cells")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  app.add_option("--trials", a.trials, "records in all")
+      ->check(CLI::Range(1L, 100000000L))
+      ->capture_default_str();
+  app.add_option("--sinks", a.sinks, "plant sinks in the share group")
+      ->check(CLI::Range(1, 16))
+      ->capture_default_str();
+  app.add_option("--batch", a.batch, "a sink's rows per transaction")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  app.add_option("--rate", a.rate, "trials/s over all cells; 0: as fast as they can")
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--fast-db", a.fast_db, "PostgreSQL with fsync off (the ctest smoke)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // --help is 0; a bad flag is 2 with its message
   }
   a.trials = a.trials / a.cells * a.cells;
   const long per_cell = a.trials / a.cells;
