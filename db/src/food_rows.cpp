@@ -66,6 +66,8 @@ std::string_view to_string(FoodUnpickedFate fate) {
   switch (fate) {
     case FoodUnpickedFate::kRejectedSize:
       return "rejected_size";
+    case FoodUnpickedFate::kRejectedInfeasible:
+      return "rejected_infeasible";
     case FoodUnpickedFate::kRejectedRisk:
       return "rejected_risk";
     case FoodUnpickedFate::kMissed:
@@ -178,6 +180,7 @@ FoodCounts TrialStore::food_counts(std::int64_t cycle_id) {
     const std::string fate = unpicked.getColumn(0).getString();
     const long n = unpicked.getColumn(1).getInt64();
     if (fate == "rejected_size") out.rejected_size = n;
+    if (fate == "rejected_infeasible") out.rejected_infeasible = n;
     if (fate == "rejected_risk") out.rejected_risk = n;
     if (fate == "missed") out.missed = n;
   }

@@ -268,7 +268,7 @@ const std::vector<const char*>& migrations() {
       // robot are no trials, but each has a row in food_unpicked, so that the
       // console's counts survive a restart and the Statistics page can set
       // the rejected sizes beside the failures. The trials' kind CHECK admits
-      // 'food' (widen_kind_check, after this step's SQL).
+      // 'food' (widen_check, after this step's SQL).
       R"sql(
       CREATE TABLE food_trials (
         trial_id INTEGER PRIMARY KEY REFERENCES trials(id) ON DELETE CASCADE,
@@ -310,6 +310,10 @@ const std::vector<const char*>& migrations() {
       );
       CREATE INDEX food_unpicked_by_cycle ON food_unpicked (cycle_id, fate);
       )sql",
+      // 11 -> 12: an infeasible planned grasp is not executed, and the
+      // product is counted apart as rejected_infeasible: the unpicked fates'
+      // CHECK admits it (widen_check, after this step's empty SQL).
+      "",
   };
   return steps;
 }
@@ -318,22 +322,23 @@ const std::vector<const char*>& migrations() {
 /// list) does not change what is on disk, so the table's stored SQL is edited
 /// in place, as SQLite's ALTER TABLE page describes for removing constraints,
 /// and the schema cookie bumped so that every connection reloads it.
-void widen_kind_check(SQLite::Database& db) {
-  const std::string before = "CHECK (kind IN ('meat', 'pcb'))";
-  const std::string after = "CHECK (kind IN ('meat', 'pcb', 'food'))";
-  const std::string sql =
-      db.execAndGet("SELECT sql FROM sqlite_schema WHERE type = 'table' AND name = 'trials'")
-          .getString();
-  if (sql.find(before) == std::string::npos) {
-    throw InvalidInput("the trials table's kind check is not the one schema 10 made");
+void widen_check(SQLite::Database& db, const std::string& table, const std::string& before,
+                 const std::string& after) {
+  {
+    SQLite::Statement read(db, "SELECT sql FROM sqlite_schema WHERE type = 'table' AND name = ?");
+    read.bind(1, table);
+    if (!read.executeStep() || read.getColumn(0).getString().find(before) == std::string::npos) {
+      throw InvalidInput("the " + table + " table's check is not the one its schema made");
+    }
   }
   const int cookie = db.execAndGet("PRAGMA schema_version").getInt();
   db.exec("PRAGMA writable_schema = ON");
   SQLite::Statement edit(db,
                          "UPDATE sqlite_schema SET sql = replace(sql, ?, ?) WHERE type = 'table' "
-                         "AND name = 'trials'");
+                         "AND name = ?");
   edit.bind(1, before);
   edit.bind(2, after);
+  edit.bind(3, table);
   edit.exec();
   db.exec("PRAGMA schema_version = " + std::to_string(cookie + 1));
   db.exec("PRAGMA writable_schema = OFF");
@@ -352,7 +357,14 @@ void TrialStore::migrate() {
   for (int v = current; v < kSchemaVersion; ++v) {
     SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
     db_.exec(migrations()[static_cast<std::size_t>(v)]);
-    if (v == 10) widen_kind_check(db_);
+    if (v == 10)
+      widen_check(db_, "trials", "CHECK (kind IN ('meat', 'pcb'))",
+                  "CHECK (kind IN ('meat', 'pcb', 'food'))");
+    if (v == 11)
+      widen_check(db_, "food_unpicked",
+                  "CHECK (fate IN ('rejected_size', 'rejected_risk', 'missed'))",
+                  "CHECK (fate IN ('rejected_size', 'rejected_risk', 'missed', "
+                  "'rejected_infeasible'))");
     db_.exec("PRAGMA user_version = " + std::to_string(v + 1));
     transaction.commit();
   }

@@ -134,6 +134,8 @@ TEST_F(FoodTrialStoreTest, TheWriterClassifiesByPresenceAndCountsProductsNotPick
     writer.on_trial(food_record(1, false, 0.035));
     writer.on_food_unpicked(
         {"burger-belt-one", "burger", 5, db::FoodUnpickedFate::kRejectedRisk, 0.03});
+    writer.on_food_unpicked(
+        {"burger-belt-one", "burger", 6, db::FoodUnpickedFate::kRejectedInfeasible, 0.05});
     writer.flush();
     EXPECT_EQ(writer.write_errors(), 0u) << writer.last_error();
   }
@@ -144,6 +146,8 @@ TEST_F(FoodTrialStoreTest, TheWriterClassifiesByPresenceAndCountsProductsNotPick
   EXPECT_EQ(c.failed, 1);
   EXPECT_EQ(c.rejected_size, 1);
   EXPECT_EQ(c.rejected_risk, 1);
+  EXPECT_EQ(c.rejected_infeasible, 1);
+  EXPECT_EQ(c.rejected(), 3);
   EXPECT_EQ(c.missed, 1);
   EXPECT_EQ(store.food_counts(99).trials, 0);  // another cycle's
   const auto page = store.list_trials({}, std::nullopt, 10);
@@ -200,6 +204,38 @@ TEST_F(FoodTrialStoreTest, AVersionTenFileMigratesAndTakesFoodTrials) {
   SQLite::Database raw(file("v10.db").string(), SQLite::OPEN_READWRITE);
   EXPECT_THROW(raw.exec("UPDATE trials SET kind = 'soup' WHERE id = 1"), SQLite::Exception);
   EXPECT_EQ(raw.execAndGet("PRAGMA integrity_check").getString(), "ok");
+}
+
+TEST_F(FoodTrialStoreTest, AVersionElevenFileMigratesAndTakesInfeasibleRejections) {
+  {
+    db::TrialStore current(file("v11.db"));
+    SQLite::Database raw(file("v11.db").string(), SQLite::OPEN_READWRITE);
+    // As schema 11 made food_unpicked: its fates without rejected_infeasible.
+    const int cookie = raw.execAndGet("PRAGMA schema_version").getInt();
+    raw.exec("PRAGMA writable_schema = ON");
+    raw.exec(
+        "UPDATE sqlite_schema SET sql = replace(sql, ', ''rejected_infeasible''', '') WHERE "
+        "type = 'table' AND name = 'food_unpicked'");
+    raw.exec("PRAGMA schema_version = " + std::to_string(cookie + 1));
+    raw.exec("PRAGMA writable_schema = OFF");
+    raw.exec("PRAGMA user_version = 11");
+  }
+  const std::string insert =
+      "INSERT INTO food_unpicked (recipe_name, product, product_index, fate, recorded_utc) "
+      "VALUES ('r', 'burger', 1, ";
+  {
+    SQLite::Database raw(file("v11.db").string(), SQLite::OPEN_READWRITE);
+    EXPECT_THROW(raw.exec(insert + "'rejected_infeasible', 'now')"), SQLite::Exception);
+  }
+  db::TrialStore upgraded(file("v11.db"));
+  EXPECT_EQ(upgraded.schema_version(), db::kSchemaVersion);
+  {
+    SQLite::Database raw(file("v11.db").string(), SQLite::OPEN_READWRITE);
+    raw.exec(insert + "'rejected_infeasible', 'now')");
+    // Any other fate is still refused.
+    EXPECT_THROW(raw.exec(insert + "'lost', 'now')"), SQLite::Exception);
+  }
+  EXPECT_EQ(upgraded.food_counts().rejected_infeasible, 1);
 }
 
 }  // namespace

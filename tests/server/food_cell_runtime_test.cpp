@@ -60,7 +60,7 @@ TEST_F(FoodCellRuntime, PickedProductsAreTrialsEqualToTheSimsRecord) {
   constexpr int kTrials = 60;
   // The products the cell passes on its way to 60 trials, from the sim's record.
   std::vector<const sim::food::FoodTrial*> picked;
-  long rejected_size = 0, rejected_risk = 0, missed = 0, held = 0;
+  long rejected_size = 0, rejected_infeasible = 0, rejected_risk = 0, missed = 0, held = 0;
   for (const auto& t : expected.trials) {
     if (static_cast<int>(picked.size()) == kTrials) break;
     if (t.fate == FoodFate::kPicked) {
@@ -68,6 +68,7 @@ TEST_F(FoodCellRuntime, PickedProductsAreTrialsEqualToTheSimsRecord) {
       held += t.presence();
     }
     rejected_size += t.fate == FoodFate::kRejectedSize;
+    rejected_infeasible += t.fate == FoodFate::kRejectedInfeasible;
     rejected_risk += t.fate == FoodFate::kRejectedRisk;
     missed += t.fate == FoodFate::kMissed;
   }
@@ -102,6 +103,7 @@ TEST_F(FoodCellRuntime, PickedProductsAreTrialsEqualToTheSimsRecord) {
   EXPECT_EQ(counts.held, held);
   EXPECT_EQ(counts.failed, kTrials - held);
   EXPECT_EQ(counts.rejected_size, rejected_size);
+  EXPECT_EQ(counts.rejected_infeasible, rejected_infeasible);
   EXPECT_EQ(counts.rejected_risk, rejected_risk);
   EXPECT_EQ(counts.missed, missed);
 

@@ -203,6 +203,10 @@ TEST_F(FoodSimCli, PrintsTheBatchsCountsAsJsonTheSameForTheSameSeed) {
   EXPECT_EQ(j["grasp"], "fixed");
   const int picked = j["outcomes"]["S"].get<int>() + j["outcomes"]["FL"].get<int>();
   EXPECT_EQ(picked + j["rejected"].get<int>() + j["missed"].get<int>(), 200);
+  // The rejections' breakdown: size, an infeasible planned grasp, risk.
+  EXPECT_EQ(j["rejected"].get<int>(), j["rejected_size"].get<int>() +
+                                          j["rejected_infeasible"].get<int>() +
+                                          j["rejected_risk"].get<int>());
   EXPECT_GT(j["products_per_min"].get<double>(), 0.0);
   EXPECT_GT(j["comms_share"].get<double>(), 0.0);
   EXPECT_LT(j["comms_share"].get<double>(), 1.0);

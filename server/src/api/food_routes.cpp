@@ -42,6 +42,7 @@ json counts_json(const db::FoodCounts& c) {
           {"FL", c.failed},
           {"rejected", c.rejected()},
           {"rejected_size", c.rejected_size},
+          {"rejected_infeasible", c.rejected_infeasible},
           {"rejected_risk", c.rejected_risk},
           {"missed", c.missed}};
 }

@@ -241,6 +241,8 @@ CycleSummary FoodTrialSource::run(const Recipe& recipe, int trials, std::uint64_
       unpicked.fate = product.fate == sim::food::FoodFate::kMissed ? db::FoodUnpickedFate::kMissed
                       : product.fate == sim::food::FoodFate::kRejectedRisk
                           ? db::FoodUnpickedFate::kRejectedRisk
+                      : product.fate == sim::food::FoodFate::kRejectedInfeasible
+                          ? db::FoodUnpickedFate::kRejectedInfeasible
                           : db::FoodUnpickedFate::kRejectedSize;
       unpicked.size_deviation = product.size_deviation;
       if (on_unpicked_) on_unpicked_(std::move(unpicked));

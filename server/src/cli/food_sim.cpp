@@ -34,6 +34,7 @@ int run_food_sim(const Recipe& recipe, const FoodSimOptions& options) {
                                 {"failures", failures},
                                 {"rejected", r.rejected()},
                                 {"rejected_size", r.rejected_size},
+                                {"rejected_infeasible", r.rejected_infeasible},
                                 {"rejected_risk", r.rejected_risk},
                                 {"missed", r.missed},
                                 {"failure_rate", r.failure_rate()},
@@ -51,6 +52,8 @@ int run_food_sim(const Recipe& recipe, const FoodSimOptions& options) {
   std::printf("%-30s %6d %6d %6d %8.2f%% %8d %7d %9.1f %6.1f%%\n", recipe.name.c_str(), r.trials,
               r.held, r.failed, 100.0 * r.failure_rate(), r.rejected(), r.missed,
               r.products_per_min, 100.0 * r.comms_share);
+  std::printf("  rejected: size %d, infeasible grasp %d, risk %d\n", r.rejected_size,
+              r.rejected_infeasible, r.rejected_risk);
   for (const auto& [end, n] : r.failures) std::printf("  failed: %s %d\n", end.c_str(), n);
   std::printf(
       "%s grasp; mean span %.2f m, mean imbalance %.2f N; outcomes from the presence sensor\n",

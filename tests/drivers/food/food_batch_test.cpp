@@ -86,9 +86,42 @@ TEST(FoodBatch, EachProductsRecordAgreesWithTheCounts) {
   EXPECT_EQ(held, run.summary.held);
   EXPECT_EQ(fates[FoodFate::kPicked], run.summary.picked());
   EXPECT_EQ(fates[FoodFate::kRejectedSize], run.summary.rejected_size);
+  EXPECT_EQ(fates[FoodFate::kRejectedInfeasible], run.summary.rejected_infeasible);
   EXPECT_EQ(fates[FoodFate::kRejectedRisk], run.summary.rejected_risk);
   EXPECT_EQ(fates[FoodFate::kMissed], run.summary.missed);
   EXPECT_EQ(run_food_batch(p, {600, 8, {}, {}}).held, run.summary.held);
+}
+
+TEST(FoodBatch, AnInfeasiblePlannedGraspIsNotExecuted) {
+  // A ring tolerance of ±0.5 mm: a 2% spread puts many fingertips of the
+  // grasp planned on the measured outline off the ring. Those products are
+  // rejected at the camera, counted apart from the size and risk rejections,
+  // and never reach the robot.
+  FoodCellParams p = burgers(0.0);
+  p.gripper.ring_inner_tol_m = 0.0005;
+  p.gripper.ring_outer_tol_m = 0.0005;
+  const FoodBatchRun run = run_food_batch_trials(p, {600, 8, {}, {}});
+  const FoodBatchResult& r = run.summary;
+  print("ring ±0.5 mm", r);
+  EXPECT_GT(r.rejected_infeasible, 50);
+  EXPECT_EQ(r.rejected_size, 0);
+  EXPECT_EQ(r.rejected(), r.rejected_size + r.rejected_infeasible + r.rejected_risk);
+  EXPECT_EQ(r.trials, r.picked() + r.rejected() + r.missed);
+  int infeasible = 0;
+  for (const FoodTrial& t : run.trials) {
+    if (t.fate != FoodFate::kRejectedInfeasible) {
+      EXPECT_TRUE(t.infeasible.empty());
+      continue;
+    }
+    ++infeasible;
+    EXPECT_NE(t.infeasible.find("outside the grasp ring"), std::string::npos) << t.infeasible;
+    EXPECT_FALSE(t.presence());
+    EXPECT_EQ(t.pick_t_s, 0.0);  // never picked: no pick, no transition
+    EXPECT_EQ(t.transition.steps, 0);
+  }
+  EXPECT_EQ(infeasible, r.rejected_infeasible);
+  // The recipe's own tolerances: none of these burgers' grasps is infeasible.
+  EXPECT_EQ(run_food_batch(burgers(0.0), {600, 8, {}, {}}).rejected_infeasible, 0);
 }
 
 TEST(FoodBatch, TheSevenPercentLimitRejectsTheProductsMeasuredBeyondIt) {
@@ -180,7 +213,10 @@ TEST(FoodBatch, OnBurgersTenPercentOffTheAdaptiveGraspFailsAtMostHalfAsOften) {
   EXPECT_GT(fixed.failed, 20);
   EXPECT_LE(searched.failure_rate(), 0.5 * fixed.failure_rate());
   EXPECT_LT(searched.mean_imbalance_n, 0.5 * fixed.mean_imbalance_n);
-  EXPECT_EQ(searched.picked(), fixed.picked());
+  // The same products reach the robot, but for those whose fixed grasp the
+  // planner finds infeasible: the search finds a feasible one for some.
+  EXPECT_EQ(searched.rejected_size, fixed.rejected_size);
+  EXPECT_LE(searched.rejected_infeasible, fixed.rejected_infeasible);
 }
 
 TEST(FoodBatch, AtTheFailureRateTheSevenPercentLimitKeepsTheAdaptiveGraspRejectsFewer) {

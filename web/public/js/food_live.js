@@ -122,7 +122,7 @@ export class FoodLive {
     const rows = {
       "Products/min": el("output", { id: "food-per-min" }, fmt(live.products_per_min, 1)),
       Picked: el("output", { id: "food-picked" }, `${counts.trials} (S ${counts.S}, FL ${counts.FL})`),
-      Rejected: el("output", { id: "food-rejected" }, `${counts.rejected} (size ${counts.rejected_size}, risk ${counts.rejected_risk})`),
+      Rejected: el("output", { id: "food-rejected" }, `${counts.rejected} (size ${counts.rejected_size}, infeasible ${counts.rejected_infeasible ?? 0}, risk ${counts.rejected_risk})`),
       Missed: el("output", { id: "food-missed" }, String(counts.missed)),
       Product: frame ? `#${frame.current.product}: ${frame.current.fate.replace("_", " ")}, size ${fmt(100 * frame.current.size_deviation, 1)} % off` : "–",
       "Imbalance F": el("output", { id: "food-force" }, g ? `(${fmt(g.force_n[0], 2)}, ${fmt(g.force_n[1], 2)}) N, |F| ${fmt(Math.hypot(...g.force_n), 2)} N` : "–"),

@@ -12,7 +12,9 @@
 namespace pickcell::db {
 
 /// What became of a product that was not picked.
-enum class FoodUnpickedFate { kRejectedSize, kRejectedRisk, kMissed };
+/// (rejected_infeasible: the grasp planned on the measured outline left the
+/// grasp ring or a friction cone, so it was not executed; v12.)
+enum class FoodUnpickedFate { kRejectedSize, kRejectedInfeasible, kRejectedRisk, kMissed };
 std::string_view to_string(FoodUnpickedFate fate);
 
 /// A product rejected at the camera or missed by the robot: not a trial, but
@@ -32,9 +34,10 @@ struct FoodCounts {
   long held = 0;    ///< S
   long failed = 0;  ///< FL
   long rejected_size = 0;
+  long rejected_infeasible = 0;
   long rejected_risk = 0;
   long missed = 0;
-  long rejected() const { return rejected_size + rejected_risk; }
+  long rejected() const { return rejected_size + rejected_infeasible + rejected_risk; }
 };
 
 /// One bin of failure against measured size deviation: [lo, hi).

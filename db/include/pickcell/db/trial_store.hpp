@@ -23,7 +23,7 @@
 namespace pickcell::db {
 
 /// The schema version this build writes; open() upgrades older files to it.
-inline constexpr int kSchemaVersion = 11;
+inline constexpr int kSchemaVersion = 12;
 
 /// One group of the failure-rate table (Table I of the meat paper).
 struct StatsRow {

@@ -48,6 +48,8 @@ std::string_view to_string(FoodFate fate) {
       return "picked";
     case FoodFate::kRejectedSize:
       return "rejected_size";
+    case FoodFate::kRejectedInfeasible:
+      return "rejected_infeasible";
     case FoodFate::kRejectedRisk:
       return "rejected_risk";
     case FoodFate::kMissed:
@@ -129,7 +131,13 @@ FoodBatchRun run_food_batch_trials(const FoodCellParams& params, const FoodBatch
       } else {
         planned = simulate_grasp(measured, a.grasp_planned, params.gripper, params.mechanics);
       }
-      if (planned.risk_index > params.risk_limit) {
+      // An infeasible grasp is not executed (the issue, §3): the planner
+      // holds it to its ring and friction cones on what the camera saw.
+      if (!planned.feasible) {
+        a.fate = FoodFate::kRejectedInfeasible;
+        a.infeasible = planned.infeasible;
+        ++out.rejected_infeasible;
+      } else if (planned.risk_index > params.risk_limit) {
         a.fate = FoodFate::kRejectedRisk;
         ++out.rejected_risk;
       }

@@ -34,8 +34,8 @@ namespace pickcell::server {
 
 /// The latest product through the camera, for the console's Run page.
 struct FoodFrame {
-  std::uint64_t product = 0;           ///< arrival number since the cell started
-  std::string fate;                    ///< picked, rejected_size, rejected_risk, missed
+  std::uint64_t product = 0;  ///< arrival number since the cell started
+  std::string fate;           ///< picked, rejected_size, rejected_infeasible, rejected_risk, missed
   std::optional<std::uint64_t> trial;  ///< the trial index, when picked
   cv::Mat grey;                        ///< the camera's frame (CV_8UC1)
   sim::food::CameraView view;

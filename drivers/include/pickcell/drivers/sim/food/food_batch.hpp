@@ -2,8 +2,11 @@
 // The food paper's calibration batches, on the simulated cell: products of a
 // recipe arrive on the belt at random positions and orientations; the camera
 // site measures each (its inertia vector, its length and width against the
-// model's); products off size beyond the recipe's limit, and grasps whose
-// risk index is above its limit, are rejected and counted apart; the rest
+// model's); products off size beyond the recipe's limit, grasps planned on
+// what the camera measured that are infeasible (a fingertip off the grasp
+// ring, a contact outside its friction cone, a finger touching nothing), and
+// grasps whose risk index is above its limit, are rejected and counted
+// apart, each kind on its own; the rest
 // queue for the robot (pick_pipeline), which misses those it cannot reach
 // in time; each one picked is grasped with the fixed grasp vector (eq. 1) at
 // its predicted position (or the adaptive grasp searched about it on the
@@ -59,8 +62,10 @@ struct FoodBatchOptions {
   FoodPlacementErrors errors;
 };
 
-/// What became of one product that arrived.
-enum class FoodFate { kPicked, kRejectedSize, kRejectedRisk, kMissed };
+/// What became of one product that arrived. A product is checked at the
+/// camera site in this order: its size, then the planned grasp's
+/// feasibility, then its risk; the first that fails is its fate.
+enum class FoodFate { kPicked, kRejectedSize, kRejectedInfeasible, kRejectedRisk, kMissed };
 
 std::string_view to_string(FoodFate fate);
 
@@ -78,6 +83,8 @@ struct FoodTrial {
   /// recipe): its centre's offset on the belt plane and its turn.
   Vec2 adaptive_offset_m = Vec2::Zero();
   double adaptive_turn_rad = 0.0;
+  /// Why the planned grasp is infeasible (rejected_infeasible only), in words.
+  std::string infeasible;
   FoodFate fate = FoodFate::kPicked;
   // Picked only:
   double pick_t_s = 0.0;                        ///< when the fingers closed
@@ -93,6 +100,7 @@ struct FoodBatchResult {
   int failed = 0;                       ///< picked, and the sensor saw nothing
   std::map<std::string, int> failures;  ///< by the transition's end
   int rejected_size = 0;
+  int rejected_infeasible = 0;  ///< the planned grasp off the ring or out of a cone
   int rejected_risk = 0;
   int missed = 0;
   double products_per_min = 0.0;
@@ -100,7 +108,7 @@ struct FoodBatchResult {
   double mean_span_m = 0.0;
   double mean_imbalance_n = 0.0;  ///< |F| of the grasps made
   int picked() const { return held + failed; }
-  int rejected() const { return rejected_size + rejected_risk; }
+  int rejected() const { return rejected_size + rejected_infeasible + rejected_risk; }
   double failure_rate() const { return picked() > 0 ? double(failed) / picked() : 0.0; }
 };
 
