@@ -72,6 +72,11 @@ FoodDims standard_dims(FoodProduct product) {
 }
 
 double grasp_finger_angle_rad(FoodProduct product) {
+  // Chosen off-line on the standard outline (offline_grasp at each angle):
+  // the angle whose balanced grasp has the smallest largest contact
+  // inclination, so that every contact is as deep in its friction cone as
+  // the product allows (grasp_vector_test scans it). The three fingers repeat
+  // every 120°, so 60° is also 180° and 300°.
   constexpr double kDeg = M_PI / 180.0;
   switch (product) {
     case FoodProduct::kBurger:
@@ -107,7 +112,15 @@ Polygon2 product_outline(FoodProduct product, const FoodDims& d, int points) {
       return {{-h, -b}, {h, -b1}, {h, b1}, {-h, b}};
     }
     case FoodProduct::kFillet:
-      return spindle(d.length_m, d.width_m, 0.5, 0.45, points);
+      // A fish fillet is cut behind the collar: its head end is a nearly
+      // straight cut with rounded corners, it is widest just behind it (a
+      // sixth of its length: sin^0.2 rises that fast), and its flanks run in
+      // nearly straight to a thin tail (the taper 1 − t). (The earlier
+      // 0.5/0.45 spindle was widest at two fifths of its length, a lemon
+      // rather than a fillet; on it the balanced three-finger grasp put both
+      // side contacts 37.8° off their fingers' axes, at the edge of μ 0.8's
+      // 38.7° cone, and a third of the fillets slipped out: README.)
+      return spindle(d.length_m, d.width_m, 0.2, 1.0, points);
     case FoodProduct::kChickenBreast:
       return spindle(d.length_m, d.width_m, 0.45, 0.35, points);
   }

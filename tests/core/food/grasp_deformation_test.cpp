@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
 #include "pickcell/core/errors.hpp"
 #include "pickcell/core/food/deformation_curve.hpp"
 #include "pickcell/core/food/product_finder.hpp"
@@ -110,6 +115,53 @@ TEST(GraspDeformation, SaysWhyAGraspIsInfeasible) {
   bool bent = false;
   for (const FingerContact& f : slides.fingers) bent = bent || std::abs(f.dtheta_f_rad) > 0.0;
   EXPECT_TRUE(bent);
+}
+
+/// The largest contact inclination |dθ_c| of the balanced (equal-reach)
+/// grasp at `finger_angle_rad` on the standard outline, or infinity when no
+/// such grasp exists.
+double largest_inclination(FoodProduct product, double finger_angle_rad) {
+  const Polygon2 outline = product_outline(product, standard_dims(product), 720);
+  try {
+    const ProductGrasp grasp = offline_grasp(outline, finger_angle_rad);
+    const GraspDeformation d =
+        simulate_grasp(outline, online_grasp(inertia_vector(outline), grasp, 1.0),
+                       standard_gripper(grasp), standard_mechanics(product));
+    double largest = 0.0;
+    for (const FingerContact& f : d.fingers) largest = std::max(largest, std::abs(f.dtheta_c_rad));
+    return largest;
+  } catch (const InvalidInput&) {
+    return std::numeric_limits<double>::infinity();
+  }
+}
+
+TEST(GraspDeformation, TheFilletsStandardGraspIsBalancedAndDeepInItsCones) {
+  // The off-line choice (food_product.hpp): the standard fillet's grasp at
+  // the model's finger angle is balanced, every contact well inside μ 0.8's
+  // 38.7° cone (the old lemon-shaped fillet's sat at 37.8°, on its edge), and
+  // no other angle's balanced grasp puts its worst contact deeper.
+  const FoodProduct fillet = FoodProduct::kFillet;
+  const Polygon2 outline = product_outline(fillet, standard_dims(fillet), 720);
+  const ProductGrasp grasp = standard_grasp(fillet);
+  const ThreeFingerGripper gripper = standard_gripper(grasp);
+  const GraspDeformation d =
+      simulate_grasp(outline, online_grasp(inertia_vector(outline), grasp, 1.0), gripper,
+                     standard_mechanics(fillet));
+  ASSERT_TRUE(d.feasible) << d.infeasible;
+  EXPECT_NEAR(d.force_n.norm(), 0.0, 1e-6);
+  EXPECT_NEAR(d.moment_nm, 0.0, 1e-6);
+  const double cone = std::atan(gripper.friction);
+  const double chosen = largest_inclination(fillet, grasp_finger_angle_rad(fillet));
+  std::printf("fillet: worst contact %.1f deg of a %.1f deg cone\n", chosen * 180.0 / M_PI,
+              cone * 180.0 / M_PI);
+  EXPECT_LT(chosen, cone - 12.0 * M_PI / 180.0);
+  for (const FingerContact& f : d.fingers) {
+    EXPECT_TRUE(f.in_cone && f.in_ring);
+    EXPECT_NEAR(f.steady_force_n, gripper.drive_force_n / 3.0, 1e-6);
+  }
+  // The fingers repeat every 120°: every other first-finger angle, by degrees.
+  for (int degrees = 0; degrees < 120; ++degrees)
+    EXPECT_GE(largest_inclination(fillet, degrees * M_PI / 180.0), chosen - 1e-3) << degrees;
 }
 
 TEST(GraspDeformation, RefusesSettingsAndRangesOutOfBounds) {

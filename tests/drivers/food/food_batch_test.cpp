@@ -200,6 +200,33 @@ FoodCellParams adaptive(FoodCellParams p) {
   return p;
 }
 
+TEST(FoodBatch, StandardFilletsFailWellUnderOnePercent) {
+  // Fillets of the standard size with their natural edge (0.8 mm of lumps):
+  // the grasp chosen off-line (both side contacts 23° off their fingers, in
+  // μ 0.8's 38.7° cone) holds them. With their natural 2% spread per axis
+  // the fixed vector's grasp is deformed: a fillet longer than its model has
+  // its head further from the centroid (about 67 mm) and the head finger
+  // reaches further by that share, a few newtons of push along the axis
+  // that slips the side fingers; the adaptive grasp takes it out.
+  FoodCellParams p = standard_food_params(FoodProduct::kFillet);
+  p.reject_size_deviation = 0.0;
+  FoodCellParams standard = p;
+  standard.size_sd = 0.0;
+  for (const std::uint64_t seed : {1u, 2u}) {
+    const FoodBatchResult r = batch(standard, seed, 0.0);
+    print(seed == 1 ? "fillets standard, seed 1" : "fillets standard, seed 2", r);
+    EXPECT_GT(r.picked(), 1000);
+    EXPECT_LT(r.failure_rate(), 0.003) << seed;
+    EXPECT_LT(r.rejected(), 20) << seed;
+  }
+  const FoodBatchResult spread = batch(p, 1, 0.0);
+  const FoodBatchResult searched = batch(adaptive(p), 1, 0.0);
+  print("fillets 2% spread, fixed", spread);
+  print("fillets 2% spread, adapt", searched);
+  EXPECT_GT(spread.failure_rate(), 3.0 * batch(standard, 1, 0.0).failure_rate());
+  EXPECT_LE(searched.failure_rate(), 0.5 * spread.failure_rate());
+}
+
 TEST(FoodBatch, OnBurgersTenPercentOffTheAdaptiveGraspFailsAtMostHalfAsOften) {
   // 10% narrow: the fixed vector's grasp is deformed and fails a few per
   // cent; the adaptive grasp, searched on the measured outline, takes the

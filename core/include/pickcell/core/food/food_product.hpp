@@ -15,9 +15,10 @@
 namespace pickcell::food {
 
 enum class FoodProduct {
-  kBurger,         ///< an ellipse: length the major axis, width the minor
-  kTrapezoid,      ///< length h, width the base b, narrow the short side b1
-  kFillet,         ///< a fish fillet: a blunt head tapering to a thin tail
+  kBurger,     ///< an ellipse: length the major axis, width the minor
+  kTrapezoid,  ///< length h, width the base b, narrow the short side b1
+  kFillet,     ///< a fish fillet: a blunt, cut head, widest behind it, tapering straight to a thin
+               ///< tail
   kChickenBreast,  ///< a teardrop, rounder and wider than the fillet
 };
 
@@ -42,7 +43,12 @@ FoodDims standard_dims(FoodProduct product);
 /// the operator): across the burger (its Fig. 16 imbalance is along y), 50°
 /// on the trapezoid (no finger on its axis, so a change of b1 turns it, Fig.
 /// 15, while every contact stays within a friction cone of 31°), and 60° on
-/// the fillet and the breast, one finger on the head.
+/// the fillet and the breast: one finger on the blunt head, along the axis,
+/// and two on the flanks at ±60° from V_I, towards the tail. On a long
+/// product two fingers must meet its flanks, at 30° to their normals where
+/// the flanks run parallel; on the fillet they meet them behind its widest
+/// point, where the flanks converge towards the tail, so 23° (of μ 0.8's
+/// 38.7° cone). No other angle's balanced grasp does better on either.
 double grasp_finger_angle_rad(FoodProduct product);
 
 /// The outline (counter-clockwise in the product frame, `points` vertices for
