@@ -56,7 +56,7 @@ test("an operator runs the burger recipe and sees the camera frame, the vectors 
     assert.ok(inertia >= 1);
     assert.equal(await page.locator("#food-overlay line.grasp-vector").count(), inertia);
     assert.match(await page.locator("#food-picked").textContent(), /^6 \(S \d+, FL \d+\)/);
-    assert.match(await page.locator("#food-rejected").textContent(), /^\d+ \(size \d+, risk \d+\)/);
+    assert.match(await page.locator("#food-rejected").textContent(), /^\d+ \(size \d+, infeasible \d+, risk \d+\)/);
     assert.match(await page.locator("#food-missed").textContent(), /^\d+$/);
     assert.ok(Number(await page.locator("#food-per-min").textContent()) > 0);
     await page.screenshot({ path: join(shots, "run-food.png") });
