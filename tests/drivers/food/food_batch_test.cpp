@@ -86,9 +86,42 @@ TEST(FoodBatch, EachProductsRecordAgreesWithTheCounts) {
   EXPECT_EQ(held, run.summary.held);
   EXPECT_EQ(fates[FoodFate::kPicked], run.summary.picked());
   EXPECT_EQ(fates[FoodFate::kRejectedSize], run.summary.rejected_size);
+  EXPECT_EQ(fates[FoodFate::kRejectedInfeasible], run.summary.rejected_infeasible);
   EXPECT_EQ(fates[FoodFate::kRejectedRisk], run.summary.rejected_risk);
   EXPECT_EQ(fates[FoodFate::kMissed], run.summary.missed);
   EXPECT_EQ(run_food_batch(p, {600, 8, {}, {}}).held, run.summary.held);
+}
+
+TEST(FoodBatch, AnInfeasiblePlannedGraspIsNotExecuted) {
+  // A ring tolerance of ±0.5 mm: a 2% spread puts many fingertips of the
+  // grasp planned on the measured outline off the ring. Those products are
+  // rejected at the camera, counted apart from the size and risk rejections,
+  // and never reach the robot.
+  FoodCellParams p = burgers(0.0);
+  p.gripper.ring_inner_tol_m = 0.0005;
+  p.gripper.ring_outer_tol_m = 0.0005;
+  const FoodBatchRun run = run_food_batch_trials(p, {600, 8, {}, {}});
+  const FoodBatchResult& r = run.summary;
+  print("ring ±0.5 mm", r);
+  EXPECT_GT(r.rejected_infeasible, 50);
+  EXPECT_EQ(r.rejected_size, 0);
+  EXPECT_EQ(r.rejected(), r.rejected_size + r.rejected_infeasible + r.rejected_risk);
+  EXPECT_EQ(r.trials, r.picked() + r.rejected() + r.missed);
+  int infeasible = 0;
+  for (const FoodTrial& t : run.trials) {
+    if (t.fate != FoodFate::kRejectedInfeasible) {
+      EXPECT_TRUE(t.infeasible.empty());
+      continue;
+    }
+    ++infeasible;
+    EXPECT_NE(t.infeasible.find("outside the grasp ring"), std::string::npos) << t.infeasible;
+    EXPECT_FALSE(t.presence());
+    EXPECT_EQ(t.pick_t_s, 0.0);  // never picked: no pick, no transition
+    EXPECT_EQ(t.transition.steps, 0);
+  }
+  EXPECT_EQ(infeasible, r.rejected_infeasible);
+  // The recipe's own tolerances: none of these burgers' grasps is infeasible.
+  EXPECT_EQ(run_food_batch(burgers(0.0), {600, 8, {}, {}}).rejected_infeasible, 0);
 }
 
 TEST(FoodBatch, TheSevenPercentLimitRejectsTheProductsMeasuredBeyondIt) {
@@ -167,6 +200,33 @@ FoodCellParams adaptive(FoodCellParams p) {
   return p;
 }
 
+TEST(FoodBatch, StandardFilletsFailWellUnderOnePercent) {
+  // Fillets of the standard size with their natural edge (0.8 mm of lumps):
+  // the grasp chosen off-line (both side contacts 23° off their fingers, in
+  // μ 0.8's 38.7° cone) holds them. With their natural 2% spread per axis
+  // the fixed vector's grasp is deformed: a fillet longer than its model has
+  // its head further from the centroid (about 67 mm) and the head finger
+  // reaches further by that share, a few newtons of push along the axis
+  // that slips the side fingers; the adaptive grasp takes it out.
+  FoodCellParams p = standard_food_params(FoodProduct::kFillet);
+  p.reject_size_deviation = 0.0;
+  FoodCellParams standard = p;
+  standard.size_sd = 0.0;
+  for (const std::uint64_t seed : {1u, 2u}) {
+    const FoodBatchResult r = batch(standard, seed, 0.0);
+    print(seed == 1 ? "fillets standard, seed 1" : "fillets standard, seed 2", r);
+    EXPECT_GT(r.picked(), 1000);
+    EXPECT_LT(r.failure_rate(), 0.003) << seed;
+    EXPECT_LT(r.rejected(), 20) << seed;
+  }
+  const FoodBatchResult spread = batch(p, 1, 0.0);
+  const FoodBatchResult searched = batch(adaptive(p), 1, 0.0);
+  print("fillets 2% spread, fixed", spread);
+  print("fillets 2% spread, adapt", searched);
+  EXPECT_GT(spread.failure_rate(), 3.0 * batch(standard, 1, 0.0).failure_rate());
+  EXPECT_LE(searched.failure_rate(), 0.5 * spread.failure_rate());
+}
+
 TEST(FoodBatch, OnBurgersTenPercentOffTheAdaptiveGraspFailsAtMostHalfAsOften) {
   // 10% narrow: the fixed vector's grasp is deformed and fails a few per
   // cent; the adaptive grasp, searched on the measured outline, takes the
@@ -180,7 +240,10 @@ TEST(FoodBatch, OnBurgersTenPercentOffTheAdaptiveGraspFailsAtMostHalfAsOften) {
   EXPECT_GT(fixed.failed, 20);
   EXPECT_LE(searched.failure_rate(), 0.5 * fixed.failure_rate());
   EXPECT_LT(searched.mean_imbalance_n, 0.5 * fixed.mean_imbalance_n);
-  EXPECT_EQ(searched.picked(), fixed.picked());
+  // The same products reach the robot, but for those whose fixed grasp the
+  // planner finds infeasible: the search finds a feasible one for some.
+  EXPECT_EQ(searched.rejected_size, fixed.rejected_size);
+  EXPECT_LE(searched.rejected_infeasible, fixed.rejected_infeasible);
 }
 
 TEST(FoodBatch, AtTheFailureRateTheSevenPercentLimitKeepsTheAdaptiveGraspRejectsFewer) {
