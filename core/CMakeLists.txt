@@ -28,6 +28,7 @@ add_library(pickcell_core
   src/food/food_recipes.cpp
   src/food/grasp_deformation.cpp
   src/food/grasp_vector.cpp
+  src/food/belt_light.cpp
   src/food/grey_threshold.cpp
   src/food/inertia_vector.cpp
   src/food/product_blobs.cpp

@@ -176,6 +176,7 @@ add_subdirectory(bench)
 # The food cell's core (core/food): vision and grasp vectors, core only.
 add_executable(food_core_tests
   core/food/belt_calibration_test.cpp
+  core/food/belt_light_test.cpp
   core/food/adaptive_grasp_test.cpp
   core/food/command_link_test.cpp
   core/food/food_recipe_test.cpp

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
@@ -82,17 +83,29 @@ cv::Mat binarize(const cv::Mat& grey, GreyBounds bounds) {
 
 GreyHistogram grey_histogram(const cv::Mat& grey, bool border_only) {
   check_grey(grey);
-  GreyHistogram h{};
+  // Four counts per level, summed at the end: a belt's pixels repeat a few
+  // levels, and one count per level would make each increment wait for the
+  // one before (three times slower over a frame).
+  std::array<std::array<std::uint32_t, 256>, 4> n{};
   const int rows = grey.rows, cols = grey.cols;
   for (int y = 0; y < rows; ++y) {
     const std::uint8_t* row = grey.ptr<std::uint8_t>(y);
     if (!border_only || y == 0 || y == rows - 1) {
-      for (int x = 0; x < cols; ++x) ++h[row[x]];
+      int x = 0;
+      for (; x + 4 <= cols; x += 4) {
+        ++n[0][row[x]];
+        ++n[1][row[x + 1]];
+        ++n[2][row[x + 2]];
+        ++n[3][row[x + 3]];
+      }
+      for (; x < cols; ++x) ++n[0][row[x]];
     } else {
-      ++h[row[0]];
-      if (cols > 1) ++h[row[cols - 1]];
+      ++n[0][row[0]];
+      if (cols > 1) ++n[1][row[cols - 1]];
     }
   }
+  GreyHistogram h{};
+  for (int i = 0; i < 256; ++i) h[i] = double(n[0][i]) + n[1][i] + n[2][i] + n[3][i];
   return h;
 }
 
@@ -100,11 +113,21 @@ std::optional<GreyBounds> bounds_from_histogram(const cv::Mat& grey) {
   const GreyHistogram h = smoothed(grey_histogram(grey));
   const GreyHistogram border = grey_histogram(grey, true);
   const double total = static_cast<double>(grey.total());
-  // The background: every mode the border pixels fall in (a belt lit
-  // unevenly spreads over several); the product: the highest mode left.
+  // The background: the run of levels about the border's highest mode
+  // where the border's histogram stays above a tenth of that mode (a belt
+  // lit unevenly spreads over several modes, joined). Not every level the
+  // border falls in: a product the border cuts puts its own levels on the
+  // border too, apart from the belt's, and taking those for the belt left
+  // the frame with no product mode (so the products whole in it went
+  // unmeasured). The product: the highest mode left.
   const GreyHistogram border_smoothed = smoothed(border);
-  const double border_peak = *std::max_element(border_smoothed.begin(), border_smoothed.end());
-  const auto background = [&](int level) { return border_smoothed[level] >= 0.1 * border_peak; };
+  const int border_mode = static_cast<int>(
+      std::max_element(border_smoothed.begin(), border_smoothed.end()) - border_smoothed.begin());
+  const double floor = 0.1 * border_smoothed[border_mode];
+  int belt_low = border_mode, belt_high = border_mode;
+  while (belt_low > 0 && border_smoothed[belt_low - 1] >= floor) --belt_low;
+  while (belt_high < 255 && border_smoothed[belt_high + 1] >= floor) ++belt_high;
+  const auto background = [&](int level) { return level >= belt_low && level <= belt_high; };
   const std::vector<int> peaks = modes(h, total, background);
   if (peaks.size() < 2) return std::nullopt;
   std::optional<std::size_t> found;

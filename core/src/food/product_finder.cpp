@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 #include "pickcell/core/errors.hpp"
 
@@ -30,17 +31,37 @@ VisionResult find_products(const cv::Mat& grey, const VisionSettings& settings,
                            const ProductGrasp& grasp) {
   validate(settings);
   VisionResult result;
+  cv::Mat image = grey;
   if (settings.bounds) {
     result.bounds = *settings.bounds;
   } else {
-    const auto found = bounds_from_histogram(grey);
+    if (settings.flatten_light) {
+      // The first threshold, on the frame as it is, says where the belt is
+      // not (most of each product, if not all: enough to fit the light on
+      // the belt's cells); the frame flattened by that light is thresholded
+      // again, and that threshold is the vision's.
+      // Both on the frame at half its size: the light is smooth, the mask
+      // only has to mark most of each product, and a quarter of the pixels
+      // keeps the frame within its millisecond (the light's terms are in
+      // the frame's own coordinates, so they hold at full size).
+      cv::Mat half, products;
+      cv::resize(grey, half, cv::Size((grey.cols + 1) / 2, (grey.rows + 1) / 2), 0.0, 0.0,
+                 cv::INTER_AREA);
+      if (const auto first = bounds_from_histogram(half)) products = binarize(half, *first);
+      if (const auto light = estimate_belt_light(half, products)) {
+        image = flatten(grey, *light);
+        result.flattened = true;
+      }
+    }
+    const auto found = bounds_from_histogram(image);
     if (!found)
       throw InvalidInput(
           "the image's histogram has no product mode apart from the background; "
           "give the grey bounds");
     result.bounds = *found;
   }
-  const cv::Mat binary = binarize(grey, result.bounds);
+  const cv::Mat binary = binarize(image, result.bounds);
+  result.binary = binary;
   const double standard_px =
       polygon_area(product_outline(settings.product, standard_dims(settings.product))) *
       settings.px_per_m * settings.px_per_m;

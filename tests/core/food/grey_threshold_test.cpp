@@ -107,5 +107,26 @@ TEST(GreyThreshold, HistogramBoundsHoldWhenTheProductsShareTheLampGradient) {
   EXPECT_GT(agreement(binarize(grey, *bounds), truth), 0.9);
 }
 
+TEST(GreyThreshold, ProductsCutByTheBorderAreNotTakenForTheBelt) {
+  // Two burgers the border cuts lay their grey along a sixth of the border:
+  // the belt is the border's own mode, not every level the border falls in.
+  cv::Mat grey = test::light_table(), truth = cv::Mat::zeros(grey.size(), CV_8UC1);
+  const Polygon2 burger =
+      product_outline(FoodProduct::kBurger, standard_dims(FoodProduct::kBurger));
+  for (const auto& [x, y, a] : {std::tuple{20.0, 240.0, 1.57},
+                                {320.0, 470.0, 0.0},
+                                {220.0, 150.0, 0.4},
+                                {440.0, 250.0, 2.2}}) {
+    fill(grey, placed(burger, 1500.0, {x, y}, a), 70);
+    fill(truth, placed(burger, 1500.0, {x, y}, a), 255);
+  }
+  add_noise(grey, 8.0, 17);
+  const auto bounds = bounds_from_histogram(grey);
+  ASSERT_TRUE(bounds.has_value());
+  EXPECT_GT(bounds->upper, 90);
+  EXPECT_LT(bounds->upper, 200);
+  EXPECT_GT(agreement(binarize(grey, *bounds), truth), 0.97);
+}
+
 }  // namespace
 }  // namespace pickcell::food

@@ -29,8 +29,11 @@ using GreyHistogram = std::array<double, 256>;
 /// are few against the belt all round).
 GreyHistogram grey_histogram(const cv::Mat& grey, bool border_only = false);
 
-/// The product's bounds from the histogram: the background is every mode the
-/// border pixels fall in (a belt lit unevenly has several); the product is
+/// The product's bounds from the histogram: the background is the run of
+/// levels about the border's highest mode where the border's histogram stays
+/// above a tenth of it (a belt lit unevenly spreads over several modes,
+/// joined; a product the border cuts adds levels of its own, apart, that
+/// are not the belt's); the product is
 /// the highest other mode with the other modes next to it up to the
 /// background's (products under a lamp gradient spread over several), and
 /// its bounds are the valleys either side (the histogram's end where no

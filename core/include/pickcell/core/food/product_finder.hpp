@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "pickcell/core/food/belt_light.hpp"
 #include "pickcell/core/food/food_product.hpp"
 #include "pickcell/core/food/grasp_vector.hpp"
 #include "pickcell/core/food/grey_threshold.hpp"
@@ -18,8 +19,14 @@ namespace pickcell::food {
 /// What the vision needs to know besides the image.
 struct VisionSettings {
   FoodProduct product = FoodProduct::kBurger;
-  /// The recipe's bounds; found from the histogram when absent.
+  /// The recipe's bounds, on the frame's own grey; found from the histogram
+  /// when absent.
   std::optional<GreyBounds> bounds;
+  /// Bounds from the histogram are found on the frame flattened by the
+  /// belt's light (belt_light.hpp: a lamp gradient spreads the belt's grey
+  /// over the product's), and the frame thresholded flattened. Off, or when
+  /// no light can be fitted (too little bare belt), on the frame as it is.
+  bool flatten_light = true;
   double px_per_m = 2000.0;  ///< the image scale on the belt plane
   /// A region is the product when its area is this share of the standard
   /// product's: smaller is debris or a fragment, larger is products touching.
@@ -59,7 +66,14 @@ struct UnsplitRegion {
 };
 
 struct VisionResult {
-  GreyBounds bounds;  ///< the bounds used, given or found
+  /// The bounds used, given or found: on the flattened frame's grey when
+  /// `flattened` (the belt at its mean level over the frame), else on the
+  /// frame's own.
+  GreyBounds bounds;
+  bool flattened = false;
+  /// The binary image the products were found in (CV_8UC1, 255 within the
+  /// bounds, the frame's size): what a display overlays on the frame.
+  cv::Mat binary;
   std::vector<FoundProduct> products;
   std::vector<UnsplitRegion> unsplit;
 };
