@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <opencv2/imgcodecs.hpp>
 
 #include "pickcell/server/api/api.hpp"
@@ -89,11 +90,36 @@ TEST_F(FoodCellServer, TheLiveViewShowsTheLatestFrameAndTheCounts) {
   ASSERT_EQ(png.result_int(), 200);
   EXPECT_EQ(png[test::http::field::content_type], "image/png");
   const std::string& body = png.body();
+  // Small enough for 5 frames a second to a browser over a plant network
+  // (the full frame in colour was about 300 KB; this one is about 42 KB).
+  EXPECT_LT(body.size(), 80'000u);
+  std::printf("frame.png: %zu bytes\n", body.size());
   const cv::Mat image =
       cv::imdecode(std::vector<unsigned char>(body.begin(), body.end()), cv::IMREAD_COLOR);
   ASSERT_FALSE(image.empty());
-  EXPECT_EQ(image.cols, frame["cols"].get<int>());
-  EXPECT_EQ(image.rows, frame["rows"].get<int>());
+  // Half the frame's size: the console stretches it over the frame's box.
+  const int cols = frame["cols"].get<int>(), rows = frame["rows"].get<int>();
+  EXPECT_EQ(image.cols, (cols + 1) / 2);
+  EXPECT_EQ(image.rows, (rows + 1) / 2);
+  // The overlay lines up with what the vision found: the tinted pixels (green
+  // well above red) cover the products' areas at a quarter of a pixel each,
+  // and lie under each product's centroid.
+  if (frame["thresholds"].is_null()) return;
+  int tinted = 0;
+  const auto is_tinted = [&](int x, int y) {
+    const cv::Vec3b p = image.at<cv::Vec3b>(y, x);
+    return p[1] > p[2] + 40;
+  };
+  for (int y = 0; y < image.rows; ++y)
+    for (int x = 0; x < image.cols; ++x) tinted += is_tinted(x, y);
+  double area_px = 0.0;
+  for (const json& p : frame["products"]) {
+    area_px += p["area_px"].get<double>();
+    const int x = static_cast<int>(p["centroid_px"][0].get<double>() * image.cols / cols);
+    const int y = static_cast<int>(p["centroid_px"][1].get<double>() * image.rows / rows);
+    EXPECT_TRUE(is_tinted(x, y)) << "product at " << p["centroid_px"];
+  }
+  EXPECT_NEAR(tinted, area_px / 4.0, 0.1 * area_px / 4.0);
 }
 
 TEST_F(FoodCellServer, FailureAgainstSizeDeviationCountsEveryTrial) {

@@ -1,7 +1,7 @@
 // The food cell's console routes: GET /cell/food (the latest product through
 // the camera, its vectors and grasp, the rate and the stored counts),
 // GET /cell/food/frame.png (that product's camera frame with the binary
-// overlay) and GET /stats/food/size-deviation (failure against the measured
+// overlay, at half its size) and GET /stats/food/size-deviation (failure against the measured
 // size deviation, from the food rows).
 
 #include <charconv>
@@ -109,21 +109,41 @@ json frame_json(const FoodFrame& f) {
           {"current", current}};
 }
 
-/// The frame in grey, the pixels within the bounds tinted: the binary image
-/// over the camera's.
+/// The frame in grey at half its size, the pixels the vision kept (its
+/// binary image: the frame's own grey or the flattened one within the
+/// bounds) tinted.
+///
+/// Why half, and 8 bits at zlib level 3: the camera's sensor noise makes
+/// nearly every pixel a fresh literal for deflate, so the full frame in
+/// colour was about 300 KB, 1.5 MB/s at the console's 5 frames/s. Halved by
+/// area (each pixel the mean of four, the noise halved) it is about 42 KB
+/// and takes about 3 ms (level 9 took a third of a second for a third less;
+/// OpenCV's encoder writes no palette PNG, which would have saved the
+/// colour's three channels). The console stretches the image over the
+/// frame's box and draws the vectors in the frame's own pixels (its SVG's
+/// viewBox is cols × rows), so the overlay lines up at any image size.
 std::string frame_png(const FoodFrame& f) {
-  cv::Mat colour;
-  cv::cvtColor(f.grey, colour, cv::COLOR_GRAY2BGR);
+  const cv::Size half((f.grey.cols + 1) / 2, (f.grey.rows + 1) / 2);
+  cv::Mat grey, colour;
+  cv::resize(f.grey, grey, half, 0.0, 0.0, cv::INTER_AREA);
+  cv::cvtColor(grey, colour, cv::COLOR_GRAY2BGR);
   if (!f.vision_failed) {
+    cv::Mat binary = f.vision.binary;
+    if (binary.empty() || binary.size() != f.grey.size())
+      cv::inRange(f.grey, cv::Scalar(f.vision.bounds.lower), cv::Scalar(f.vision.bounds.upper),
+                  binary);
+    // A half pixel is tinted when at least half the frame's pixels under it are kept.
     cv::Mat mask;
-    cv::inRange(f.grey, cv::Scalar(f.vision.bounds.lower), cv::Scalar(f.vision.bounds.upper), mask);
+    cv::resize(binary, mask, half, 0.0, 0.0, cv::INTER_AREA);
+    cv::threshold(mask, mask, 127, 255, cv::THRESH_BINARY);
     cv::Mat tint(colour.size(), colour.type(), cv::Scalar(60, 200, 60));
     cv::Mat blended;
     cv::addWeighted(colour, 0.45, tint, 0.55, 0.0, blended);
     blended.copyTo(colour, mask);
   }
   std::vector<unsigned char> png;
-  if (!cv::imencode(".png", colour, png)) throw IoError("the frame could not be encoded");
+  if (!cv::imencode(".png", colour, png, {cv::IMWRITE_PNG_COMPRESSION, 3}))
+    throw IoError("the frame could not be encoded");
   return std::string(png.begin(), png.end());
 }
 
