@@ -1,7 +1,9 @@
 // The food cell's benchmarks.
 // - Vision on one 640 × 480 frame with 5 products: double-bound threshold,
 //   regions, moments, inertia and grasp vectors (the issue's target: 1 ms or
-//   less; the paper's host took 0.9 s). Reference: the threshold pass alone,
+//   less; the paper's host took 0.9 s), with the recipe's bounds and from the
+//   histogram (which fits the belt's light on the frame at half size and
+//   flattens the frame by it first). Reference: the threshold pass alone,
 //   the least any such vision must do. The same frame with two of its five
 //   products touching (one region, cut at its neck): printed against the
 //   frame whose products lie apart.
