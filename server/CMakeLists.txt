@@ -109,6 +109,7 @@ add_library(pickcell_plant_sink
   src/plant_sink/plant_sink_command.cpp
   src/plant_sink/postgres_writer.cpp
   src/plant_sink/sink_options.cpp
+  src/plant_sink/spool.cpp
 )
 target_link_libraries(pickcell_plant_sink
   PUBLIC pickcell_server PahoMqttCpp::paho-mqttpp3 PkgConfig::PQXX PkgConfig::PQ

@@ -232,7 +232,8 @@ pickcell_pcb_test(pcb_calibration_tests drivers/pcb/pcb_calibration_test.cpp)
 # The plant sink (issue 14 §3) against a real Mosquitto and PostgreSQL 15,
 # started and stopped by the fixtures in tests/plant/.
 pickcell_test(plant_sink_tests plant/plant_sink_test.cpp plant/plant_sink_cli_test.cpp
-                               plant/plant_message_test.cpp plant/sim_plant_test.cpp)
+                               plant/plant_message_test.cpp plant/sim_plant_test.cpp
+                               plant/plant_spool_test.cpp)
 target_link_libraries(plant_sink_tests PRIVATE pickcell_plant_sink)
 add_dependencies(plant_sink_tests pickcell)
 

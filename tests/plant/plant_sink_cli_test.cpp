@@ -78,7 +78,8 @@ TEST_F(PlantSinkCli, UnreachableBrokerAndDatabaseAreNamedAndRetriedUntilSigint) 
   const auto run =
       test::run_cli("plant-sink --mqtt tcp://127.0.0.1:" + std::to_string(broker) +
                         " --postgres 'host=127.0.0.1 port=" + std::to_string(database) +
-                        " connect_timeout=1' --metrics-port 0 --client-id cli-test",
+                        " connect_timeout=1' --metrics-port 0 --client-id cli-test --spool " +
+                        file("cli.spool").string(),
                     "timeout --preserve-status -s INT 3 ");
   EXPECT_EQ(run.exit_code, 0) << run.output;
   EXPECT_THAT(run.output, HasSubstr("broker tcp://127.0.0.1:" + std::to_string(broker) +
@@ -96,6 +97,39 @@ TEST_F(PlantSinkCli, UnreachableBrokerAndDatabaseAreNamedAndRetriedUntilSigint) 
   };
   EXPECT_GE(count("unreachable (no broker answers there)"), 2);
   EXPECT_LE(count("unreachable (no broker answers there)"), 12);
+  EXPECT_FALSE(std::filesystem::exists(file("cli.spool")));  // empty: removed at the stop
+}
+
+// The spool is opened before anything connects: a path it cannot use is an
+// exit 2 with the reason, from a flag or the config file, and a file that is
+// not a spool is left as it was.
+TEST_F(PlantSinkCli, AnUnusableSpoolExits2WithTheReason) {
+  const std::string sides =
+      "--mqtt tcp://127.0.0.1:1 --postgres 'host=127.0.0.1 port=1' "
+      "--metrics-port -1 --spool ";
+  struct Case {
+    std::string spool, says;
+  };
+  std::ofstream(file("notes.txt")) << std::string(600, 'n');
+  const std::vector<Case> cases = {
+      {file("no/such/dir/s.spool").string(), "it cannot be opened"},
+      {dir_.string(), "is a directory"},
+      {file("notes.txt").string(), "is not a plant-sink spool"},
+  };
+  for (const Case& c : cases) {
+    const auto run = test::run_cli("plant-sink " + sides + c.spool, "timeout 20 ");
+    EXPECT_EQ(run.exit_code, 2) << c.spool << "\n" << run.output;
+    EXPECT_THAT(run.output, HasSubstr("pickcell plant-sink: spool " + c.spool)) << run.output;
+    EXPECT_THAT(run.output, HasSubstr(c.says)) << run.output;
+  }
+  EXPECT_EQ(test::read_text(file("notes.txt")), std::string(600, 'n'));
+  std::ofstream(file("spool.json"))
+      << R"({"mqtt": "tcp://127.0.0.1:1", "postgres": "host=db", )"
+      << R"("metrics_port": -1, "spool": ")" << file("none/s.spool").string() << R"("})";
+  const auto run =
+      test::run_cli("plant-sink --config " + file("spool.json").string(), "timeout 20 ");
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("it cannot be opened"));
 }
 
 }  // namespace

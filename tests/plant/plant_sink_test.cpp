@@ -64,6 +64,7 @@ class PlantSinkTest : public ::testing::Test {
     o.batch = 50;
     o.backoff_min = 50ms;
     o.backoff_max = 400ms;
+    o.spool = dir_ / (client_id + ".spool");
     plant::validate_sink_options(o);
     return o;
   }
@@ -233,7 +234,8 @@ TEST_F(PlantSinkTest, TheCommandStoppedBySigtermAndStartedAgainLosesNothing) {
                                             "--mqtt",         broker_->uri(),
                                             "--postgres",     postgres_->conninfo(database_),
                                             "--client-id",    "cli-sink",
-                                            "--metrics-port", "0"};
+                                            "--metrics-port", "0",
+                                            "--spool",        (dir_ / "cli.spool").string()};
   const fs::path log = dir_ / "sink.log";
   auto subscribed = [&](int times) {
     const std::string text = test::read_text(log);
@@ -268,6 +270,183 @@ TEST_F(PlantSinkTest, TheCommandStoppedBySigtermAndStartedAgainLosesNothing) {
   EXPECT_TRUE(subscribed(2));
   EXPECT_NE(test::read_text(log).find("session resumed"), std::string::npos);
   EXPECT_EQ(query_long("SELECT count(DISTINCT trial_id) FROM plant_trials"), 400);
+}
+
+// The binary as an operator runs it, for the SIGKILL cases: a config file
+// for what has no flag (linger, queue), its log, and its /metrics.
+class SinkProcess {
+ public:
+  SinkProcess(std::vector<std::string> command, fs::path log)
+      : log_(std::move(log)),
+        pid_(test::spawn(command, log_)),
+        from_(test::read_text(log_).size()) {}
+  ~SinkProcess() { test::terminate(pid_); }
+  /// This run's /metrics port, from its log line (0 until it is there).
+  unsigned short metrics_port() const {
+    const std::string text = test::read_text(log_).substr(from_);
+    const std::string key = "/metrics on http://127.0.0.1:";
+    const auto at = text.find(key);
+    return at == std::string::npos
+               ? 0
+               : static_cast<unsigned short>(std::stoi(text.substr(at + key.size())));
+  }
+  /// One value of /metrics; -1 before it answers.
+  long metric(const std::string& name) const {
+    const unsigned short port = metrics_port();
+    if (port == 0) return -1;
+    const std::string text = http_get(port, "/metrics");
+    const auto at = text.find("\n" + name + " ");
+    return at == std::string::npos ? -1 : std::stol(text.substr(at + name.size() + 2));
+  }
+  void kill_now() {
+    test::terminate(pid_, 0ms, SIGKILL);
+    pid_ = -1;
+  }
+  std::string log() const { return test::read_text(log_).substr(from_); }
+
+ private:
+  fs::path log_;
+  pid_t pid_;
+  std::size_t from_;
+};
+
+// Issue 14 §4: the sink killed (SIGKILL) and restarted loses nothing. The
+// first run batches slowly (a 10 s linger, batches of 5000), so at the kill
+// every record it took is acknowledged to the broker and none committed:
+// exactly what an in-memory queue would lose. The spool has them; the second
+// run stores them first, and the broker sends the rest.
+TEST_F(PlantSinkTest, TheCommandKilledWithSigkillWhileRecordsWaitLosesNothing) {
+  std::ofstream(dir_ / "slow.json") << R"({"linger_ms": 10000, "batch": 5000, "queue": 5000})";
+  std::ofstream(dir_ / "normal.json") << R"({"linger_ms": 20, "batch": 50})";
+  auto command = [&](const std::string& config) {
+    return std::vector<std::string>{PICKCELL_BIN,     "plant-sink",
+                                    "--mqtt",         broker_->uri(),
+                                    "--postgres",     postgres_->conninfo(database_),
+                                    "--client-id",    "killed-sink",
+                                    "--metrics-port", "0",
+                                    "--spool",        (dir_ / "killed.spool").string(),
+                                    "--config",       (dir_ / config).string()};
+  };
+  auto first = std::make_unique<SinkProcess>(command("slow.json"), dir_ / "sink.log");
+  ASSERT_TRUE(eventually([&] { return first->log().find("subscribed to") != std::string::npos; },
+                         10s, 10ms))
+      << first->log();
+  std::atomic<long> published{0};
+  std::thread cell([&] {
+    test::TrialPublisher publisher(broker_->uri());
+    for (long id = 1; id <= 600; ++id) {
+      publisher.publish_trial("s/a/l/c", id);
+      if (id % 50 == 0) {
+        publisher.wait_all();
+        published = id;
+        std::this_thread::sleep_for(20ms);
+      }
+    }
+    publisher.wait_all();
+    published = 600;
+  });
+  ASSERT_TRUE(eventually(
+      [&] { return first->metric("pickcell_sink_messages_received_total") >= 150; }, 20s, 10ms))
+      << first->log();
+  const long taken = first->metric("pickcell_sink_messages_received_total");
+  first->kill_now();  // mid-stream, all it took still waiting for its batch
+  EXPECT_EQ(rows(), 0) << "the first run committed a batch: the kill proves nothing";
+  EXPECT_TRUE(fs::exists(dir_ / "killed.spool"));
+  ASSERT_TRUE(eventually([&] { return published >= 400; }, 20s));
+  SinkProcess second(command("normal.json"), dir_ / "sink.log");
+  cell.join();
+  ASSERT_TRUE(eventually([&] { return rows() == 600; }, 20s, 20ms)) << rows() << " rows\n"
+                                                                    << second.log();
+  EXPECT_GE(taken, 150);
+  EXPECT_NE(second.log().find("record(s) received before; storing them first"), std::string::npos)
+      << second.log();
+  EXPECT_EQ(query_long("SELECT count(DISTINCT trial_id) FROM plant_trials"), 600);
+  EXPECT_EQ(query_long("SELECT min(trial_id) FROM plant_trials"), 1);
+  EXPECT_EQ(query_long("SELECT max(trial_id) FROM plant_trials"), 600);
+  ASSERT_TRUE(eventually([&] { return second.metric("pickcell_sink_queue_depth") == 0; }, 10s));
+}
+
+// The database down: the spool fills to `queue`, paho's delivery waits and
+// the broker keeps the rest; killed like that and restarted once the
+// database is there, every record is stored once.
+TEST_F(PlantSinkTest, TheCommandKilledWithAFullSpoolAndTheDatabaseDownLosesNothing) {
+  std::ofstream(dir_ / "small.json") << R"({"batch": 20, "queue": 100})";
+  const std::string later = database_ + "_later";  // not there yet
+  const std::vector<std::string> command = {PICKCELL_BIN,     "plant-sink",
+                                            "--mqtt",         broker_->uri(),
+                                            "--postgres",     postgres_->conninfo(later),
+                                            "--client-id",    "full-sink",
+                                            "--metrics-port", "0",
+                                            "--spool",        (dir_ / "full.spool").string(),
+                                            "--config",       (dir_ / "small.json").string()};
+  auto first = std::make_unique<SinkProcess>(command, dir_ / "sink.log");
+  ASSERT_TRUE(eventually([&] { return first->log().find("subscribed to") != std::string::npos; },
+                         10s, 10ms))
+      << first->log();
+  {
+    test::TrialPublisher publisher(broker_->uri());
+    for (long id = 1; id <= 300; ++id) publisher.publish_trial("s/a/l/c", id);
+    publisher.wait_all();
+  }
+  ASSERT_TRUE(
+      eventually([&] { return first->metric("pickcell_sink_queue_depth") == 100; }, 10s, 10ms))
+      << first->log();
+  std::this_thread::sleep_for(200ms);  // the spool stays at its bound: the broker holds the rest
+  EXPECT_EQ(first->metric("pickcell_sink_queue_depth"), 100);
+  EXPECT_EQ(first->metric("pickcell_sink_messages_received_total"), 100);
+  first->kill_now();
+  {
+    pqxx::connection admin(postgres_->conninfo());
+    pqxx::nontransaction(admin).exec("CREATE DATABASE " + later);
+  }
+  SinkProcess second(command, dir_ / "sink.log");
+  auto later_rows = [&] {
+    pqxx::connection c(postgres_->conninfo(later));
+    pqxx::nontransaction w(c);
+    return w.exec1("SELECT count(*), count(DISTINCT trial_id) FROM plant_trials");
+  };
+  ASSERT_TRUE(eventually(
+      [&] {
+        try {
+          return later_rows()[0].as<long>() == 300;
+        } catch (const std::exception&) {
+          return false;  // the schema is not made yet
+        }
+      },
+      20s, 20ms))
+      << second.log();
+  EXPECT_EQ(later_rows()[1].as<long>(), 300);
+}
+
+// A stop (SIGTERM's path) while the database is down: what was received
+// stays in the spool, and the next start stores it.
+TEST_F(PlantSinkTest, AStopWithTheDatabaseDownKeepsWhatCameForTheNextStart) {
+  plant::SinkOptions o = options("sink-stop");
+  o.postgres = postgres_->conninfo(database_ + "_later");
+  {
+    plant::PlantSink sink(o);
+    ASSERT_TRUE(eventually([&] { return sink.stats().broker_connected; }, 10s));
+    test::TrialPublisher publisher(broker_->uri());
+    for (long id = 1; id <= 30; ++id) publisher.publish_trial("s/a/l/c", id);
+    publisher.wait_all();
+    ASSERT_TRUE(eventually([&] { return sink.stats().queued == 30; }, 10s)) << sink.metrics_text();
+    EXPECT_NE(sink.metrics_text().find("pickcell_sink_queue_depth 30\n"), std::string::npos);
+    sink.stop(100ms);
+    EXPECT_EQ(sink.stats().inserted, 0);
+  }
+  ASSERT_TRUE(fs::exists(o.spool));
+  {
+    pqxx::connection admin(postgres_->conninfo());
+    pqxx::nontransaction(admin).exec("CREATE DATABASE " + database_ + "_later");
+  }
+  {
+    plant::PlantSink sink(o);
+    ASSERT_TRUE(eventually([&] { return sink.stats().inserted == 30; }, 10s))
+        << sink.metrics_text();
+    EXPECT_EQ(sink.stats().received, 0);  // from the spool, not the broker
+    EXPECT_EQ(sink.stats().queued, 0);
+  }
+  EXPECT_FALSE(fs::exists(o.spool));  // drained: no file left
 }
 
 TEST_F(PlantSinkTest, TwoSinksInOneGroupSplitTheLoadAndStoreEachRecordOnce) {

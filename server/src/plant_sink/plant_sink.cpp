@@ -5,6 +5,7 @@
 #include <mqtt/async_client.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <sstream>
 
 #include "pickcell/core/errors.hpp"
@@ -18,6 +19,12 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 constexpr auto kBrokerTimeout = std::chrono::seconds(2);
+
+std::int64_t unix_ms_now() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
 
 std::string seconds_text(std::chrono::milliseconds d) {
   std::ostringstream out;
@@ -51,6 +58,10 @@ std::string broker_failure(const mqtt::exception& e, const std::string& tls_text
 
 PlantSink::PlantSink(SinkOptions options, CommitHook on_commit)
     : options_(std::move(options)), on_commit_(std::move(on_commit)) {
+  spool_ = std::make_unique<Spool>(options_.spool);
+  if (const long held = spool_->size(); held > 0)
+    spdlog::info("plant-sink: spool {} holds {} record(s) received before; storing them first",
+                 printable(options_.spool.string(), 256), held);
   if (options_.metrics_port >= 0)
     metrics_ = std::make_unique<MetricsListener>(options_.metrics_host,
                                                  static_cast<unsigned short>(options_.metrics_port),
@@ -87,9 +98,8 @@ void PlantSink::stop(std::chrono::milliseconds grace) {
   }
   wake_.notify_all();
   broker_thread_.join();
-  // Stop the flow first, then commit what came: what paho acknowledged must
-  // reach the table. The writer keeps draining meanwhile, so a delivery
-  // waiting on a full queue is let through.
+  // Stop the flow first, then commit what came. The writer keeps draining
+  // meanwhile, so a delivery waiting on a full spool is let through.
   try {
     if (client_->is_connected())
       client_->disconnect(std::chrono::seconds(1))->wait_for(kBrokerTimeout);
@@ -104,19 +114,51 @@ void PlantSink::stop(std::chrono::milliseconds grace) {
   queue_changed_.notify_all();
   wake_.notify_all();
   writer_thread_.join();
+  if (const long left = spool_->size(); left > 0)
+    spdlog::warn(
+        "plant-sink: {} received record(s) not stored yet stay in the spool {}; the next "
+        "start stores them",
+        left, printable(options_.spool.string(), 256));
   metrics_.reset();
   spdlog::debug("plant-sink {}: stopped", options_.client_id);
 }
 
-void PlantSink::on_message(std::string topic, std::string payload) {
-  std::unique_lock lock(mutex_);
-  // A full queue holds paho's delivery thread: the broker keeps the rest.
-  queue_changed_.wait(lock, [&] {
-    return queue_.size() < static_cast<std::size_t>(options_.queue) || input_closed_;
-  });
-  queue_.push_back({std::move(topic), std::move(payload), Clock::now()});
-  ++received_;
+void PlantSink::spool_changed() {
+  { std::lock_guard lock(mutex_); }
   queue_changed_.notify_all();
+}
+
+void PlantSink::on_message(const std::string& topic, const std::string& payload) {
+  // paho's receive thread: paho sends this message's PUBACK when this
+  // returns, so it returns with the record committed to the spool. A full
+  // spool holds the thread: the broker keeps the rest.
+  {
+    std::unique_lock lock(mutex_);
+    queue_changed_.wait(lock, [&] { return spool_->size() < options_.queue || input_closed_; });
+  }
+  const std::int64_t at = unix_ms_now();
+  auto backoff = options_.backoff_min;
+  while (true) {
+    try {
+      spool_->append(topic, payload, at);
+      break;
+    } catch (const IoError& e) {
+      ++spool_errors_;
+      std::unique_lock lock(mutex_);
+      if (input_closed_) {
+        // Stopping, disconnected: the PUBACK most likely has no socket left
+        // to go out on, and then the broker delivers the record again.
+        spdlog::error("plant-sink: {}; stopping with one received record not kept", e.what());
+        return;
+      }
+      spdlog::warn("plant-sink: {}; the broker waits meanwhile, retrying in {}", e.what(),
+                   seconds_text(backoff));
+      wake_.wait_for(lock, backoff, [&] { return input_closed_; });
+      backoff = std::min(backoff * 2, options_.backoff_max);
+    }
+  }
+  ++received_;
+  spool_changed();
 }
 
 bool PlantSink::connect_broker() {
@@ -220,27 +262,30 @@ void PlantSink::broker_loop() {
   }
 }
 
-std::vector<PlantSink::Incoming> PlantSink::next_batch() {
-  std::unique_lock lock(mutex_);
-  queue_changed_.wait(lock, [&] { return !queue_.empty() || input_closed_; });
-  if (queue_.empty()) return {};
-  const auto deadline = queue_.front().received + options_.linger;
-  queue_changed_.wait_until(lock, deadline, [&] {
-    return queue_.size() >= static_cast<std::size_t>(options_.batch) || input_closed_;
-  });
-  const std::size_t n = std::min(queue_.size(), static_cast<std::size_t>(options_.batch));
-  std::vector<Incoming> batch(std::make_move_iterator(queue_.begin()),
-                              std::make_move_iterator(queue_.begin() + static_cast<long>(n)));
-  queue_.erase(queue_.begin(), queue_.begin() + static_cast<long>(n));
-  in_batch_ = static_cast<long>(n);
-  queue_changed_.notify_all();
-  return batch;
+std::vector<SpooledMessage> PlantSink::next_batch() {
+  {
+    std::unique_lock lock(mutex_);
+    queue_changed_.wait(lock, [&] { return spool_->size() > 0 || input_closed_; });
+    if (spool_->size() == 0) return {};
+  }
+  // The oldest record waits `linger` at most from its arrival (a record
+  // spooled before a restart is overdue at once). Wall clock, bounded by
+  // `linger`, so a clock step cannot hold a batch.
+  const std::int64_t oldest = spool_->oldest_received_unix_ms();
+  const auto wait = std::chrono::milliseconds(std::clamp<std::int64_t>(
+      oldest + options_.linger.count() - unix_ms_now(), 0, options_.linger.count()));
+  {
+    std::unique_lock lock(mutex_);
+    queue_changed_.wait_for(lock, wait,
+                            [&] { return spool_->size() >= options_.batch || input_closed_; });
+  }
+  return spool_->front(options_.batch);
 }
 
 bool PlantSink::writer_wait(std::chrono::milliseconds backoff, bool have_batch) {
   std::unique_lock lock(mutex_);
   if (input_closed_) {
-    if (!have_batch && queue_.empty()) return false;
+    if (!have_batch && spool_->size() == 0) return false;
     const auto now = Clock::now();
     if (now >= writer_deadline_) return false;
     wake_.wait_for(lock, std::min<Clock::duration>(backoff, writer_deadline_ - now));
@@ -275,11 +320,22 @@ void PlantSink::writer_loop() {
         continue;
       }
     }
-    std::vector<Incoming> incoming = next_batch();
-    if (incoming.empty()) break;
+    std::vector<SpooledMessage> spooled;
+    try {
+      spooled = next_batch();
+    } catch (const IoError& e) {
+      ++spool_errors_;
+      spdlog::warn("plant-sink: {}; retrying in {}", e.what(), seconds_text(backoff));
+      if (!writer_wait(backoff, true)) break;
+      backoff = std::min(backoff * 2, options_.backoff_max);
+      continue;
+    }
+    if (spooled.empty()) break;
     std::vector<ReceivedMessage> batch;
-    batch.reserve(incoming.size());
-    for (Incoming& m : incoming) {
+    batch.reserve(spooled.size());
+    const auto steady_now = Clock::now();
+    const std::int64_t unix_now = unix_ms_now();
+    for (SpooledMessage& m : spooled) {
       PlantMessage parsed = parse_plant_message(m.topic, m.payload);
       if (const auto* b = std::get_if<BadMessage>(&parsed)) {
         // One line a second at most: a flood of bad messages must not
@@ -292,13 +348,19 @@ void PlantSink::writer_loop() {
           last_bad_log = Clock::now();
         }
       }
-      batch.push_back({std::move(m.topic), std::move(m.payload), std::move(parsed), m.received});
+      const auto received = steady_now - std::chrono::milliseconds(std::max<std::int64_t>(
+                                             0, unix_now - m.received_unix_ms));
+      batch.push_back({std::move(m.topic), std::move(m.payload), std::move(parsed), received});
     }
-    while (true) {
+    const std::int64_t last_id = spooled.back().id;
+    spooled.clear();
+    bool committed = false;
+    while (!committed) {
       try {
         const auto t0 = Clock::now();
         const BatchResult r = db.write(batch);
         const auto t1 = Clock::now();
+        committed = true;
         database_connected_ = true;
         backoff = options_.backoff_min;
         const double seconds = std::chrono::duration<double>(t1 - t0).count();
@@ -311,21 +373,27 @@ void PlantSink::writer_loop() {
         commit_latency_.record(seconds);
         for (const auto& m : batch)
           record_latency_.record(std::chrono::duration<double>(t1 - m.received).count());
-        in_batch_ = 0;
         if (on_commit_) on_commit_(r.committed_trials);
-        break;
       } catch (const IoError& e) {
         fail(e);
-        if (!writer_wait(backoff, true)) {
-          spdlog::error(
-              "plant-sink: stopping with {} received record(s) not stored: the database "
-              "stayed unreachable (the broker has them acknowledged)",
-              stats().queued);
-          return;
-        }
+        if (!writer_wait(backoff, true)) return;  // stop() names what stays in the spool
         backoff = std::min(backoff * 2, options_.backoff_max);
       }
     }
+    // Committed: out of the spool. Should that fail, the batch is written
+    // again later, which ON CONFLICT makes harmless.
+    while (true) {
+      try {
+        spool_->remove_through(last_id);
+        break;
+      } catch (const IoError& e) {
+        ++spool_errors_;
+        spdlog::warn("plant-sink: {}; retrying in {}", e.what(), seconds_text(backoff));
+        if (!writer_wait(backoff, true)) return;
+        backoff = std::min(backoff * 2, options_.backoff_max);
+      }
+    }
+    spool_changed();
   }
 }
 
@@ -339,9 +407,10 @@ SinkStats PlantSink::stats() const {
   s.batches = batches_;
   s.db_errors = db_errors_;
   s.broker_errors = broker_errors_;
+  s.queued = spool_->size();
+  s.spool_errors = spool_errors_;
   {
     std::lock_guard lock(mutex_);
-    s.queued = static_cast<long>(queue_.size()) + in_batch_;
     s.broker_error = broker_error_;
   }
   s.broker_connected = broker_connected_;
@@ -373,7 +442,10 @@ std::string PlantSink::metrics_text() const {
          "# TYPE pickcell_sink_connected gauge\n"
       << "pickcell_sink_connected{side=\"broker\"} " << (s.broker_connected ? 1 : 0) << "\n"
       << "pickcell_sink_connected{side=\"database\"} " << (s.database_connected ? 1 : 0) << "\n";
-  out << "# HELP pickcell_sink_queue_depth Received records not yet committed.\n"
+  counter("pickcell_sink_spool_errors_total",
+          "Failed spool writes and reads (disk full, I/O); a failed write is retried.",
+          s.spool_errors);
+  out << "# HELP pickcell_sink_queue_depth Received records not yet committed (in the spool).\n"
          "# TYPE pickcell_sink_queue_depth gauge\n"
       << "pickcell_sink_queue_depth " << s.queued << "\n";
   out << "# HELP pickcell_sink_last_commit_seconds The last batch's transaction time.\n"

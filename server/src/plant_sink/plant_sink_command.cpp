@@ -41,6 +41,7 @@ int run_plant_sink(const PlantSinkFlags& flags, CLI::App& command) {
     if (command.count("--metrics-host")) options.metrics_host = f.metrics_host;
     if (command.count("--metrics-port")) options.metrics_port = f.metrics_port;
     if (command.count("--batch")) options.batch = f.batch;
+    if (command.count("--spool")) options.spool = f.spool;
     plant::validate_sink_options(options);
   } catch (const pickcell::Error& e) {
     std::cerr << "pickcell plant-sink: " << e.what() << "\n";
@@ -90,6 +91,9 @@ CommandRunner add_plant_sink_command(CLI::App& app) {
   command->add_option("--metrics-port", o.metrics_port, "0: any free port, -1: no /metrics")
       ->capture_default_str();
   command->add_option("--batch", o.batch, "records per transaction at most")->capture_default_str();
+  command->add_option("--spool", o.spool,
+                      "SQLite file holding what was received until it is committed (default "
+                      "CLIENT_ID.spool in $STATE_DIRECTORY or the working directory)");
   return [flags, command] { return run_plant_sink(*flags, *command); };
 }
 

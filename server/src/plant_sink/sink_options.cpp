@@ -5,6 +5,7 @@
 #include <libpq-fe.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <regex>
@@ -66,13 +67,15 @@ void apply_sink_config_file(const std::filesystem::path& path, SinkOptions& opti
       options.linger = std::chrono::milliseconds(integer_key(value, key, 0, 10000));
     else if (key == "queue")
       options.queue = static_cast<int>(integer_key(value, key, 1, 1000000));
+    else if (key == "spool")
+      options.spool = string_key(value, key);
     else if (key == "session_expiry_s")
       options.session_expiry = std::chrono::seconds(integer_key(value, key, 0, 4294967295LL));
     else
       throw InvalidInput(
           path.string() + ": unknown key \"" + printable(key, 64) +
               "\"; known: mqtt, mqtt_ca_file, postgres, group, client_id, metrics_host, "
-              "metrics_port, batch, linger_ms, queue, session_expiry_s",
+              "metrics_port, batch, linger_ms, queue, session_expiry_s, spool",
           key);
   }
 }
@@ -123,6 +126,14 @@ void validate_sink_options(SinkOptions& options) {
   static const std::regex id(R"([A-Za-z0-9_.\-]{1,128})");
   if (!std::regex_match(options.client_id, id))
     throw InvalidInput("--client-id must be 1 to 128 of A-Z a-z 0-9 _ . -", "client_id");
+  if (options.spool.empty()) {
+    // systemd may list several directories, colon-separated: the first is ours.
+    const char* state = std::getenv("STATE_DIRECTORY");
+    std::string dir = state != nullptr ? std::string(state) : std::string();
+    dir = dir.substr(0, dir.find(':'));
+    options.spool = (dir.empty() ? std::filesystem::path(".") : std::filesystem::path(dir)) /
+                    (options.client_id + ".spool");
+  }
 }
 
 }  // namespace pickcell::plant

@@ -21,7 +21,14 @@ struct SinkOptions {
   int metrics_port = 9464;               ///< 0: any free port; -1: no /metrics
   int batch = 200;                       ///< rows per transaction at most
   std::chrono::milliseconds linger{20};  ///< longest a received record waits for its batch
-  int queue = 2000;  ///< received records held in memory before the broker waits
+  /// Received records held in the spool before paho's delivery (and so the
+  /// broker) waits.
+  int queue = 2000;
+  /// The durable spool (spool.hpp). Empty: `<client_id>.spool` in
+  /// $STATE_DIRECTORY (systemd's StateDirectory=) or else the working
+  /// directory; one spool per client id, since it holds what that id's
+  /// broker session handed over.
+  std::filesystem::path spool;
   std::chrono::seconds session_expiry{24 *
                                       3600};     ///< how long the broker keeps a gone sink's share
   std::chrono::milliseconds backoff_min{200};    ///< reconnection: first wait, doubling
@@ -30,13 +37,14 @@ struct SinkOptions {
 
 /// Reads a JSON config file into `options`: keys mqtt, mqtt_ca_file, postgres, group,
 /// client_id, metrics_host, metrics_port, batch, linger_ms, queue,
-/// session_expiry_s. Throws InvalidInput (unknown key, wrong type, not JSON)
+/// session_expiry_s, spool. Throws InvalidInput (unknown key, wrong type, not JSON)
 /// or IoError (unreadable).
 void apply_sink_config_file(const std::filesystem::path& path, SinkOptions& options);
 
 /// Checks the settings together; throws InvalidInput naming the first bad one
 /// (a malformed URI, an empty or unparsable conninfo, a batch of 0, ...). Fills
-/// an empty client id with `plant-sink-<group>-<host name>`.
+/// an empty client id with `plant-sink-<group>-<host name>` and an empty spool
+/// with its default. Whether the spool can be opened is PlantSink's check.
 void validate_sink_options(SinkOptions& options);
 
 }  // namespace pickcell::plant
