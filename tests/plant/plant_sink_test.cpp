@@ -366,23 +366,29 @@ TEST_F(PlantSinkTest, TheCommandKilledWithSigkillWhileRecordsWaitLosesNothing) {
   ASSERT_TRUE(eventually([&] { return second.metric("pickcell_sink_queue_depth") == 0; }, 10s));
 }
 
-// The database down: the spool fills to `queue`, paho's delivery waits and
-// the broker keeps the rest; killed like that and restarted once the
-// database is there, every record is stored once.
-TEST_F(PlantSinkTest, TheCommandKilledWithAFullSpoolAndTheDatabaseDownLosesNothing) {
-  std::ofstream(dir_ / "small.json") << R"({"batch": 20, "queue": 100})";
-  const std::string later = database_ + "_later";  // not there yet
+// A batch in flight and a full spool: the test holds a lock on the trials
+// table, so the sink's transaction waits inside its INSERT while the spool
+// fills to `queue`, paho's delivery waits and the broker keeps the rest.
+// Killed like that (the batch read from the spool, never committed) and
+// restarted once the lock is gone, every record is stored once.
+TEST_F(PlantSinkTest, TheCommandKilledWithABatchInFlightAndAFullSpoolLosesNothing) {
+  std::ofstream(dir_ / "small.json") << R"({"batch": 20, "queue": 100, "linger_ms": 5})";
   const std::vector<std::string> command = {PICKCELL_BIN,     "plant-sink",
                                             "--mqtt",         broker_->uri(),
-                                            "--postgres",     postgres_->conninfo(later),
+                                            "--postgres",     postgres_->conninfo(database_),
                                             "--client-id",    "full-sink",
                                             "--metrics-port", "0",
                                             "--spool",        (dir_ / "full.spool").string(),
                                             "--config",       (dir_ / "small.json").string()};
   auto first = std::make_unique<SinkProcess>(command, dir_ / "sink.log");
-  ASSERT_TRUE(eventually([&] { return first->log().find("subscribed to") != std::string::npos; },
-                         10s, 10ms))
+  ASSERT_TRUE(eventually(
+      [&] { return first->metric("pickcell_sink_connected{side=\"database\"}") == 1; }, 10s, 10ms))
       << first->log();
+  ASSERT_TRUE(eventually([&] { return first->log().find("subscribed to") != std::string::npos; },
+                         10s, 10ms));
+  pqxx::connection locker(postgres_->conninfo(database_));
+  auto lock = std::make_unique<pqxx::work>(locker);
+  lock->exec("LOCK TABLE plant_trials IN ACCESS EXCLUSIVE MODE");
   {
     test::TrialPublisher publisher(broker_->uri());
     for (long id = 1; id <= 300; ++id) publisher.publish_trial("s/a/l/c", id);
@@ -394,28 +400,16 @@ TEST_F(PlantSinkTest, TheCommandKilledWithAFullSpoolAndTheDatabaseDownLosesNothi
   std::this_thread::sleep_for(200ms);  // the spool stays at its bound: the broker holds the rest
   EXPECT_EQ(first->metric("pickcell_sink_queue_depth"), 100);
   EXPECT_EQ(first->metric("pickcell_sink_messages_received_total"), 100);
-  first->kill_now();
-  {
-    pqxx::connection admin(postgres_->conninfo());
-    pqxx::nontransaction(admin).exec("CREATE DATABASE " + later);
-  }
+  EXPECT_EQ(first->metric("pickcell_sink_batches_total"), 0);
+  first->kill_now();  // its transaction dies with its connection, uncommitted
+  lock->abort();
+  lock.reset();
   SinkProcess second(command, dir_ / "sink.log");
-  auto later_rows = [&] {
-    pqxx::connection c(postgres_->conninfo(later));
-    pqxx::nontransaction w(c);
-    return w.exec1("SELECT count(*), count(DISTINCT trial_id) FROM plant_trials");
-  };
-  ASSERT_TRUE(eventually(
-      [&] {
-        try {
-          return later_rows()[0].as<long>() == 300;
-        } catch (const std::exception&) {
-          return false;  // the schema is not made yet
-        }
-      },
-      20s, 20ms))
+  ASSERT_TRUE(eventually([&] { return rows() == 300; }, 20s, 20ms)) << rows() << " rows\n"
+                                                                    << second.log();
+  EXPECT_EQ(query_long("SELECT count(DISTINCT trial_id) FROM plant_trials"), 300);
+  EXPECT_NE(second.log().find("holds 100 record(s) received before"), std::string::npos)
       << second.log();
-  EXPECT_EQ(later_rows()[1].as<long>(), 300);
 }
 
 // A stop (SIGTERM's path) while the database is down: what was received
