@@ -147,8 +147,11 @@ Spool::~Spool() {
 void Spool::append(std::string_view topic, std::string_view payload,
                    std::int64_t received_unix_ms) {
   std::lock_guard lock(mutex_);
-  sqlite3_bind_blob(append_, 1, topic.data(), static_cast<int>(topic.size()), SQLITE_STATIC);
-  sqlite3_bind_blob(append_, 2, payload.data(), static_cast<int>(payload.size()), SQLITE_STATIC);
+  // A null pointer would bind SQL NULL: an empty view is bound as "".
+  sqlite3_bind_blob(append_, 1, topic.empty() ? "" : topic.data(), static_cast<int>(topic.size()),
+                    SQLITE_STATIC);
+  sqlite3_bind_blob(append_, 2, payload.empty() ? "" : payload.data(),
+                    static_cast<int>(payload.size()), SQLITE_STATIC);
   sqlite3_bind_int64(append_, 3, received_unix_ms);
   const int rc = sqlite3_step(append_);
   sqlite3_reset(append_);
