@@ -9,9 +9,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <fstream>
 
 #include "pickcell/core/errors.hpp"
+#include "pickcell/server/plant_sink/sink_options.hpp"
 #include "pickcell/server/plant_sink/spool.hpp"
 #include "temp_dir_test.hpp"
 
@@ -32,6 +34,29 @@ class PlantSpool : public test::TempDirTest {
     return "no error";
   }
 };
+
+// The default spool is per broker session, so two runs of one client id
+// against two brokers (tests side by side, two plants on one host) never
+// meet in one file; $STATE_DIRECTORY (systemd) is where it goes.
+TEST(PlantSpoolPath, TheDefaultNamesTheClientIdAndTheBroker) {
+  auto spool_of = [](const std::string& uri, const std::string& given = "") {
+    plant::SinkOptions o;
+    o.mqtt_uri = uri;
+    o.postgres = "host=db";
+    o.client_id = "sink-1";
+    o.spool = given;
+    plant::validate_sink_options(o);
+    return o.spool.string();
+  };
+  unsetenv("STATE_DIRECTORY");
+  EXPECT_EQ(spool_of("tcp://broker.plant:1883"), "./sink-1.broker.plant.1883.spool");
+  EXPECT_EQ(spool_of("tcp://broker.plant:1884"), "./sink-1.broker.plant.1884.spool");
+  EXPECT_EQ(spool_of("ssl://[::1]:8883"), "./sink-1.___1_.8883.spool");
+  EXPECT_EQ(spool_of("tcp://b:1883", "/var/spool/s.db"), "/var/spool/s.db");
+  setenv("STATE_DIRECTORY", "/var/lib/plant-sink:/var/lib/other", 1);
+  EXPECT_EQ(spool_of("tcp://b:1883"), "/var/lib/plant-sink/sink-1.b.1883.spool");
+  unsetenv("STATE_DIRECTORY");
+}
 
 TEST_F(PlantSpool, KeepsRecordsInOrderByteForByteUntilRemoved) {
   const std::string binary("a\0b\xff{", 5);

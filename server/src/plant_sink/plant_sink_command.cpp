@@ -93,7 +93,8 @@ CommandRunner add_plant_sink_command(CLI::App& app) {
   command->add_option("--batch", o.batch, "records per transaction at most")->capture_default_str();
   command->add_option("--spool", o.spool,
                       "SQLite file holding what was received until it is committed (default "
-                      "CLIENT_ID.spool in $STATE_DIRECTORY or the working directory)");
+                      "CLIENT_ID.BROKER_HOST.BROKER_PORT.spool in $STATE_DIRECTORY or the working "
+                      "directory)");
   return [flags, command] { return run_plant_sink(*flags, *command); };
 }
 

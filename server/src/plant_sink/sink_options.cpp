@@ -5,6 +5,7 @@
 #include <libpq-fe.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cstdlib>
 #include <fstream>
 #include <limits>
@@ -90,6 +91,11 @@ void validate_sink_options(SinkOptions& options) {
     throw InvalidInput("--mqtt \"" + printable(options.mqtt_uri, 128) +
                            "\" is not a broker URI; expected tcp://host:port or ssl://host:port",
                        "mqtt");
+  // The broker's session is (broker, client id): the default spool is named after both.
+  std::string broker_host = m[2].str();
+  for (char& c : broker_host)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '-') c = '_';
+  const std::string broker_port = m[3].str();
   if (!options.mqtt_ca_file.empty()) {
     if (options.mqtt_uri.rfind("ssl://", 0) != 0)
       throw InvalidInput("--mqtt-ca needs an ssl:// broker URI", "mqtt_ca_file");
@@ -132,7 +138,7 @@ void validate_sink_options(SinkOptions& options) {
     std::string dir = state != nullptr ? std::string(state) : std::string();
     dir = dir.substr(0, dir.find(':'));
     options.spool = (dir.empty() ? std::filesystem::path(".") : std::filesystem::path(dir)) /
-                    (options.client_id + ".spool");
+                    (options.client_id + "." + broker_host + "." + broker_port + ".spool");
   }
 }
 

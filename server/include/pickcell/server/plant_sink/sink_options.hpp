@@ -24,10 +24,11 @@ struct SinkOptions {
   /// Received records held in the spool before paho's delivery (and so the
   /// broker) waits.
   int queue = 2000;
-  /// The durable spool (spool.hpp). Empty: `<client_id>.spool` in
-  /// $STATE_DIRECTORY (systemd's StateDirectory=) or else the working
-  /// directory; one spool per client id, since it holds what that id's
-  /// broker session handed over.
+  /// The durable spool (spool.hpp). Empty: `<client_id>.<broker host>.<broker
+  /// port>.spool` in $STATE_DIRECTORY (systemd's StateDirectory=) or else the
+  /// working directory: one spool per broker session, which is what it holds
+  /// the records of (and so two sinks with one client id for two brokers, or
+  /// two test runs side by side, never share one).
   std::filesystem::path spool;
   std::chrono::seconds session_expiry{24 *
                                       3600};     ///< how long the broker keeps a gone sink's share
