@@ -5,6 +5,8 @@
 #include <libpq-fe.h>
 #include <unistd.h>
 
+#include <cctype>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <regex>
@@ -66,13 +68,15 @@ void apply_sink_config_file(const std::filesystem::path& path, SinkOptions& opti
       options.linger = std::chrono::milliseconds(integer_key(value, key, 0, 10000));
     else if (key == "queue")
       options.queue = static_cast<int>(integer_key(value, key, 1, 1000000));
+    else if (key == "spool")
+      options.spool = string_key(value, key);
     else if (key == "session_expiry_s")
       options.session_expiry = std::chrono::seconds(integer_key(value, key, 0, 4294967295LL));
     else
       throw InvalidInput(
           path.string() + ": unknown key \"" + printable(key, 64) +
               "\"; known: mqtt, mqtt_ca_file, postgres, group, client_id, metrics_host, "
-              "metrics_port, batch, linger_ms, queue, session_expiry_s",
+              "metrics_port, batch, linger_ms, queue, session_expiry_s, spool",
           key);
   }
 }
@@ -87,6 +91,11 @@ void validate_sink_options(SinkOptions& options) {
     throw InvalidInput("--mqtt \"" + printable(options.mqtt_uri, 128) +
                            "\" is not a broker URI; expected tcp://host:port or ssl://host:port",
                        "mqtt");
+  // The broker's session is (broker, client id): the default spool is named after both.
+  std::string broker_host = m[2].str();
+  for (char& c : broker_host)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '-') c = '_';
+  const std::string broker_port = m[3].str();
   if (!options.mqtt_ca_file.empty()) {
     if (options.mqtt_uri.rfind("ssl://", 0) != 0)
       throw InvalidInput("--mqtt-ca needs an ssl:// broker URI", "mqtt_ca_file");
@@ -123,6 +132,14 @@ void validate_sink_options(SinkOptions& options) {
   static const std::regex id(R"([A-Za-z0-9_.\-]{1,128})");
   if (!std::regex_match(options.client_id, id))
     throw InvalidInput("--client-id must be 1 to 128 of A-Z a-z 0-9 _ . -", "client_id");
+  if (options.spool.empty()) {
+    // systemd may list several directories, colon-separated: the first is ours.
+    const char* state = std::getenv("STATE_DIRECTORY");
+    std::string dir = state != nullptr ? std::string(state) : std::string();
+    dir = dir.substr(0, dir.find(':'));
+    options.spool = (dir.empty() ? std::filesystem::path(".") : std::filesystem::path(dir)) /
+                    (options.client_id + "." + broker_host + "." + broker_port + ".spool");
+  }
 }
 
 }  // namespace pickcell::plant
