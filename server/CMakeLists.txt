@@ -5,6 +5,8 @@ find_package(OpenSSL REQUIRED)  # HTTPS and WSS (the config's tls section)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 find_package(PahoMqttCpp REQUIRED)  # the plant's broker (Debian libpaho-mqttpp-dev ships the config)
+# The cell's publisher: libmosquitto reports a PUBACK's reason code (paho C 1.3 does not).
+pkg_check_modules(MOSQUITTO REQUIRED IMPORTED_TARGET libmosquitto)
 
 # The OpenAPI document is a source file, compiled in.
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/openapi.json PICKCELL_OPENAPI_JSON)
@@ -70,6 +72,7 @@ add_library(pickcell_server
   src/http/websocket_session.cpp
   src/http/websocket_session_on.cpp
   src/pickcell_server.cpp
+  src/plant/mosquitto_connection.cpp
   src/plant/mqtt_publisher.cpp
   src/plant/oee_report.cpp
   src/plant/plant_config.cpp
@@ -90,7 +93,8 @@ target_include_directories(pickcell_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
 target_link_libraries(pickcell_server
   PUBLIC pickcell_core pickcell_drivers pickcell_db CLI11::CLI11 Boost::system spdlog::spdlog
          OpenSSL::SSL OpenSSL::Crypto
-  PRIVATE PkgConfig::SODIUM PahoMqttCpp::paho-mqttpp3 opencv_imgcodecs pickcell_warnings)
+  PRIVATE PkgConfig::SODIUM PkgConfig::MOSQUITTO PahoMqttCpp::paho-mqttpp3 opencv_imgcodecs
+          pickcell_warnings)
 
 # Beast speaks std::string_view, like the rest of the code.
 target_compile_definitions(pickcell_server PUBLIC BOOST_BEAST_USE_STD_STRING_VIEW)

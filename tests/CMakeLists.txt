@@ -235,6 +235,9 @@ pickcell_test(plant_sink_tests plant/plant_sink_test.cpp plant/plant_sink_cli_te
                                plant/plant_message_test.cpp plant/sim_plant_test.cpp)
 target_link_libraries(plant_sink_tests PRIVATE pickcell_plant_sink)
 add_dependencies(plant_sink_tests pickcell)
+# Many cells and two sinks at a broker start (issue 14: nothing acknowledged is lost).
+pickcell_test(plant_restart_tests plant/broker_restart_test.cpp)
+target_link_libraries(plant_restart_tests PRIVATE pickcell_plant_sink)
 
 # Plant scale (issue 14): PackTags and OEE (pure core), and the plant side of
 # the store and server (outbox, state history, MQTT publisher, /oee).

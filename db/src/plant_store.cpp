@@ -130,11 +130,12 @@ void TrialStore::queue_outbox(std::int64_t trial_id) {
   insert.exec();
 }
 
-std::vector<OutboxEntry> TrialStore::outbox_pending(int limit) {
+std::vector<OutboxEntry> TrialStore::outbox_pending(int limit, std::int64_t after_id) {
   SQLite::Statement q(db_,
-                      "SELECT id, trial_id FROM mqtt_outbox WHERE sent_utc IS NULL ORDER BY id "
-                      "LIMIT ?");
-  q.bind(1, limit);
+                      "SELECT id, trial_id FROM mqtt_outbox WHERE sent_utc IS NULL AND id > ? "
+                      "ORDER BY id LIMIT ?");
+  q.bind(1, after_id);
+  q.bind(2, limit);
   std::vector<OutboxEntry> out;
   while (q.executeStep()) out.push_back({q.getColumn(0).getInt64(), q.getColumn(1).getInt64()});
   return out;

@@ -1,11 +1,13 @@
 #include "pickcell/server/plant/mqtt_publisher.hpp"
 
-#include <mqtt/async_client.h>
 #include <spdlog/spdlog.h>
 
 #include <chrono>
 #include <deque>
+#include <unordered_map>
 
+#include "mosquitto_connection.hpp"
+#include "pickcell/core/errors.hpp"
 #include "pickcell/core/utc_time.hpp"
 #include "pickcell/db/trial_store.hpp"
 #include "pickcell/server/api/api.hpp"
@@ -18,60 +20,32 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-constexpr int kQos = 1;
 constexpr auto kAckTimeout = std::chrono::seconds(5);
 constexpr auto kConnectTimeout = std::chrono::seconds(5);
-constexpr int kOutboxBatch = 64;  ///< rows in flight at once
+/// Trials published and not yet acknowledged at most: the broker's PUBACKs
+/// come back while the next ones go out (one round trip per window, not per
+/// batch).
+constexpr std::size_t kWindow = 512;
+/// Outbox rows read in one query.
+constexpr int kReadBatch = 128;
+/// Acknowledged rows marked sent in one transaction at most, and the longest
+/// an acknowledged row waits for its mark (a lost mark only sends it again).
+constexpr std::size_t kMarkBatch = 256;
+constexpr auto kMarkDelay = std::chrono::milliseconds(50);
+constexpr auto kPendingCountPeriod = std::chrono::milliseconds(200);
 constexpr double kLoopPeriodS = 0.05;
 constexpr double kTagsPeriodS = 1.0;
 constexpr double kTagsRefreshS = 60.0;
 constexpr double kOeePeriodS = 60.0;
 /// A trial no subscriber took is offered again after this.
 constexpr double kNoSubscriberRetryS = 0.2;
+/// MQTT 5 PUBACK reason code: the broker took the message and gave it to nobody.
+constexpr int kNoMatchingSubscribers = 0x10;
 
-/// The broker's refusal in words: MQTT 3.1.1 CONNACK codes (paho passes
-/// them as the return code) and MQTT 5 reason codes; else paho's failure.
-std::string connect_failure(const mqtt::exception& e) {
-  for (const int code : {e.get_reason_code(), e.get_return_code()}) {
-    switch (code) {
-      case 1:
-      case 132:
-        return "the broker refused the protocol version";
-      case 2:
-      case 133:
-        return "the broker refused the client id";
-      case 3:
-      case 136:
-        return "the broker is unavailable";
-      case 4:
-      case 134:
-        return "the broker refused the user name or password";
-      case 5:
-      case 135:
-        return "the broker refused the connection: not authorized (check the user name and "
-               "password)";
-      default:
-        break;
-    }
-  }
-  if (e.get_return_code() == MQTTASYNC_FAILURE)
-    return "no connection (the broker is unreachable, or the TLS handshake failed)";
-  // The code, not paho's text: the status is shown to clients.
-  return "the connection failed (paho code " + std::to_string(e.get_return_code()) + ")";
-}
-
-/// What a TLS failure means, in words (the library's own text goes to the
-/// log only): paho reports OpenSSL's error queue through the handler.
-std::string tls_failure(const std::string& library_text) {
-  if (library_text.find("certificate verify failed") != std::string::npos ||
-      library_text.find("unable to get") != std::string::npos) {
-    return "the TLS handshake failed: the broker's certificate is not trusted (it is not signed "
-           "by the CA in ca_file, or not issued for this host)";
-  }
-  if (library_text.find("wrong version number") != std::string::npos ||
-      library_text.find("packet length too long") != std::string::npos)
-    return "the TLS handshake failed: the broker does not speak TLS on that port";
-  return "the TLS handshake failed";
+/// A PUBACK that promises delivery: success, not "no matching subscribers"
+/// nor a refusal (>= 0x80, e.g. not authorized).
+bool delivered(int reason_code) {
+  return reason_code < 0x80 && reason_code != kNoMatchingSubscribers;
 }
 
 json state_json(PackmlState state) {
@@ -133,34 +107,7 @@ void MqttPublisher::run() {
   const std::string prefix = config_.topic_prefix();
   const std::string cell =
       config_.site + "/" + config_.area + "/" + config_.line + "/" + config_.cell;
-  // MQTT 5: its PUBACK says when no subscriber took a message (below).
-  mqtt::async_client client(config_.uri, config_.client_id, mqtt::create_options(MQTTVERSION_5));
-
-  mqtt::connect_options options;
-  options.set_mqtt_version(MQTTVERSION_5);
-  options.set_clean_start(true);  // the outbox, not the broker's session, keeps what is unsent
-  options.set_keep_alive_interval(std::chrono::seconds(10));
-  options.set_connect_timeout(kConnectTimeout);
-  options.set_will(mqtt::will_options(prefix + "state", json{{"state", "offline"}}.dump(), kQos,
-                                      /*retained=*/true));
-  if (!config_.username.empty()) {
-    options.set_user_name(config_.username);
-    options.set_password(password_);
-  }
-  // Set by paho's thread during a connection attempt, read after it.
-  std::mutex tls_mutex;
-  std::string tls_error;
-  if (config_.tls()) {
-    mqtt::ssl_options ssl;
-    if (!config_.ca_file.empty()) ssl.set_trust_store(config_.ca_file.string());
-    ssl.set_enable_server_cert_auth(true);
-    ssl.set_verify(true);
-    ssl.set_error_handler([&tls_error, &tls_mutex](const std::string& text) {
-      std::lock_guard lock(tls_mutex);
-      if (tls_error.empty()) tls_error = text;
-    });
-    options.set_ssl(std::move(ssl));
-  }
+  const std::string will = json{{"state", "offline"}}.dump();
 
   double backoff_s = 0.5;
   std::string last_logged;
@@ -172,52 +119,42 @@ void MqttPublisher::run() {
     std::lock_guard lock(mutex_);
     return stopping_;
   };
-  auto publish = [&](const std::string& topic, const std::string& payload, bool retained) {
-    return client.publish(prefix + topic, payload.data(), payload.size(), kQos, retained);
-  };
-  auto publish_oee = [&] {
-    const plant::UtcMs now = utc_now_ms();
-    const plant::UtcMs from = plant::day_start(now);
-    const auto grouping = shifts_.empty() ? plant::OeeGrouping::kDay : plant::OeeGrouping::kShift;
-    const auto rows = oee_report(store, shifts_, from, now, grouping, now);
-    json doc = oee_json(rows, shifts_.empty() ? "day" : "shift", from, now, shifts_);
-    doc["cell"] = cell;
-    publish("oee", doc.dump(), true);
+  auto count_pending = [&] {
+    const long pending = store.outbox_pending_count();
+    std::lock_guard lock(mutex_);
+    status_.pending = pending;
   };
 
   while (!stopping()) {
-    // Connect, backing off while the broker is away.
-    try {
-      {
-        std::lock_guard lock(tls_mutex);
-        tls_error.clear();
-      }
-      client.connect(options)->wait_for(kConnectTimeout + std::chrono::seconds(1));
-      if (!client.is_connected()) throw mqtt::exception(MQTTASYNC_FAILURE);
-    } catch (const mqtt::exception& e) {
-      std::string why = connect_failure(e);
+    // A new connection each time: nothing of a lost one is sent again
+    // behind the outbox's back.
+    MosquittoConnection conn(config_, password_, prefix + "state", will);
+    auto publish = [&](const std::string& topic, const std::string& payload, bool retained) {
+      const int mid = conn.publish(prefix + topic, payload, retained);
+      if (mid < 0) throw IoError("the connection was lost");
+      return mid;
+    };
+    {
       std::string library_text;
-      {
-        std::lock_guard lock(tls_mutex);
-        library_text = tls_error;
+      const std::string why = conn.connect(kConnectTimeout, library_text);
+      if (!why.empty()) {
+        {
+          std::lock_guard lock(mutex_);
+          status_.connected = false;
+          ++status_.connection_failures;
+          status_.last_error = why;
+        }
+        count_pending();
+        if (why != last_logged) {
+          spdlog::warn("mqtt: cannot connect to {}: {}{}; retrying (up to every {} s)", config_.uri,
+                       why, library_text.empty() ? "" : " (" + library_text + ")",
+                       config_.reconnect_max_s);
+          last_logged = why;
+        }
+        if (!pause(backoff_s)) break;
+        backoff_s = std::min(backoff_s * 2.0, config_.reconnect_max_s);
+        continue;
       }
-      if (!library_text.empty()) why = tls_failure(library_text);
-      {
-        std::lock_guard lock(mutex_);
-        status_.connected = false;
-        ++status_.connection_failures;
-        status_.last_error = why;
-        status_.pending = store.outbox_pending_count();
-      }
-      if (why != last_logged) {
-        spdlog::warn("mqtt: cannot connect to {}: {}{}; retrying (up to every {} s)", config_.uri,
-                     why, library_text.empty() ? "" : " (" + library_text + ")",
-                     config_.reconnect_max_s);
-        last_logged = why;
-      }
-      if (!pause(backoff_s)) break;
-      backoff_s = std::min(backoff_s * 2.0, config_.reconnect_max_s);
-      continue;
     }
     spdlog::info("mqtt: connected to {} as {}, publishing under {}", config_.uri, config_.client_id,
                  prefix);
@@ -230,9 +167,36 @@ void MqttPublisher::run() {
     published_state.reset();
     published_tags.clear();
     oee_at = {};
+
+    // The outbox's window: rows published in order, settled in order. A row
+    // is marked sent only once it and every row before it were acknowledged
+    // with a PUBACK that promises delivery.
+    struct InFlight {
+      std::int64_t outbox_id = 0;
+      int reason_code = -1;  ///< -1 until its PUBACK
+      Clock::time_point sent;
+    };
+    std::deque<InFlight> window;
+    std::unordered_map<int, InFlight*> by_mid;  // deque elements stay put at the ends
+    std::int64_t queued_after = 0;              // the last row in the window
+    std::vector<std::int64_t> acked;
+    Clock::time_point first_acked{}, pending_counted{};
+    std::optional<Clock::time_point> drain_until;
+    const auto mark_acked = [&] {
+      if (acked.empty()) return;
+      store.mark_outbox_sent(acked);  // one transaction
+      {
+        std::lock_guard lock(mutex_);
+        status_.trials_sent += static_cast<std::int64_t>(acked.size());
+      }
+      acked.clear();
+    };
     try {
       for (;;) {
         const bool stop_now = stopping();
+        if (stop_now && !drain_until)
+          drain_until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                           std::chrono::duration<double>(drain_s_));
         const plant::PackTags tags = tags_();
         if (published_state != tags.state) {
           publish("state", state_json(tags.state).dump(), true);
@@ -257,114 +221,126 @@ void MqttPublisher::run() {
         }
         if (oee_at == Clock::time_point{} ||
             now - oee_at >= std::chrono::duration<double>(kOeePeriodS)) {
-          publish_oee();
+          const plant::UtcMs utc = utc_now_ms();
+          const plant::UtcMs from = plant::day_start(utc);
+          const auto grouping =
+              shifts_.empty() ? plant::OeeGrouping::kDay : plant::OeeGrouping::kShift;
+          json doc = oee_json(oee_report(store, shifts_, from, utc, grouping, utc),
+                              shifts_.empty() ? "day" : "shift", from, utc, shifts_);
+          doc["cell"] = cell;
+          publish("oee", doc.dump(), true);
           oee_at = now;
         }
-        // The outbox, in order: a batch in flight, each row marked on its PUBACK.
-        const auto rows = store.outbox_pending(kOutboxBatch);
-        std::deque<std::pair<std::int64_t, mqtt::delivery_token_ptr>> in_flight;
-        for (const db::OutboxEntry& row : rows) {
-          const auto detail = store.trial(row.trial_id);
-          json doc = detail ? trial_detail_json(*detail, false) : json{{"id", row.trial_id}};
-          doc["cell"] = cell;
-          doc["trial_id"] = row.trial_id;
-          in_flight.emplace_back(
-              row.id, publish("trial/" + std::to_string(row.trial_id), doc.dump(), false));
-        }
-        // The acknowledged prefix is marked in one transaction (one fsync
-        // for the batch), also when a later PUBACK does not come.
-        std::vector<std::int64_t> acked;
-        const auto mark_acked = [&] {
-          store.mark_outbox_sent(acked);
-          std::lock_guard lock(mutex_);
-          status_.trials_sent += static_cast<std::int64_t>(acked.size());
-        };
-        bool unsubscribed = false;
-        try {
-          try {
-            for (auto& [id, token] : in_flight) {
-              if (!token->wait_for(kAckTimeout)) throw mqtt::exception(MQTTASYNC_FAILURE);
-              acked.push_back(id);
-            }
-          } catch (const mqtt::exception& e) {
-            // "No matching subscribers": the broker took the trial and gave
-            // it to nobody (no sink subscribed yet, or its subscriptions lost
-            // in a restart). Not sent: it stays in the outbox and is tried
-            // again, with the rows after it (a copy of one that did arrive
-            // meanwhile is a duplicate, which the sink skips).
-            if (e.get_reason_code() != mqtt::ReasonCode::NO_MATCHING_SUBSCRIBERS) throw;
-            unsubscribed = true;
+        // Fill the window from the outbox, in order.
+        bool outbox_empty = false;
+        while (window.size() < kWindow) {
+          const int want =
+              static_cast<int>(std::min<std::size_t>(kReadBatch, kWindow - window.size()));
+          const auto rows = store.outbox_pending(want, queued_after);
+          for (const db::OutboxEntry& row : rows) {
+            const auto detail = store.trial(row.trial_id);
+            json doc = detail ? trial_detail_json(*detail, false) : json{{"id", row.trial_id}};
+            doc["cell"] = cell;
+            doc["trial_id"] = row.trial_id;
+            const int mid = publish("trial/" + std::to_string(row.trial_id), doc.dump(), false);
+            window.push_back({row.id, -1, Clock::now()});
+            by_mid[mid] = &window.back();
+            queued_after = row.id;
           }
-        } catch (...) {
-          mark_acked();
-          throw;
+          if (static_cast<int>(rows.size()) < want) {
+            outbox_empty = true;
+            break;
+          }
         }
-        mark_acked();
-        if (unsubscribed && !stop_now) {
+        // Send and read the PUBACKs; wait a little only when there is nothing to do.
+        const bool idle = window.empty();
+        if (!conn.loop(std::chrono::milliseconds(idle ? static_cast<int>(kLoopPeriodS * 1000) : 2)))
+          throw IoError("the connection was lost");
+        for (const PublishAck& ack : conn.take_acks()) {
+          const auto it = by_mid.find(ack.mid);
+          if (it == by_mid.end()) continue;  // a state, tags or oee message
+          it->second->reason_code = ack.reason_code;
+          by_mid.erase(it);
+        }
+        bool unsubscribed = false;
+        while (!window.empty() && window.front().reason_code >= 0) {
+          if (!delivered(window.front().reason_code)) {
+            unsubscribed = true;
+            break;
+          }
+          if (acked.empty()) first_acked = Clock::now();
+          acked.push_back(window.front().outbox_id);
+          window.pop_front();
+        }
+        if (!window.empty() && !unsubscribed && Clock::now() - window.front().sent > kAckTimeout)
+          throw IoError("no PUBACK within " + std::to_string(kAckTimeout.count()) + " s");
+        if (acked.size() >= kMarkBatch ||
+            (!acked.empty() && (window.empty() || Clock::now() - first_acked >= kMarkDelay)))
+          mark_acked();
+        if (unsubscribed) {
+          // "No matching subscribers" (or a refusal): the broker took the
+          // trial and gave it to nobody (no sink subscribed yet, or the
+          // subscriptions lost in a restart). Not sent: it and every row
+          // after it go again, in order (a copy of one that did arrive
+          // meanwhile is a duplicate, which the sink skips).
+          const int code = window.front().reason_code;
+          window.clear();
+          by_mid.clear();
+          queued_after = 0;
+          mark_acked();
+          count_pending();
           {
             std::lock_guard lock(mutex_);
             status_.last_error =
-                "no subscriber takes the trials (is a plant sink subscribed?); they wait in the "
-                "outbox";
+                code == kNoMatchingSubscribers
+                    ? "no subscriber takes the trials (is a plant sink subscribed?); they wait in "
+                      "the outbox"
+                    : "the broker refused a trial (MQTT reason code " + std::to_string(code) +
+                          "); it waits in the outbox";
           }
           if (last_logged != "unsubscribed") {
-            spdlog::warn("mqtt: {} has no subscriber for the trials; they wait in the outbox",
-                         config_.uri);
+            spdlog::warn(
+                "mqtt: {} has no subscriber for the trials (PUBACK reason code {}); "
+                "they wait in the outbox",
+                config_.uri, code);
             last_logged = "unsubscribed";
           }
-          pause(kNoSubscriberRetryS);  // the next pass sees a stop
+          // Stopping: what is left stays in the outbox for the next start.
+          if (stop_now) break;
+          pause(kNoSubscriberRetryS);
           continue;
         }
-        if (last_logged == "unsubscribed") last_logged.clear();
-        {
-          std::lock_guard lock(mutex_);
-          status_.pending = store.outbox_pending_count();
+        if (last_logged == "unsubscribed" && !acked.empty()) last_logged.clear();
+        if (Clock::now() - pending_counted >= kPendingCountPeriod || (idle && outbox_empty)) {
+          count_pending();
+          pending_counted = Clock::now();
         }
-        if (stop_now) {
-          // Stopping: drain what is left for a while, then say offline.
-          // A refusal (no subscriber, a lost connection) ends the drain: the
-          // rest stays in the outbox for the next start.
-          const auto deadline = Clock::now() + std::chrono::duration<double>(drain_s_);
-          try {
-            while (Clock::now() < deadline) {
-              const auto rest = store.outbox_pending(kOutboxBatch);
-              if (rest.empty()) break;
-              for (const db::OutboxEntry& row : rest) {
-                const auto detail = store.trial(row.trial_id);
-                json doc = detail ? trial_detail_json(*detail, false) : json{{"id", row.trial_id}};
-                doc["cell"] = cell;
-                doc["trial_id"] = row.trial_id;
-                if (publish("trial/" + std::to_string(row.trial_id), doc.dump(), false)
-                        ->wait_for(kAckTimeout))
-                  store.mark_outbox_sent({row.id});
-              }
-            }
-          } catch (const mqtt::exception&) {
-          }
-          try {
-            // Retained: kept by the broker whether or not anyone listens now.
-            publish("state", json{{"state", "offline"}, {"at_utc", utc_now()}}.dump(), true)
-                ->wait_for(kAckTimeout);
-          } catch (const mqtt::exception&) {
-          }
-          client.disconnect()->wait_for(kAckTimeout);
-          std::lock_guard lock(mutex_);
-          status_.connected = false;
-          return;
-        }
-        if (!client.is_connected()) throw mqtt::exception(MQTTASYNC_DISCONNECTED);
-        if (rows.empty() && !pause(kLoopPeriodS)) continue;  // the next pass sees stopping
+        if (drain_until && ((window.empty() && outbox_empty) || Clock::now() >= *drain_until))
+          break;
       }
+      // Stopping: what was acknowledged is marked, the rest stays in the
+      // outbox; then offline (retained: kept whether or not anyone listens).
+      mark_acked();
+      count_pending();
+      try {
+        publish("state", json{{"state", "offline"}, {"at_utc", utc_now()}}.dump(), true);
+      } catch (const IoError&) {
+      }
+      conn.disconnect(std::chrono::seconds(2));
+      std::lock_guard lock(mutex_);
+      status_.connected = false;
+      return;
     } catch (const std::exception& e) {
+      try {
+        mark_acked();  // the acknowledged prefix, also when a later PUBACK does not come
+      } catch (const std::exception& mark_error) {
+        spdlog::warn("mqtt: {}", mark_error.what());
+      }
       spdlog::warn("mqtt: lost the connection to {} ({}); the outbox keeps the unsent trials",
                    config_.uri, e.what());
       std::lock_guard lock(mutex_);
       status_.connected = false;
       status_.last_error = "the connection was lost";
-    }
-    try {
-      if (client.is_connected()) client.disconnect()->wait_for(std::chrono::seconds(1));
-    } catch (const mqtt::exception&) {
     }
     if (!pause(backoff_s)) break;
   }

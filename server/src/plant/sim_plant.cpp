@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "pickcell/core/errors.hpp"
+#include "pickcell/core/food/food_recipes.hpp"
 #include "pickcell/core/text_input.hpp"
 #include "pickcell/db/trial_store.hpp"
 #include "pickcell/server/cell/cell_runtime.hpp"
@@ -90,7 +91,9 @@ struct SimPlant::Cell {
 SimPlant::SimPlant(SimPlantOptions options) : options_(std::move(options)) {
   validate_sim_plant_options(options_);
   std::filesystem::create_directories(options_.dir);
-  const Recipe recipe = load_recipe(options_.recipe);
+  // The food recipes are not built-ins (food_recipes.hpp): found by name, as `pickcell sim` does.
+  const auto food = food::food_recipe(options_.recipe);
+  const Recipe recipe = food ? *food : load_recipe(options_.recipe);
   for (int k = 0; k < options_.cells; ++k) {
     auto cell = std::make_unique<Cell>();
     cell->name = cell_name(k, options_.cells);

@@ -303,8 +303,9 @@ class TrialStore {
   std::vector<plant::StateChange> state_changes(plant::UtcMs from, plant::UtcMs to);
   /// The trials that ended in [from, to), with their recipe version's rated rate.
   std::vector<plant::TrialPoint> trial_points(plant::UtcMs from, plant::UtcMs to);
-  /// At most `limit` unsent outbox rows, in the order their trials were stored.
-  std::vector<OutboxEntry> outbox_pending(int limit);
+  /// At most `limit` unsent outbox rows after row `after_id` (the publisher's
+  /// window: those before it are in flight), in the order their trials were stored.
+  std::vector<OutboxEntry> outbox_pending(int limit, std::int64_t after_id = 0);
   /// The broker acknowledged these rows' messages (PUBACK); one transaction.
   void mark_outbox_sent(const std::vector<std::int64_t>& ids);
   long outbox_pending_count();

@@ -1,0 +1,200 @@
+#include "mosquitto_connection.hpp"
+
+#include <mosquitto.h>
+
+#include <cerrno>
+#include <cstring>
+#include <mutex>
+
+#include "pickcell/core/errors.hpp"
+
+namespace pickcell::server {
+
+namespace {
+
+constexpr int kQos = 1;
+constexpr int kKeepAliveS = 10;
+/// Publishes the library sends before waiting for PUBACKs; the broker's
+/// receive maximum (its CONNACK) lowers it.
+constexpr int kSendMaximum = 1000;
+
+/// The broker's refusal (MQTT 5 CONNACK reason codes) in words.
+std::string connack_failure(int rc) {
+  switch (rc) {
+    case 132:
+      return "the broker refused the protocol version";
+    case 133:
+      return "the broker refused the client id";
+    case 136:
+    case 137:
+      return "the broker is unavailable";
+    case 134:
+      return "the broker refused the user name or password";
+    case 135:
+      return "the broker refused the connection: not authorized (check the user name and "
+             "password)";
+    default:
+      return "the broker refused the connection (MQTT reason code " + std::to_string(rc) + ")";
+  }
+}
+
+/// What a TLS failure means, in words (the library's own text goes to the
+/// log only).
+std::string tls_failure(const std::string& library_text) {
+  if (library_text.find("certificate verify failed") != std::string::npos ||
+      library_text.find("unable to get") != std::string::npos ||
+      library_text.find("host name verification failed") != std::string::npos) {
+    return "the TLS handshake failed: the broker's certificate is not trusted (it is not signed "
+           "by the CA in ca_file, or not issued for this host)";
+  }
+  if (library_text.find("wrong version number") != std::string::npos ||
+      library_text.find("packet length too long") != std::string::npos)
+    return "the TLS handshake failed: the broker does not speak TLS on that port";
+  return "the TLS handshake failed";
+}
+
+/// tcp://host[:port] / ssl://host[:port] (checked by mqtt_config); an IPv6
+/// host comes in brackets.
+void split_uri(const MqttConfig& c, std::string& host, int& port) {
+  std::string rest = c.uri.substr(c.uri.find("://") + 3);
+  port = c.tls() ? 8883 : 1883;
+  if (!rest.empty() && rest.front() == '[') {
+    const auto close = rest.find(']');
+    host = rest.substr(1, close - 1);
+    if (close + 1 < rest.size() && rest[close + 1] == ':') port = std::stoi(rest.substr(close + 2));
+    return;
+  }
+  const auto colon = rest.rfind(':');
+  host = rest.substr(0, colon);
+  if (colon != std::string::npos) port = std::stoi(rest.substr(colon + 1));
+}
+
+void init_library_once() {
+  static std::once_flag once;
+  std::call_once(once, [] { mosquitto_lib_init(); });
+}
+
+}  // namespace
+
+MosquittoConnection::MosquittoConnection(const MqttConfig& config, const std::string& password,
+                                         const std::string& will_topic,
+                                         const std::string& will_payload) {
+  init_library_once();
+  split_uri(config, host_, port_);
+  mosq_ = mosquitto_new(config.client_id.c_str(), /*clean_start=*/true, this);
+  if (mosq_ == nullptr) throw IoError("mqtt: cannot create a client (out of memory)");
+  mosquitto_int_option(mosq_, MOSQ_OPT_PROTOCOL_VERSION, MQTT_PROTOCOL_V5);
+  // Small QoS 1 messages: without it Nagle meets delayed ACKs (40 ms).
+  mosquitto_int_option(mosq_, MOSQ_OPT_TCP_NODELAY, 1);
+  mosquitto_int_option(mosq_, MOSQ_OPT_SEND_MAXIMUM, kSendMaximum);
+  mosquitto_will_set_v5(mosq_, will_topic.c_str(), static_cast<int>(will_payload.size()),
+                        will_payload.data(), kQos, /*retain=*/true, nullptr);
+  if (!config.username.empty())
+    mosquitto_username_pw_set(mosq_, config.username.c_str(), password.c_str());
+  if (config.tls()) {
+    if (!config.ca_file.empty()) {
+      mosquitto_tls_set(mosq_, config.ca_file.c_str(), nullptr, nullptr, nullptr, nullptr);
+    } else {
+      mosquitto_int_option(mosq_, MOSQ_OPT_TLS_USE_OS_CERTS, 1);
+    }
+    // The certificate and the host name are checked (tls_insecure stays off).
+    mosquitto_tls_opts_set(mosq_, 1 /* SSL_VERIFY_PEER */, nullptr, nullptr);
+  }
+  mosquitto_connect_v5_callback_set(mosq_, &MosquittoConnection::on_connect);
+  mosquitto_disconnect_v5_callback_set(mosq_, &MosquittoConnection::on_disconnect);
+  mosquitto_publish_v5_callback_set(mosq_, &MosquittoConnection::on_publish);
+  mosquitto_log_callback_set(mosq_, &MosquittoConnection::on_log);
+}
+
+MosquittoConnection::~MosquittoConnection() {
+  if (mosq_ != nullptr) mosquitto_destroy(mosq_);
+}
+
+void MosquittoConnection::on_connect(struct mosquitto*, void* self, int rc, int,
+                                     const mqtt5__property*) {
+  auto* c = static_cast<MosquittoConnection*>(self);
+  c->connack_ = true;
+  c->connack_rc_ = rc;
+  c->connected_ = rc == 0;
+}
+
+void MosquittoConnection::on_disconnect(struct mosquitto*, void* self, int,
+                                        const mqtt5__property*) {
+  static_cast<MosquittoConnection*>(self)->connected_ = false;
+}
+
+void MosquittoConnection::on_publish(struct mosquitto*, void* self, int mid, int rc,
+                                     const mqtt5__property*) {
+  static_cast<MosquittoConnection*>(self)->acks_.push_back({mid, rc});
+}
+
+void MosquittoConnection::on_log(struct mosquitto*, void* self, int level, const char* text) {
+  // OpenSSL's errors and the host name check come as error lines.
+  auto* c = static_cast<MosquittoConnection*>(self);
+  if ((level & (MOSQ_LOG_ERR | MOSQ_LOG_WARNING)) != 0 && text != nullptr &&
+      c->library_text_.size() < 1000)
+    c->library_text_ += (c->library_text_.empty() ? "" : "; ") + std::string(text);
+}
+
+std::string MosquittoConnection::connect(std::chrono::milliseconds timeout,
+                                         std::string& library_text) {
+  library_text_.clear();
+  connack_ = false;
+  connected_ = false;
+  int rc = mosquitto_connect_bind_async(mosq_, host_.c_str(), port_, kKeepAliveS, nullptr);
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while ((rc == MOSQ_ERR_SUCCESS || rc == MOSQ_ERR_CONN_PENDING) && !connack_ &&
+         std::chrono::steady_clock::now() < end)
+    rc = mosquitto_loop(mosq_, 50, 1);
+  library_text = library_text_;
+  if (connack_) return connected_ ? "" : connack_failure(connack_rc_);
+  if (rc == MOSQ_ERR_TLS || library_text_.find("OpenSSL") != std::string::npos ||
+      library_text_.find("host name verification") != std::string::npos)
+    return tls_failure(library_text_);
+  if (rc == MOSQ_ERR_EAI) return "no connection (the broker's host name does not resolve)";
+  if (rc == MOSQ_ERR_ERRNO && library_text.empty()) library_text = std::strerror(errno);
+  return "no connection (the broker is unreachable, or the TLS handshake failed)";
+}
+
+int MosquittoConnection::publish(const std::string& topic, const std::string& payload,
+                                 bool retained) {
+  if (!connected_) return -1;
+  int mid = 0;
+  const int rc = mosquitto_publish_v5(mosq_, &mid, topic.c_str(), static_cast<int>(payload.size()),
+                                      payload.data(), kQos, retained, nullptr);
+  if (rc != MOSQ_ERR_SUCCESS) {
+    connected_ = false;
+    return -1;
+  }
+  return mid;
+}
+
+bool MosquittoConnection::loop(std::chrono::milliseconds timeout) {
+  if (!connected_) return false;
+  // Several packets a call: a window of PUBACKs comes at once.
+  const int rc = mosquitto_loop(mosq_, static_cast<int>(timeout.count()), 64);
+  if (rc != MOSQ_ERR_SUCCESS) connected_ = false;
+  return connected_;
+}
+
+std::vector<PublishAck> MosquittoConnection::take_acks() {
+  std::vector<PublishAck> out;
+  out.swap(acks_);
+  return out;
+}
+
+void MosquittoConnection::disconnect(std::chrono::milliseconds timeout) {
+  if (!connected_) return;
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (mosquitto_want_write(mosq_) && std::chrono::steady_clock::now() < end &&
+         mosquitto_loop(mosq_, 20, 64) == MOSQ_ERR_SUCCESS) {
+  }
+  mosquitto_disconnect_v5(mosq_, 0, nullptr);
+  // The DISCONNECT goes out on the next write.
+  while (std::chrono::steady_clock::now() < end &&
+         mosquitto_loop(mosq_, 20, 1) == MOSQ_ERR_SUCCESS) {
+  }
+  connected_ = false;
+}
+
+}  // namespace pickcell::server
