@@ -144,6 +144,19 @@ std::vector<OutboxEntry> TrialStore::outbox_pending(int limit, std::int64_t afte
 void TrialStore::mark_outbox_sent(const std::vector<std::int64_t>& ids) {
   if (ids.empty()) return;
   guarded("mark the outbox rows sent", [&] {
+    // Not fsynced (WAL, synchronous NORMAL for this transaction only): a mark
+    // lost to a power cut sends its trial again, which the sink drops as a
+    // duplicate; an fsync per batch held the publisher up (tens of ms each).
+    db_.exec("PRAGMA synchronous = NORMAL");
+    struct Restore {
+      SQLite::Database& db;
+      ~Restore() {
+        try {
+          db.exec("PRAGMA synchronous = FULL");
+        } catch (const SQLite::Exception&) {
+        }
+      }
+    } restore{db_};
     SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
     SQLite::Statement mark(db_, "UPDATE mqtt_outbox SET sent_utc = ? WHERE id = ?");
     const std::string now = utc_now();

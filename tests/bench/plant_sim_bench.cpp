@@ -18,7 +18,8 @@
 //                   [--sinks 2] [--batch 200] [--fast-db] [--kill] [--persistent-broker]
 //                   [--live-speed 0 (max; or a multiple of real time, for the live phase)]
 //                   [--outage-speed 1 (real time; the cells run on through the outage)]
-//                   [--recipe belly-flat]
+//                   [--recipe belly-flat (or a food cell's: burger-belt-one)]
+//                   [--phases live,drain,outage]
 
 #include <spdlog/spdlog.h>
 
@@ -60,6 +61,8 @@ struct Args {
   double live_speed = 0;    ///< the live phase's sim speed; 0: max
   double outage_speed = 1;  ///< the outage phase's: real time, as a plant's cells run
   std::string recipe = "belly-flat";
+  std::string phases = "live,drain,outage";  ///< which to run
+  bool runs(const std::string& phase) const { return phases.find(phase) != std::string::npos; }
 };
 
 double quantile(std::vector<double> v, double q) {
@@ -186,6 +189,25 @@ bool check_rows(const std::string& conninfo, const std::string& phase, long stor
   return rows == stored && distinct == stored;
 }
 
+/// Where the cells' publishers spent their time (summed over the cells).
+void print_publishers(const SimPlant& plant) {
+  double read_s = 0, send_s = 0, mark_s = 0;
+  long sent = 0, marks = 0;
+  for (const auto& c : plant.status()) {
+    read_s += c.mqtt.read_s;
+    send_s += c.mqtt.send_s;
+    mark_s += c.mqtt.mark_s;
+    sent += c.mqtt.trials_sent;
+    marks += c.mqtt.marks;
+  }
+  const double n = std::max(1L, sent);
+  std::printf(
+      "  publishers: %ld trials sent; per trial %.3f ms CPU reading its record and making the "
+      "JSON, %.3f ms CPU handing it on; %ld mark transactions (%.1f trials, %.2f ms each)\n",
+      sent, 1e3 * read_s / n, 1e3 * send_s / n, marks, sent / std::max(1.0, double(marks)),
+      1e3 * mark_s / std::max(1.0, double(marks)));
+}
+
 SimPlantOptions cells_options(const Args& a, const std::string& uri, const fs::path& dir,
                               const std::string& phase) {
   SimPlantOptions o;
@@ -231,6 +253,8 @@ int main(int argc, char** argv) {
       a.outage_speed = std::max(0.0, std::stod(next()));
     else if (arg == "--recipe")
       a.recipe = next();
+    else if (arg == "--phases")
+      a.phases = next();
     else {
       std::fprintf(stderr, "unknown argument %s\n", arg.c_str());
       return 2;
@@ -290,7 +314,7 @@ int main(int argc, char** argv) {
   bool ok = true;
 
   // 1. Live: everything up, the cells as fast as they go.
-  {
+  if (a.runs("live")) {
     SimPlantOptions o = cells_options(a, broker.uri(), dir, "live");
     o.trials_per_cell = a.live;
     o.speed = a.live_speed;
@@ -315,11 +339,12 @@ int main(int argc, char** argv) {
     std::printf("  trial stored to row committed: p50 %.1f ms, p99 %.1f ms, max %.1f ms\n",
                 1e3 * quantile(latency, 0.5), 1e3 * quantile(latency, 0.99),
                 1e3 * quantile(latency, 1.0));
+    print_publishers(plant);
     ok = check_rows(postgres.conninfo(), "live", stored) && all && ok;
   }
 
   // 2. Drain: the outboxes filled with the broker down, then the broker.
-  {
+  if (a.runs("drain")) {
     SimPlantOptions o = cells_options(a, broker.uri(), dir, "drain");
     o.trials_per_cell = a.backlog;
     o.cycle_trials = static_cast<int>(std::min(a.backlog, 1000L));
@@ -340,11 +365,12 @@ int main(int argc, char** argv) {
                 stored, a.cells, fill_s);
     std::printf("  broker up to the last row committed: %.2f s, %.0f trials/s%s\n", drain_s,
                 stored / drain_s, all ? "" : " -- NOT ALL ARRIVED");
+    print_publishers(plant);
     ok = check_rows(postgres.conninfo(), "drain", stored) && all && ok;
   }
 
   // 3. Outage: the broker down mid-run for outage_s, the cells running on.
-  {
+  if (a.runs("outage")) {
     SimPlantOptions o = cells_options(a, broker.uri(), dir, "outage");
     o.speed = a.outage_speed;
     SimPlant plant(o);  // no trial limit: they run until stopped

@@ -108,7 +108,7 @@ TEST_F(MqttPublishTest, ACyclesTrialsArriveOnceEachInOrderWithStateTagsAndOee) {
   EXPECT_TRUE(stored.contains("traces"));
   EXPECT_FALSE(first.contains("traces"));
   EXPECT_EQ(first["cell"], "s1/a1/l1/c7");
-  EXPECT_EQ(outbox_pending(), 0);
+  EXPECT_TRUE(test::eventually([&] { return outbox_pending() == 0; }, 5s, 20ms));
   // The states, the tags and OEE.
   std::vector<std::string> states;
   for (const auto& [t, p] : sub.on(kPrefix + "state")) states.push_back(json::parse(p)["state"]);
@@ -123,6 +123,27 @@ TEST_F(MqttPublishTest, ACyclesTrialsArriveOnceEachInOrderWithStateTagsAndOee) {
   EXPECT_EQ(tags["Status.StateCurrent"], 17);  // Complete
   EXPECT_FALSE(sub.on(kPrefix + "oee").empty());
   EXPECT_EQ(json::parse(sub.on(kPrefix + "oee").back().second)["group_by"], "shift");
+}
+
+// A broker with nobody subscribed answers each trial's PUBLISH with a PUBACK
+// "no matching subscribers" (MQTT 5 reason code 0x10): the trials stay in the
+// outbox and go once a subscriber is there. (paho C 1.3.12, the publisher's
+// library before libmosquitto, gave that PUBACK as a success: they were
+// marked sent and lost.)
+TEST_F(MqttPublishTest, TrialsNobodySubscribedToWaitInTheOutboxUntilASubscriberComes) {
+  run_cycle(3);
+  ASSERT_TRUE(test::eventually(
+      [&] { return server_->mqtt_status()->last_error.find("no subscriber") != std::string::npos; },
+      10s, 20ms))
+      << server_->mqtt_status()->last_error;
+  std::this_thread::sleep_for(300ms);  // another offer, refused again
+  EXPECT_EQ(outbox_pending(), 3);
+  EXPECT_EQ(server_->mqtt_status()->trials_sent, 0);
+  test::Subscriber sub(broker_->uri());
+  ASSERT_TRUE(test::eventually([&] { return trial_ids(sub).size() >= 3; }, 20s))
+      << trial_ids(sub).size() << " trials arrived";
+  EXPECT_EQ(trial_ids(sub), (std::vector<std::int64_t>{1, 2, 3}));
+  EXPECT_TRUE(test::eventually([&] { return outbox_pending() == 0; }, 5s, 20ms));
 }
 
 // The broker's sessions survive its restart (persistence with a quick
@@ -290,7 +311,8 @@ TEST_F(MqttTlsTest, TrialsArriveOverTls) {
   ASSERT_TRUE(test::eventually([&] { return trial_ids(sub).size() >= 4; }, 20s))
       << trial_ids(sub).size() << " trials arrived";
   EXPECT_EQ(trial_ids(sub), (std::vector<std::int64_t>{1, 2, 3, 4}));
-  EXPECT_EQ(outbox_pending(), 0);
+  // Marked sent on their PUBACKs, a moment after they arrived.
+  EXPECT_TRUE(test::eventually([&] { return outbox_pending() == 0; }, 5s, 20ms));
 }
 
 class MqttWrongCaTest : public MqttTlsTest {

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <ctime>
 #include <deque>
 #include <unordered_map>
 
@@ -29,9 +30,12 @@ constexpr std::size_t kWindow = 512;
 /// Outbox rows read in one query.
 constexpr int kReadBatch = 128;
 /// Acknowledged rows marked sent in one transaction at most, and the longest
-/// an acknowledged row waits for its mark (a lost mark only sends it again).
+/// an acknowledged row waits for its mark (a lost mark only sends it again;
+/// each mark waits for the store's write lock, which the cell's trial writer
+/// holds through its fsyncs, so they are few).
 constexpr std::size_t kMarkBatch = 256;
-constexpr auto kMarkDelay = std::chrono::milliseconds(50);
+constexpr auto kMarkDelay = std::chrono::milliseconds(250);
+constexpr auto kIdleMarkDelay = std::chrono::milliseconds(20);  ///< all sent: mark soon
 constexpr auto kPendingCountPeriod = std::chrono::milliseconds(200);
 constexpr double kLoopPeriodS = 0.05;
 constexpr double kTagsPeriodS = 1.0;
@@ -46,6 +50,13 @@ constexpr int kNoMatchingSubscribers = 0x10;
 /// nor a refusal (>= 0x80, e.g. not authorized).
 bool delivered(int reason_code) {
   return reason_code < 0x80 && reason_code != kNoMatchingSubscribers;
+}
+
+/// This thread's CPU time: what a step costs, whatever the other threads do.
+double thread_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 json state_json(PackmlState state) {
@@ -184,10 +195,13 @@ void MqttPublisher::run() {
     std::optional<Clock::time_point> drain_until;
     const auto mark_acked = [&] {
       if (acked.empty()) return;
+      const auto t0 = Clock::now();
       store.mark_outbox_sent(acked);  // one transaction
       {
         std::lock_guard lock(mutex_);
         status_.trials_sent += static_cast<std::int64_t>(acked.size());
+        status_.mark_s += std::chrono::duration<double>(Clock::now() - t0).count();  // wall: fsync
+        ++status_.marks;
       }
       acked.clear();
     };
@@ -238,11 +252,27 @@ void MqttPublisher::run() {
               static_cast<int>(std::min<std::size_t>(kReadBatch, kWindow - window.size()));
           const auto rows = store.outbox_pending(want, queued_after);
           for (const db::OutboxEntry& row : rows) {
-            const auto detail = store.trial(row.trial_id);
+            const double t0 = thread_cpu_s();
+            auto detail = store.trial(row.trial_id);
+            // The record goes without its traces (trial_detail_json drops
+            // them): not made into JSON only to be erased (thousands of
+            // samples, most of a meat record's cost).
+            if (detail) {
+              detail->traces.clear();
+              for (db::StoredAttempt& a : detail->released_attempts) a.traces.clear();
+              if (detail->smart_cup) detail->smart_cup->trial.chambers.clear();
+            }
             json doc = detail ? trial_detail_json(*detail, false) : json{{"id", row.trial_id}};
             doc["cell"] = cell;
             doc["trial_id"] = row.trial_id;
-            const int mid = publish("trial/" + std::to_string(row.trial_id), doc.dump(), false);
+            const std::string payload = doc.dump();
+            const double t1 = thread_cpu_s();
+            const int mid = publish("trial/" + std::to_string(row.trial_id), payload, false);
+            {
+              std::lock_guard lock(mutex_);
+              status_.read_s += t1 - t0;
+              status_.send_s += thread_cpu_s() - t1;
+            }
             window.push_back({row.id, -1, Clock::now()});
             by_mid[mid] = &window.back();
             queued_after = row.id;
@@ -275,7 +305,8 @@ void MqttPublisher::run() {
         if (!window.empty() && !unsubscribed && Clock::now() - window.front().sent > kAckTimeout)
           throw IoError("no PUBACK within " + std::to_string(kAckTimeout.count()) + " s");
         if (acked.size() >= kMarkBatch ||
-            (!acked.empty() && (window.empty() || Clock::now() - first_acked >= kMarkDelay)))
+            (!acked.empty() && Clock::now() - first_acked >=
+                                   (window.empty() && outbox_empty ? kIdleMarkDelay : kMarkDelay)))
           mark_acked();
         if (unsubscribed) {
           // "No matching subscribers" (or a refusal): the broker took the

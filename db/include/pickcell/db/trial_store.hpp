@@ -306,7 +306,8 @@ class TrialStore {
   /// At most `limit` unsent outbox rows after row `after_id` (the publisher's
   /// window: those before it are in flight), in the order their trials were stored.
   std::vector<OutboxEntry> outbox_pending(int limit, std::int64_t after_id = 0);
-  /// The broker acknowledged these rows' messages (PUBACK); one transaction.
+  /// The broker acknowledged these rows' messages (PUBACK); one transaction,
+  /// not fsynced (a lost mark only sends the trial again).
   void mark_outbox_sent(const std::vector<std::int64_t>& ids);
   long outbox_pending_count();
   /// Trials this store wrote without an outbox row because it was full.

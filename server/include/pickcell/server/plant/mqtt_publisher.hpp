@@ -36,6 +36,12 @@ struct MqttPublisherStatus {
   long pending = 0;              ///< outbox rows not yet acknowledged
   int connection_failures = 0;
   std::string last_error;  ///< the latest connection failure, in words
+  /// Where the publisher's thread spent its time, for the benchmarks: CPU
+  /// reading the trials' records from the store and making their JSON, CPU
+  /// handing them to the connection, and the wall time of marking rows sent
+  /// (the transactions, with their fsync).
+  double read_s = 0.0, send_s = 0.0, mark_s = 0.0;
+  std::int64_t marks = 0;  ///< mark transactions
 };
 
 class MqttPublisher {
