@@ -130,11 +130,12 @@ void TrialStore::queue_outbox(std::int64_t trial_id) {
   insert.exec();
 }
 
-std::vector<OutboxEntry> TrialStore::outbox_pending(int limit) {
+std::vector<OutboxEntry> TrialStore::outbox_pending(int limit, std::int64_t after_id) {
   SQLite::Statement q(db_,
-                      "SELECT id, trial_id FROM mqtt_outbox WHERE sent_utc IS NULL ORDER BY id "
-                      "LIMIT ?");
-  q.bind(1, limit);
+                      "SELECT id, trial_id FROM mqtt_outbox WHERE sent_utc IS NULL AND id > ? "
+                      "ORDER BY id LIMIT ?");
+  q.bind(1, after_id);
+  q.bind(2, limit);
   std::vector<OutboxEntry> out;
   while (q.executeStep()) out.push_back({q.getColumn(0).getInt64(), q.getColumn(1).getInt64()});
   return out;
@@ -143,6 +144,19 @@ std::vector<OutboxEntry> TrialStore::outbox_pending(int limit) {
 void TrialStore::mark_outbox_sent(const std::vector<std::int64_t>& ids) {
   if (ids.empty()) return;
   guarded("mark the outbox rows sent", [&] {
+    // Not fsynced (WAL, synchronous NORMAL for this transaction only): a mark
+    // lost to a power cut sends its trial again, which the sink drops as a
+    // duplicate; an fsync per batch held the publisher up (tens of ms each).
+    db_.exec("PRAGMA synchronous = NORMAL");
+    struct Restore {
+      SQLite::Database& db;
+      ~Restore() {
+        try {
+          db.exec("PRAGMA synchronous = FULL");
+        } catch (const SQLite::Exception&) {
+        }
+      }
+    } restore{db_};
     SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
     SQLite::Statement mark(db_, "UPDATE mqtt_outbox SET sent_utc = ? WHERE id = ?");
     const std::string now = utc_now();
