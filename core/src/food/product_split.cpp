@@ -22,8 +22,35 @@ constexpr double kNeckDepthShare = 0.08;
 /// The cut's ends lie at least this share of the outline apart both ways
 /// round, so that each part has an outline of its own.
 constexpr double kMinChainShare = 0.15;
+/// A cut's end is sought among the concavity's points at least this share
+/// of its deepest point's depth.
+constexpr double kCornerDepthShare = 0.5;
+/// An inward turn this sharp is a corner where two outlines cross.
+constexpr double kCornerTurnRad = 0.5;
+/// A corner across is taken over the nearest point when at most this much
+/// farther.
+constexpr double kCornerReach = 4.0;
 
-std::vector<Concavity> concavities(const std::vector<cv::Point>& contour, double min_depth_px) {
+/// How far the outline turns inwards at each point, over `step` points
+/// either side (radians, positive where concave): the sharp inward corners
+/// are where two products' outlines cross.
+std::vector<double> inward_turns(const std::vector<cv::Point>& contour) {
+  const int n = static_cast<int>(contour.size());
+  const int step = std::max(2, n / 150);
+  const double orientation = cv::contourArea(contour, true) > 0.0 ? 1.0 : -1.0;
+  std::vector<double> turns(n);
+  for (int i = 0; i < n; ++i) {
+    const cv::Point2d p = contour[i];
+    const cv::Point2d before = p - cv::Point2d(contour[(i - step + n) % n]);
+    const cv::Point2d after = cv::Point2d(contour[(i + step) % n]) - p;
+    turns[i] = -orientation * std::atan2(before.x * after.y - before.y * after.x,
+                                         before.x * after.x + before.y * after.y);
+  }
+  return turns;
+}
+
+std::vector<Concavity> concavities(const std::vector<cv::Point>& contour,
+                                   const std::vector<double>& turns, double min_depth_px) {
   std::vector<int> hull;
   cv::convexHull(contour, hull, false, false);
   std::sort(hull.begin(), hull.end());
@@ -44,7 +71,21 @@ std::vector<Concavity> concavities(const std::vector<cv::Point>& contour, double
       const double depth = std::abs(ab.x * (p.y - pa.y) - ab.y * (p.x - pa.x)) / len;
       if (depth > deepest.depth_px) deepest = {i % n, depth};
     }
-    if (deepest.depth_px >= min_depth_px) found.push_back(deepest);
+    if (deepest.depth_px < min_depth_px) continue;
+    // The hull's depth peaks where the outline is farthest from the hull's
+    // edge, which slides along a straight flank pressed on its neighbour;
+    // the products' outlines cross at the concavity's sharpest inward
+    // corner, so the cut's end moves there (among the defect's deep points).
+    double sharpest = 0.0;
+    int at = deepest.index;
+    for (int i = a + 1; i < b; ++i) {
+      const cv::Point2d p = contour[i % n];
+      const double depth = std::abs(ab.x * (p.y - pa.y) - ab.y * (p.x - pa.x)) / len;
+      if (depth >= kCornerDepthShare * deepest.depth_px && turns[i % n] > sharpest)
+        sharpest = turns[i % n], at = i % n;
+    }
+    deepest.index = at;
+    found.push_back(deepest);
   }
   return found;
 }
@@ -145,8 +186,12 @@ SplitResult split_touching_pair(const Blob& region, const SplitLimits& limits, c
     contour.emplace_back(static_cast<int>(std::lround(p.x())),
                          static_cast<int>(std::lround(p.y())));
   const double min_depth_px = kNeckDepthShare * std::sqrt(limits.standard_area_px);
+  // Fewer than 8 points outline no two products (and leave no room for the
+  // turn's span of points either side).
+  const std::vector<double> turns =
+      contour.size() >= 8 ? inward_turns(contour) : std::vector<double>{};
   const std::vector<Concavity> necks =
-      contour.size() >= 8 ? concavities(contour, min_depth_px) : std::vector<Concavity>{};
+      contour.size() >= 8 ? concavities(contour, turns, min_depth_px) : std::vector<Concavity>{};
   if (necks.empty()) {
     result.refusal = SplitRefusal::kNoNeck;
     return result;
@@ -172,6 +217,23 @@ SplitResult split_touching_pair(const Blob& region, const SplitLimits& limits, c
       const double d = length(necks[a].index, k);
       if (d < best) best = d, nearest = k;
     }
+    // Where the products' outlines cross on the side across, the outline
+    // turns inwards at a corner even when it hardly leaves the hull (a
+    // blunt head or a tail pressed on a flank): the cut runs to the nearest
+    // such corner if it is about as near as the nearest point, else to that
+    // point (a straight edge across has no corner).
+    int corner = -1;
+    double corner_len = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < n; ++k) {
+      const int apart = std::abs(k - necks[a].index);
+      if (std::min(apart, n - apart) < min_chain) continue;
+      if (turns[k] < kCornerTurnRad || turns[k] < turns[(k + 1) % n] ||
+          turns[k] < turns[(k - 1 + n) % n])
+        continue;
+      const double d = length(necks[a].index, k);
+      if (d < corner_len) corner_len = d, corner = k;
+    }
+    if (corner >= 0 && corner_len <= kCornerReach * best) nearest = corner, best = corner_len;
     // The side across has no depth of its own.
     if (nearest >= 0) cuts.push_back({necks[a].index, nearest, best / necks[a].depth_px});
   }

@@ -8,8 +8,14 @@
 // The cut is the chord between two of the outline's deepest concavities
 // (convexity defects against the convex hull) that is short against how deep
 // they are, and that leaves two parts each of a plausible product's area.
-// When only one side of the contact turns in (a straight edge pressed on a
-// curve), the cut runs from that concavity to the nearest point across.
+// Each end sits at its concavity's sharpest inward corner (where the two
+// outlines cross), not merely its point farthest from the hull, which slides
+// along a straight flank. When only one side of the contact turns in deeply
+// (a fillet's blunt head or thin tail pressed on a straight flank), the cut
+// runs from that concavity to the nearest sharp inward corner across, however
+// shallow: the nearest point across lies on the flank, and a cut there gave a
+// fillet's parts 3-7 mm off. Only where the side across has no corner at all
+// (a straight edge on a curve) does the cut run to the nearest point.
 //
 // Why not a distance transform and watershed: its seeds are the distance
 // map's maxima, and an elongated product (a fillet, a trapezoid) with a
