@@ -102,6 +102,72 @@ TEST(ProductSplit, CutsATouchingPairIntoItsTwoProducts) {
   EXPECT_GE(split, pairs - 2);
 }
 
+/// A filled mask of a polygon.
+cv::Mat mask_of(const Polygon2& polygon, cv::Size size) {
+  cv::Mat m = cv::Mat::zeros(size, CV_8UC1);
+  fill(m, polygon, 255);
+  return m;
+}
+
+/// The cut is the boundary between the two products: a part holds its own
+/// product's pixels and not its neighbour's. Counted are the pixels given to
+/// the wrong product, either way, outside the few pixels the two share where
+/// they are pressed together, as a share of one product's. The fillet's blunt
+/// head or thin tail pressed on its neighbour's straight flank is the hard
+/// case: the nearest point across lies on the flank, off the boundary.
+TEST(ProductSplit, CutsAlongTheBoundaryBetweenTheTwoProducts) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> turn(0.0, 2 * M_PI), press(1.0, 4.0);
+  const cv::Size size(800, 640);
+  for (FoodProduct product : kProducts) {
+    const Polygon2 outline = product_outline(product, standard_dims(product));
+    int cut = 0;
+    double worst = 0.0;
+    for (int k = 0; k < 12; ++k) {
+      const double a_angle = turn(rng), b_angle = turn(rng), heading = turn(rng);
+      const Vec2 a_at(400, 320), u(std::cos(heading), std::sin(heading));
+      const Vec2 b_at = touching_at(outline, a_at, a_angle, outline, b_angle, u, press(rng), size);
+      cv::Mat grey(size, CV_8UC1, cv::Scalar(215));
+      const Polygon2 a = placed(outline, kPxPerM, a_at, a_angle);
+      const Polygon2 b = placed(outline, kPxPerM, b_at, b_angle);
+      fill(grey, a, 70);
+      fill(grey, b, 70);
+      test::add_noise(grey, 5.0, 3 + k);
+      const VisionResult found =
+          find_products(grey, settings_for(product), standard_grasp(product));
+      if (found.products.size() != 2) continue;
+      ++cut;
+      const cv::Mat ma = mask_of(a, size), mb = mask_of(b, size);
+      cv::Mat shared;
+      cv::bitwise_and(ma, mb, shared);
+      for (const FoundProduct& p : found.products) {
+        Polygon2 part;
+        for (const Vec2& q : p.contour_px) part.push_back(q);
+        const cv::Mat mp = mask_of(part, size);
+        // The part's own product is the one it holds more of.
+        cv::Mat in_a, in_b;
+        cv::bitwise_and(mp, ma, in_a);
+        cv::bitwise_and(mp, mb, in_b);
+        const bool is_a = cv::countNonZero(in_a) > cv::countNonZero(in_b);
+        const cv::Mat& own = is_a ? ma : mb;
+        const cv::Mat& other = is_a ? mb : ma;
+        cv::Mat wrong = cv::Mat::zeros(size, CV_8UC1), lost, not_part, not_shared;
+        cv::bitwise_not(shared, not_shared);
+        cv::bitwise_and(mp, other, wrong, not_shared);  // the neighbour's, taken
+        cv::bitwise_not(mp, not_part);
+        cv::bitwise_and(own, not_part, lost, not_shared);  // its own, left out
+        const double share = (cv::countNonZero(wrong) + cv::countNonZero(lost)) /
+                             static_cast<double>(cv::countNonZero(own));
+        worst = std::max(worst, share);
+        EXPECT_LT(share, 0.01) << to_string(product) << " " << k;
+      }
+    }
+    std::printf("%-15s %2d of 12 pairs cut, worst part %.2f%% of a product on the wrong side\n",
+                std::string(to_string(product)).c_str(), cut, 100.0 * worst);
+    EXPECT_GE(cut, 10) << to_string(product);
+  }
+}
+
 TEST(ProductSplit, NeverCutsASingleProductOfAnyPlausibleSize) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> turn(0.0, 2 * M_PI);
