@@ -277,7 +277,9 @@ TEST(FoodVisionAccuracy, WithProductsCutByTheBorderTheWholeOnesAreMeasured) {
             EXPECT_TRUE(p.touches_border) << "a cut product not flagged";
             cut_found += p.touches_border;
           }
-          if (p.touches_border) EXPECT_TRUE(about_cut) << "a flagged product about no cut one";
+          if (p.touches_border) {
+            EXPECT_TRUE(about_cut) << "a flagged product about no cut one";
+          }
         }
       }
     }
