@@ -66,10 +66,9 @@ add_test(NAME bench_smoke_plant_sink COMMAND plant_sink_bench --cells 4 --trials
 # The plant from real cells' outboxes (issue 14): sim-plant's cells -> Mosquitto
 # -> 2 sinks -> PostgreSQL 15, live, a filled outbox's drain, and a broker outage.
 # Numbers: build/release/tests/bench/plant_sim_bench --cells 50 --live 20 --backlog 40 --outage-s 60
-# The smoke runs one sink: with two in the share group a trial or a few are
-# sometimes lost just after a broker start (open, db/PLANT.md); the 50-cell
-# run above uses two and says so when it happens.
+# The smoke runs two sinks in the share group, as the numbers do; it fails on
+# any trial lost or stored twice.
 add_executable(plant_sim_bench plant_sim_bench.cpp)
-target_link_libraries(plant_sim_bench PRIVATE pickcell_plant_sink pickcell_warnings)
+target_link_libraries(plant_sim_bench PRIVATE pickcell_plant_sink CLI11::CLI11 pickcell_warnings)
 add_test(NAME bench_smoke_plant_sim
-         COMMAND plant_sim_bench --cells 3 --live 4 --backlog 6 --outage-s 2 --sinks 1 --fast-db)
+         COMMAND plant_sim_bench --cells 3 --live 4 --backlog 6 --outage-s 2 --fast-db)

@@ -23,6 +23,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -226,39 +227,41 @@ SimPlantOptions cells_options(const Args& a, const std::string& uri, const fs::p
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // each line as it comes, into a pipe too
   Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto next = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string("0"); };
-    if (arg == "--cells")
-      a.cells = std::max(1, std::stoi(next()));
-    else if (arg == "--live")
-      a.live = std::max(1L, std::stol(next()));
-    else if (arg == "--backlog")
-      a.backlog = std::max(1L, std::stol(next()));
-    else if (arg == "--outage-s")
-      a.outage_s = std::max(0.0, std::stod(next()));
-    else if (arg == "--sinks")
-      a.sinks = std::max(1, std::stoi(next()));
-    else if (arg == "--batch")
-      a.batch = std::max(1, std::stoi(next()));
-    else if (arg == "--fast-db")
-      a.fast_db = true;
-    else if (arg == "--kill")
-      a.kill = true;
-    else if (arg == "--persistent-broker")
-      a.persistent_broker = true;
-    else if (arg == "--live-speed")
-      a.live_speed = std::max(0.0, std::stod(next()));
-    else if (arg == "--outage-speed")
-      a.outage_speed = std::max(0.0, std::stod(next()));
-    else if (arg == "--recipe")
-      a.recipe = next();
-    else if (arg == "--phases")
-      a.phases = next();
-    else {
-      std::fprintf(stderr, "unknown argument %s\n", arg.c_str());
-      return 2;
-    }
+  CLI::App app{"sim-plant's cells -> Mosquitto -> sinks -> PostgreSQL: live, drain, outage"};
+  app.add_option("--cells", a.cells, "simulated cells")
+      ->check(CLI::Range(1, 500))
+      ->capture_default_str();
+  app.add_option("--live", a.live, "trials per cell, live phase")
+      ->check(CLI::Range(1L, 1000000L))
+      ->capture_default_str();
+  app.add_option("--backlog", a.backlog, "trials per cell, drain phase")
+      ->check(CLI::Range(1L, 1000000L))
+      ->capture_default_str();
+  app.add_option("--outage-s", a.outage_s, "broker down this long in the outage phase")
+      ->check(CLI::Range(0.0, 3600.0))
+      ->capture_default_str();
+  app.add_option("--sinks", a.sinks, "plant sinks in the share group")
+      ->check(CLI::Range(1, 16))
+      ->capture_default_str();
+  app.add_option("--batch", a.batch, "a sink's rows per transaction")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  app.add_flag("--fast-db", a.fast_db, "PostgreSQL with fsync off (the ctest smoke)");
+  app.add_flag("--kill", a.kill, "SIGKILL the broker for the outage, not SIGTERM");
+  app.add_flag("--persistent-broker", a.persistent_broker,
+               "the broker keeps its sessions across the restart");
+  app.add_option("--live-speed", a.live_speed, "the live phase's sim speed; 0: max")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--outage-speed", a.outage_speed, "the outage phase's sim speed; 0: max")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--recipe", a.recipe, "the cells' recipe")->capture_default_str();
+  app.add_option("--phases", a.phases, "which phases to run, comma-separated")
+      ->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // --help is 0; a bad flag is 2 with its message
   }
   const fs::path dir =
       fs::temp_directory_path() / ("pickcell-plant-sim-bench-" + std::to_string(getpid()));
