@@ -23,7 +23,6 @@
 
 #include <spdlog/spdlog.h>
 
-#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -37,6 +36,7 @@
 
 #include "../plant/mosquitto_broker.hpp"
 #include "../plant/postgres_server.hpp"
+#include "bench_flags.hpp"
 #include "pickcell/core/plant/utc_instant.hpp"
 #include "pickcell/server/plant/sim_plant.hpp"
 #include "pickcell/server/plant_sink/plant_sink.hpp"
@@ -258,11 +258,7 @@ int main(int argc, char** argv) {
   app.add_option("--recipe", a.recipe, "the cells' recipe")->capture_default_str();
   app.add_option("--phases", a.phases, "which phases to run, comma-separated")
       ->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;  // --help is 0; a bad flag is 2 with its message
-  }
+  if (const auto exit_code = pickcell::bench::parse_flags(app, argc, argv)) return *exit_code;
   const fs::path dir =
       fs::temp_directory_path() / ("pickcell-plant-sim-bench-" + std::to_string(getpid()));
   fs::remove_all(dir);

@@ -13,7 +13,6 @@
 #include <mqtt/async_client.h>
 #include <spdlog/spdlog.h>
 
-#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
@@ -27,6 +26,7 @@
 #include "../plant/mosquitto_broker.hpp"
 #include "../plant/postgres_server.hpp"
 #include "../plant/trial_publisher.hpp"
+#include "bench_flags.hpp"
 #include "pickcell/server/plant_sink/plant_sink.hpp"
 
 namespace {
@@ -109,11 +109,7 @@ int main(int argc, char** argv) {
   app.add_option("--rate", a.rate, "trials/s over all cells; 0: as fast as they can")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--fast-db", a.fast_db, "PostgreSQL with fsync off (the ctest smoke)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;  // --help is 0; a bad flag is 2 with its message
-  }
+  if (const auto exit_code = pickcell::bench::parse_flags(app, argc, argv)) return *exit_code;
   a.trials = a.trials / a.cells * a.cells;
   const long per_cell = a.trials / a.cells;
   const fs::path dir =

@@ -77,6 +77,25 @@ class PlantSinkTest : public ::testing::Test {
   static bool connected(const plant::PlantSink& s) {
     return s.stats().broker_connected && s.stats().database_connected;
   }
+  /// A cell publishing trials 1 to `n` of "s/a/l/c" in steps of `step`: each
+  /// step acknowledged by the broker before `published` says so, then a pause
+  /// (so a test can act mid-stream).
+  std::thread publish_in_steps(long n, long step, std::chrono::milliseconds pause,
+                               std::atomic<long>& published) const {
+    return std::thread([uri = broker_->uri(), n, step, pause, &published] {
+      test::TrialPublisher publisher(uri);
+      for (long id = 1; id <= n; ++id) {
+        publisher.publish_trial("s/a/l/c", id);
+        if (id % step == 0) {
+          publisher.wait_all();
+          published = id;
+          std::this_thread::sleep_for(pause);
+        }
+      }
+      publisher.wait_all();
+      published = n;
+    });
+  }
 
   static test::PostgresServer* postgres_;
   static inline int databases_ = 0;
@@ -201,19 +220,7 @@ TEST_F(PlantSinkTest, SinkDestroyedAndRestartedWhilePublishingLosesNothing) {
   auto sink = std::make_unique<plant::PlantSink>(options("sink-restart"));
   ASSERT_TRUE(eventually([&] { return connected(*sink); }, 10s));
   std::atomic<long> published{0};
-  std::thread cell([&] {
-    test::TrialPublisher publisher(broker_->uri());
-    for (long id = 1; id <= 600; ++id) {
-      publisher.publish_trial("s/a/l/c", id);
-      if (id % 50 == 0) {
-        publisher.wait_all();
-        published = id;
-        std::this_thread::sleep_for(20ms);
-      }
-    }
-    publisher.wait_all();
-    published = 600;
-  });
+  std::thread cell = publish_in_steps(600, 50, 20ms, published);
   ASSERT_TRUE(eventually([&] { return published >= 150; }, 20s));
   sink.reset();  // gone mid-stream; its session keeps its share
   const long while_up = rows();
@@ -248,17 +255,7 @@ TEST_F(PlantSinkTest, TheCommandStoppedBySigtermAndStartedAgainLosesNothing) {
   pid_t sink = test::spawn(command, log);
   ASSERT_TRUE(eventually([&] { return subscribed(1); }, 10s, 10ms)) << test::read_text(log);
   std::atomic<long> published{0};
-  std::thread cell([&] {
-    test::TrialPublisher publisher(broker_->uri());
-    for (long id = 1; id <= 400; ++id) {
-      publisher.publish_trial("s/a/l/c", id);
-      if (id % 25 == 0) {
-        publisher.wait_all();
-        published = id;
-        std::this_thread::sleep_for(10ms);
-      }
-    }
-  });
+  std::thread cell = publish_in_steps(400, 25, 10ms, published);
   ASSERT_TRUE(eventually([&] { return published >= 100; }, 20s));
   test::terminate(sink);  // SIGTERM: stop taking, store what came, exit
   const long stored_at_stop = rows();
@@ -332,19 +329,7 @@ TEST_F(PlantSinkTest, TheCommandKilledWithSigkillWhileRecordsWaitLosesNothing) {
                          10s, 10ms))
       << first->log();
   std::atomic<long> published{0};
-  std::thread cell([&] {
-    test::TrialPublisher publisher(broker_->uri());
-    for (long id = 1; id <= 600; ++id) {
-      publisher.publish_trial("s/a/l/c", id);
-      if (id % 50 == 0) {
-        publisher.wait_all();
-        published = id;
-        std::this_thread::sleep_for(20ms);
-      }
-    }
-    publisher.wait_all();
-    published = 600;
-  });
+  std::thread cell = publish_in_steps(600, 50, 20ms, published);
   ASSERT_TRUE(eventually(
       [&] { return first->metric("pickcell_sink_messages_received_total") >= 150; }, 20s, 10ms))
       << first->log();
