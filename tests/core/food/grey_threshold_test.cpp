@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <initializer_list>
+#include <tuple>
+
 #include "food_images.hpp"
 #include "pickcell/core/errors.hpp"
 
@@ -46,14 +49,27 @@ double agreement(const cv::Mat& binary, const cv::Mat& truth) {
   return static_cast<double>(cv::countNonZero(both)) / cv::countNonZero(either);
 }
 
-TEST(GreyThreshold, HistogramBoundsSeparateDarkProductsOnALightTable) {
-  cv::Mat grey = test::light_table(), truth = cv::Mat::zeros(grey.size(), CV_8UC1);
-  const Polygon2 burger =
-      product_outline(FoodProduct::kBurger, standard_dims(FoodProduct::kBurger));
-  for (const auto& [x, y, a] : {std::tuple{150.0, 140.0, 0.3}, {420.0, 300.0, 2.0}}) {
-    fill(grey, placed(burger, 1500.0, {x, y}, a), 70);
-    fill(truth, placed(burger, 1500.0, {x, y}, a), 255);
+/// `grey` with `outline` drawn at each (x px, y px, angle) in grey `level`
+/// (at 1500 px/m), and the mask of the pixels drawn.
+struct Drawn {
+  cv::Mat grey, truth;
+};
+Drawn draw_products(cv::Mat grey, const Polygon2& outline,
+                    std::initializer_list<std::tuple<double, double, double>> at, int level) {
+  Drawn d{std::move(grey), cv::Mat()};
+  d.truth = cv::Mat::zeros(d.grey.size(), CV_8UC1);
+  for (const auto& [x, y, a] : at) {
+    fill(d.grey, placed(outline, 1500.0, {x, y}, a), level);
+    fill(d.truth, placed(outline, 1500.0, {x, y}, a), 255);
   }
+  return d;
+}
+
+TEST(GreyThreshold, HistogramBoundsSeparateDarkProductsOnALightTable) {
+  auto [grey, truth] =
+      draw_products(test::light_table(),
+                    product_outline(FoodProduct::kBurger, standard_dims(FoodProduct::kBurger)),
+                    {{150.0, 140.0, 0.3}, {420.0, 300.0, 2.0}}, 70);
   add_noise(grey, 8.0, 11);
   const auto bounds = bounds_from_histogram(grey);
   ASSERT_TRUE(bounds.has_value());
@@ -66,14 +82,11 @@ TEST(GreyThreshold, HistogramBoundsSeparateDarkProductsOnALightTable) {
 TEST(GreyThreshold, HistogramBoundsHoldOnALowContrastBeltWithAGradient) {
   // Fluorescent light on a light belt: the background brightens from 150 to
   // 200 across the frame, the product sits at 105 with a coarse texture.
-  cv::Mat grey(480, 640, CV_8UC1), truth = cv::Mat::zeros(480, 640, CV_8UC1);
-  for (int x = 0; x < grey.cols; ++x) grey.col(x).setTo(150 + 50 * x / grey.cols);
-  const Polygon2 fish =
-      product_outline(FoodProduct::kTrapezoid, standard_dims(FoodProduct::kTrapezoid));
-  for (const auto& [x, y, a] : {std::tuple{200.0, 200.0, 1.0}, {470.0, 260.0, 4.0}}) {
-    fill(grey, placed(fish, 1500.0, {x, y}, a), 105);
-    fill(truth, placed(fish, 1500.0, {x, y}, a), 255);
-  }
+  cv::Mat gradient(480, 640, CV_8UC1);
+  for (int x = 0; x < gradient.cols; ++x) gradient.col(x).setTo(150 + 50 * x / gradient.cols);
+  auto [grey, truth] = draw_products(
+      gradient, product_outline(FoodProduct::kTrapezoid, standard_dims(FoodProduct::kTrapezoid)),
+      {{200.0, 200.0, 1.0}, {470.0, 260.0, 4.0}}, 105);
   add_noise(grey, 9.0, 5);
   const auto bounds = bounds_from_histogram(grey);
   ASSERT_TRUE(bounds.has_value());
@@ -110,16 +123,10 @@ TEST(GreyThreshold, HistogramBoundsHoldWhenTheProductsShareTheLampGradient) {
 TEST(GreyThreshold, ProductsCutByTheBorderAreNotTakenForTheBelt) {
   // Two burgers the border cuts lay their grey along a sixth of the border:
   // the belt is the border's own mode, not every level the border falls in.
-  cv::Mat grey = test::light_table(), truth = cv::Mat::zeros(grey.size(), CV_8UC1);
-  const Polygon2 burger =
-      product_outline(FoodProduct::kBurger, standard_dims(FoodProduct::kBurger));
-  for (const auto& [x, y, a] : {std::tuple{20.0, 240.0, 1.57},
-                                {320.0, 470.0, 0.0},
-                                {220.0, 150.0, 0.4},
-                                {440.0, 250.0, 2.2}}) {
-    fill(grey, placed(burger, 1500.0, {x, y}, a), 70);
-    fill(truth, placed(burger, 1500.0, {x, y}, a), 255);
-  }
+  auto [grey, truth] = draw_products(
+      test::light_table(),
+      product_outline(FoodProduct::kBurger, standard_dims(FoodProduct::kBurger)),
+      {{20.0, 240.0, 1.57}, {320.0, 470.0, 0.0}, {220.0, 150.0, 0.4}, {440.0, 250.0, 2.2}}, 70);
   add_noise(grey, 8.0, 17);
   const auto bounds = bounds_from_histogram(grey);
   ASSERT_TRUE(bounds.has_value());
