@@ -20,4 +20,16 @@ inline std::optional<int> parse_flags(CLI::App& app, int argc, char** argv) {
   }
 }
 
+/// The sink side both plant benchmarks set: the sinks in the share group,
+/// their rows per transaction, and PostgreSQL without fsync for the smokes.
+inline void add_sink_flags(CLI::App& app, int& sinks, int& batch, bool& fast_db) {
+  app.add_option("--sinks", sinks, "plant sinks in the share group")
+      ->check(CLI::Range(1, 16))
+      ->capture_default_str();
+  app.add_option("--batch", batch, "a sink's rows per transaction")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  app.add_flag("--fast-db", fast_db, "PostgreSQL with fsync off (the ctest smoke)");
+}
+
 }  // namespace pickcell::bench

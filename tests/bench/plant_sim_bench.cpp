@@ -240,13 +240,7 @@ int main(int argc, char** argv) {
   app.add_option("--outage-s", a.outage_s, "broker down this long in the outage phase")
       ->check(CLI::Range(0.0, 3600.0))
       ->capture_default_str();
-  app.add_option("--sinks", a.sinks, "plant sinks in the share group")
-      ->check(CLI::Range(1, 16))
-      ->capture_default_str();
-  app.add_option("--batch", a.batch, "a sink's rows per transaction")
-      ->check(CLI::Range(1, 100000))
-      ->capture_default_str();
-  app.add_flag("--fast-db", a.fast_db, "PostgreSQL with fsync off (the ctest smoke)");
+  pickcell::bench::add_sink_flags(app, a.sinks, a.batch, a.fast_db);
   app.add_flag("--kill", a.kill, "SIGKILL the broker for the outage, not SIGTERM");
   app.add_flag("--persistent-broker", a.persistent_broker,
                "the broker keeps its sessions across the restart");

@@ -100,15 +100,9 @@ int main(int argc, char** argv) {
   app.add_option("--trials", a.trials, "records in all")
       ->check(CLI::Range(1L, 100000000L))
       ->capture_default_str();
-  app.add_option("--sinks", a.sinks, "plant sinks in the share group")
-      ->check(CLI::Range(1, 16))
-      ->capture_default_str();
-  app.add_option("--batch", a.batch, "a sink's rows per transaction")
-      ->check(CLI::Range(1, 100000))
-      ->capture_default_str();
+  pickcell::bench::add_sink_flags(app, a.sinks, a.batch, a.fast_db);
   app.add_option("--rate", a.rate, "trials/s over all cells; 0: as fast as they can")
       ->check(CLI::NonNegativeNumber);
-  app.add_flag("--fast-db", a.fast_db, "PostgreSQL with fsync off (the ctest smoke)");
   if (const auto exit_code = pickcell::bench::parse_flags(app, argc, argv)) return *exit_code;
   a.trials = a.trials / a.cells * a.cells;
   const long per_cell = a.trials / a.cells;
