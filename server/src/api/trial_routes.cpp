@@ -83,8 +83,9 @@ json numbers(const Array& values) {
 }
 
 /// The smart-cup part of a trial, as the contract (CONTRACT_KINDS.md) shows
-/// it: SI units, base frame, chambers in order 1-4.
-json smart_cup_json(const db::StoredSmartCup& stored) {
+/// it: SI units, base frame, chambers in order 1-4 (left out without
+/// `with_chambers`).
+json smart_cup_json(const db::StoredSmartCup& stored, bool with_chambers) {
   const pcb::SmartCupTrial& t = stored.trial;
   json outline = json::array();
   for (const Vec2& p : t.board_outline_m) outline.push_back(xy(p));
@@ -99,22 +100,25 @@ json smart_cup_json(const db::StoredSmartCup& stored) {
                         {"direction", xy(a.direction)},
                         {"held", a.held}});
   }
-  json times = json::array();
-  json vacuum = json::array();
-  for (const pcb::ChamberSample& c : t.chambers) {
-    times.push_back(number(c.t_s));
-    vacuum.push_back(numbers(c.vacuum_pa));
+  json out = {{"jumps", t.jumps},
+              {"first_attempt_success", t.first_attempt_success},
+              {"hold_vacuum_pa", stored.hold_vacuum_pa ? number(*stored.hold_vacuum_pa) : json()},
+              {"noise_threshold_pa",
+               stored.noise_threshold_pa ? number(*stored.noise_threshold_pa) : json()},
+              {"station", stored.station.empty() ? json() : json(stored.station)},
+              {"board_outline_m", outline},
+              {"first_grasp_xy_m", xy(t.first_grasp_xy_m)},
+              {"attempts", attempts}};
+  if (with_chambers) {
+    json times = json::array();
+    json vacuum = json::array();
+    for (const pcb::ChamberSample& c : t.chambers) {
+      times.push_back(number(c.t_s));
+      vacuum.push_back(numbers(c.vacuum_pa));
+    }
+    out["chambers"] = {{"t_s", times}, {"vacuum_pa", vacuum}};
   }
-  return {{"jumps", t.jumps},
-          {"first_attempt_success", t.first_attempt_success},
-          {"hold_vacuum_pa", stored.hold_vacuum_pa ? number(*stored.hold_vacuum_pa) : json()},
-          {"noise_threshold_pa",
-           stored.noise_threshold_pa ? number(*stored.noise_threshold_pa) : json()},
-          {"station", stored.station.empty() ? json() : json(stored.station)},
-          {"board_outline_m", outline},
-          {"first_grasp_xy_m", xy(t.first_grasp_xy_m)},
-          {"attempts", attempts},
-          {"chambers", {{"t_s", times}, {"vacuum_pa", vacuum}}}};
+  return out;
 }
 
 json food_vector_json(const FoodVector& v) {
@@ -183,8 +187,9 @@ json parse_or_null(const std::string& text) {
 }  // namespace
 
 json trial_detail_json(const db::TrialDetail& detail, bool with_traces) {
+  // Without traces: what a plant keeps per trial (the traces stay in the
+  // cell's own store); they are not made at all, being most of a record.
   const json events = events_json(detail.events);
-  const json traces = traces_json(detail.traces);
   // The attempts given up before the final one, oldest first;
   // the trial's own plan, events and traces are the final's.
   json released = json::array();
@@ -202,8 +207,8 @@ json trial_detail_json(const db::TrialDetail& detail, bool with_traces) {
                         {"reason", a.reason},
                         {"next_change", a.next_change},
                         {"plan", parse_or_null(a.plan_json)},
-                        {"events", events_json(a.events)},
-                        {"traces", traces_json(a.traces)}});
+                        {"events", events_json(a.events)}});
+    if (with_traces) released.back()["traces"] = traces_json(a.traces);
   }
   json out = summary_json(detail.summary);
   out["plan"] = parse_or_null(detail.plan_json);
@@ -214,16 +219,10 @@ json trial_detail_json(const db::TrialDetail& detail, bool with_traces) {
     preview.push_back({std::round(p.x() * 1e4) / 1e4, std::round(p.y() * 1e4) / 1e4,
                        std::round(p.z() * 1e4) / 1e4});
   out["cloud_preview_m"] = preview;
-  out["traces"] = traces;
+  if (with_traces) out["traces"] = traces_json(detail.traces);
   out["released_attempts"] = released;
-  if (detail.smart_cup) out["smart_cup"] = smart_cup_json(*detail.smart_cup);
+  if (detail.smart_cup) out["smart_cup"] = smart_cup_json(*detail.smart_cup, with_traces);
   if (detail.food) out["food"] = food_json(*detail.food);
-  if (!with_traces) {
-    // What a plant keeps per trial: the traces stay in the cell's own store.
-    out.erase("traces");
-    for (json& a : out["released_attempts"]) a.erase("traces");
-    if (out.contains("smart_cup")) out["smart_cup"].erase("chambers");
-  }
   return out;
 }
 

@@ -253,15 +253,7 @@ void MqttPublisher::run() {
           const auto rows = store.outbox_pending(want, queued_after);
           for (const db::OutboxEntry& row : rows) {
             const double t0 = thread_cpu_s();
-            auto detail = store.trial(row.trial_id);
-            // The record goes without its traces (trial_detail_json drops
-            // them): not made into JSON only to be erased (thousands of
-            // samples, most of a meat record's cost).
-            if (detail) {
-              detail->traces.clear();
-              for (db::StoredAttempt& a : detail->released_attempts) a.traces.clear();
-              if (detail->smart_cup) detail->smart_cup->trial.chambers.clear();
-            }
+            const auto detail = store.trial(row.trial_id);
             json doc = detail ? trial_detail_json(*detail, false) : json{{"id", row.trial_id}};
             doc["cell"] = cell;
             doc["trial_id"] = row.trial_id;
