@@ -202,7 +202,8 @@ void chamber_chunks_to_trace(SQLite::Database& db, std::int64_t trial_id) {
   drop.exec();
 }
 
-std::optional<StoredSmartCup> read_smart_cup(SQLite::Database& db, std::int64_t trial_id) {
+std::optional<StoredSmartCup> read_smart_cup(SQLite::Database& db, std::int64_t trial_id,
+                                             TrialTraces with) {
   SQLite::Statement row(db,
                         "SELECT coalesce(s.station, ''), s.hold_vacuum_pa, s.noise_threshold_pa, "
                         "s.first_attempt_success, s.board_outline_m, s.first_grasp_x_m, "
@@ -239,6 +240,7 @@ std::optional<StoredSmartCup> read_smart_cup(SQLite::Database& db, std::int64_t 
     trial.attempts.push_back(a);
   }
 
+  if (with == TrialTraces::kSkip) return out;
   SQLite::Statement trace(db, "SELECT t_s, samples FROM chamber_traces WHERE trial_id = ?");
   trace.bind(1, trial_id);
   if (trace.executeStep())

@@ -31,7 +31,9 @@ void append_chamber_chunk(SQLite::Database& db, std::int64_t trial_id,
 /// A trial cut short by a crash: its chunks become its chamber trace.
 void chamber_chunks_to_trace(SQLite::Database& db, std::int64_t trial_id);
 
-/// The stored part of a trial, none when it has no row (every meat trial).
-std::optional<StoredSmartCup> read_smart_cup(SQLite::Database& db, std::int64_t trial_id);
+/// The stored part of a trial, none when it has no row (every meat trial);
+/// its chamber trace only when `with` reads traces.
+std::optional<StoredSmartCup> read_smart_cup(SQLite::Database& db, std::int64_t trial_id,
+                                             TrialTraces with);
 
 }  // namespace pickcell::db

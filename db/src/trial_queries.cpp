@@ -79,7 +79,8 @@ std::vector<T> number_list(const std::string& text) {
   return out;
 }
 
-std::vector<StoredAttempt> read_released_attempts(SQLite::Database& db, std::int64_t trial_id) {
+std::vector<StoredAttempt> read_released_attempts(SQLite::Database& db, std::int64_t trial_id,
+                                                  TrialTraces with) {
   SQLite::Statement query(db,
                           "SELECT attempt, strategy, start_s, end_s, failed_cups, "
                           "attach_vacuum_pa, reason, next_change, coalesce(plan_json, 'null') "
@@ -101,6 +102,7 @@ std::vector<StoredAttempt> read_released_attempts(SQLite::Database& db, std::int
   }
   for (StoredAttempt& a : out) {
     a.events = read_events(db, trial_id, a.attempt);
+    if (with == TrialTraces::kSkip) continue;
     SQLite::Statement traces(db,
                              "SELECT cup, sample_rate_hz, start_s, samples FROM attempt_traces "
                              "WHERE trial_id = ? AND attempt = ? ORDER BY cup");
@@ -290,7 +292,7 @@ TrialPage TrialStore::list_trials(const TrialFilter& filter, std::optional<std::
   return page;
 }
 
-std::optional<TrialDetail> TrialStore::trial(std::int64_t id) {
+std::optional<TrialDetail> TrialStore::trial(std::int64_t id, TrialTraces with) {
   SQLite::Statement query(db_,
                           std::string("SELECT ") + kSummaryColumns +
                               ", coalesce(plan_json, 'null'), coalesce(analytics_json, 'null'), "
@@ -311,19 +313,21 @@ std::optional<TrialDetail> TrialStore::trial(std::int64_t id) {
   // A meat trial's own events are its final attempt's (the released ones
   // have theirs); a pcb trial's phases are all the trial's, whichever attempt.
   detail.events = read_events(db_, id, detail.summary.kind == "pcb" ? 0 : detail.summary.attempts);
-  SQLite::Statement traces(
-      db_,
-      "SELECT cup, sample_rate_hz, start_s, samples FROM traces WHERE trial_id = ? "
-      "ORDER BY cup");
-  traces.bind(1, id);
-  detail.traces = read_traces(traces);
-  detail.released_attempts = read_released_attempts(db_, id);
-  detail.payload = read_payload(db_, id);
+  if (with == TrialTraces::kRead) {
+    SQLite::Statement traces(
+        db_,
+        "SELECT cup, sample_rate_hz, start_s, samples FROM traces WHERE trial_id = ? "
+        "ORDER BY cup");
+    traces.bind(1, id);
+    detail.traces = read_traces(traces);
+    detail.payload = read_payload(db_, id);
+  }
+  detail.released_attempts = read_released_attempts(db_, id, with);
   SQLite::Statement plan_time(db_, "SELECT plan_time_s FROM trials WHERE id = ?");
   plan_time.bind(1, id);
   if (plan_time.executeStep() && !plan_time.getColumn(0).isNull())
     detail.plan_time_s = plan_time.getColumn(0).getDouble();
-  detail.smart_cup = read_smart_cup(db_, id);
+  detail.smart_cup = read_smart_cup(db_, id, with);
   if (detail.summary.kind == "food") detail.food = read_food(db_, id);
   return detail;
 }

@@ -72,3 +72,10 @@ add_executable(plant_sim_bench plant_sim_bench.cpp)
 target_link_libraries(plant_sim_bench PRIVATE pickcell_plant_sink CLI11::CLI11 pickcell_warnings)
 add_test(NAME bench_smoke_plant_sim
          COMMAND plant_sim_bench --cells 3 --live 4 --backlog 6 --outage-s 2 --fast-db)
+
+# A cell publisher's cost per plant record (issue 14): a stored meat trial read
+# without its traces and made into its JSON, against the read with traces.
+add_executable(plant_record_bench plant_record_bench.cpp)
+target_link_libraries(plant_record_bench PRIVATE pickcell_server pickcell_drivers benchmark::benchmark
+                                                 pickcell_warnings)
+add_test(NAME bench_smoke_plant_record COMMAND plant_record_bench --benchmark_min_time=0.01)

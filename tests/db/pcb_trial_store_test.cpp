@@ -95,6 +95,15 @@ TEST_F(PcbTrialStoreTest, APcbTrialRoundTripsEveryField) {
   EXPECT_EQ(detail->smart_cup->hold_vacuum_pa, 2000.0);
   EXPECT_EQ(detail->smart_cup->noise_threshold_pa, 10.0);
   expect_same_smart_cup(detail->smart_cup->trial, *record.smart_cup);
+  // Read without traces (the plant record): the same part, no chamber trace.
+  ASSERT_FALSE(record.smart_cup->chambers.empty());
+  const auto bare = store.trial(id, db::TrialTraces::kSkip);
+  ASSERT_TRUE(bare.has_value() && bare->smart_cup.has_value());
+  EXPECT_TRUE(bare->smart_cup->trial.chambers.empty());
+  pcb::SmartCupTrial without_chambers = *record.smart_cup;
+  without_chambers.chambers.clear();
+  expect_same_smart_cup(bare->smart_cup->trial, without_chambers);
+  EXPECT_EQ(bare->events.size(), detail->events.size());
   // The signals a reclassification reads carry the kind and the part too.
   const auto signals = store.trial_signals(id);
   ASSERT_TRUE(signals.has_value());

@@ -326,6 +326,22 @@ TEST_F(TrialStoreTest, EveryAttemptIsStoredAndTheOutcomeIsTheFinalOnes) {
   std::size_t final_samples = 0;
   for (const auto& t : detail->traces) final_samples += t.vacuum_pa.size();
   EXPECT_EQ(final_samples, record.vacuum.size());
+  ASSERT_TRUE(detail->payload.has_value());
+  // Read without traces (the plant record): the same attempts and events, no
+  // sampled signal decoded.
+  const auto bare = store.trial(id, db::TrialTraces::kSkip);
+  ASSERT_TRUE(bare.has_value());
+  EXPECT_TRUE(bare->traces.empty());
+  EXPECT_FALSE(bare->payload.has_value());
+  EXPECT_EQ(bare->plan_json, detail->plan_json);
+  EXPECT_EQ(bare->cloud_preview.size(), detail->cloud_preview.size());
+  EXPECT_EQ(bare->events.size(), detail->events.size());
+  ASSERT_EQ(bare->released_attempts.size(), detail->released_attempts.size());
+  for (std::size_t k = 0; k < bare->released_attempts.size(); ++k) {
+    EXPECT_TRUE(bare->released_attempts[k].traces.empty());
+    EXPECT_EQ(bare->released_attempts[k].events.size(), detail->released_attempts[k].events.size());
+    EXPECT_EQ(bare->released_attempts[k].plan_json, detail->released_attempts[k].plan_json);
+  }
   // Reclassifying reads the final attempt's signals.
   const auto signals = store.trial_signals(id);
   ASSERT_TRUE(signals.has_value());

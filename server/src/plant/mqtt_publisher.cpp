@@ -253,7 +253,7 @@ void MqttPublisher::run() {
           const auto rows = store.outbox_pending(want, queued_after);
           for (const db::OutboxEntry& row : rows) {
             const double t0 = thread_cpu_s();
-            const auto detail = store.trial(row.trial_id);
+            const auto detail = store.trial(row.trial_id, db::TrialTraces::kSkip);
             json doc = detail ? trial_detail_json(*detail, false) : json{{"id", row.trial_id}};
             doc["cell"] = cell;
             doc["trial_id"] = row.trial_id;

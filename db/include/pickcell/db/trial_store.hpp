@@ -123,6 +123,11 @@ struct TrialDetail {
   std::optional<FoodTrialRecord> food;           ///< a food trial's (v11)
 };
 
+/// Whether a trial read decodes its sampled signals (the cup, payload and
+/// chamber traces, and the released attempts' cup traces): a plant record
+/// leaves them in the cell, and they are most of what a read costs.
+enum class TrialTraces { kRead, kSkip };
+
 /// Which stored trials are classified again: UTC days inclusive and a recipe
 /// name; empty fields do not filter.
 struct TrialSelection {
@@ -262,8 +267,10 @@ class TrialStore {
   /// the previous page ended at (keyset pagination: stable while trials arrive).
   TrialPage list_trials(const TrialFilter& filter, std::optional<std::int64_t> before_id,
                         int limit);
-  /// One trial with its traces and events, if it exists.
-  std::optional<TrialDetail> trial(std::int64_t id);
+  /// One trial with its events, and its traces unless `traces` skips them
+  /// (then `traces`, `payload`, the smart cup's `chambers` and the released
+  /// attempts' `traces` are empty), if it exists.
+  std::optional<TrialDetail> trial(std::int64_t id, TrialTraces traces = TrialTraces::kRead);
   /// Recounts the outcome counts from the trials (after a bulk import).
   void rebuild_outcome_counts();
 
