@@ -1,8 +1,20 @@
 #include "sqlite_common.hpp"
 
+#include <sqlite3.h>
+
 #include "pickcell/core/errors.hpp"
 
 namespace pickcell::db {
+namespace {
+
+// SQLite's memory statistics (on by default) take one process-wide mutex
+// around every allocation of every connection. A process with many stores
+// open at once (sim-plant's 50 cells, each with its writer and publisher)
+// then spends its time waking the threads queued on it; nothing here reads
+// the statistics. It must be set before SQLite is first used, so at load.
+const int kMemoryStatisticsOff = sqlite3_config(SQLITE_CONFIG_MEMSTATUS, 0);
+
+}  // namespace
 
 SQLite::Database open_database(const std::filesystem::path& path) {
   try {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <linux/fs.h>
 #include <pwd.h>
+#include <sqlite3.h>
 #include <sys/ioctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -92,6 +93,22 @@ void downgrade_to_v3(SQLite::Database& raw) {
   raw.exec("DROP INDEX trials_by_cycle; ALTER TABLE recipes DROP COLUMN deleted_utc;");
   raw.exec("ALTER TABLE trials DROP COLUMN cloud_preview;");
   raw.exec("PRAGMA user_version = 3");
+}
+
+// SQLite's memory statistics are off in every process that links the store
+// (their one mutex serialised sim-plant's 50 cells), so SQLite counts nothing
+// however much a store allocates.
+TEST_F(TrialStoreTest, SqliteKeepsNoMemoryStatistics) {
+  db::TrialStore store(path("memstatus.db"));
+  const Recipe recipe = test::recipe("belly-flat");
+  const auto version = store.save_recipe(recipe);
+  const auto id = store.begin_trial(store.start_cycle(version, 1), version, recipe, 0);
+  sim::SimRig rig(recipe, 1);
+  const TrialRecord record = rig.cycle.run_trial(recipe, 0);
+  store.complete_trial(id, record, classify_trial(record, recipe.signals), {});
+  ASSERT_TRUE(store.trial(id).has_value());
+  EXPECT_EQ(sqlite3_memory_used(), 0);
+  EXPECT_EQ(sqlite3_memory_highwater(0), 0);
 }
 
 TEST_F(TrialStoreTest, OlderSchemaVersionsAreUpgradedAndNewerRefused) {
