@@ -2,6 +2,9 @@
 
 #include <sqlite3.h>
 
+#include <chrono>
+#include <thread>
+
 #include "pickcell/core/errors.hpp"
 
 namespace pickcell::db {
@@ -14,6 +17,20 @@ namespace {
 // the statistics. It must be set before SQLite is first used, so at load.
 const int kMemoryStatisticsOff = sqlite3_config(SQLITE_CONFIG_MEMSTATUS, 0);
 
+constexpr auto kBusyRetry = std::chrono::microseconds(200);
+constexpr int kBusyTries = 25000;  // 5 s at least
+
+/// SQLite's own busy timeout sleeps 1, 2, 5, 10, ... then 100 ms between
+/// tries, so a writer that meets another connection's short transaction (the
+/// publisher's outbox marks against the cell's trial commits, each a few ms)
+/// sleeps on long after it ended, and both fall behind. Retrying every
+/// 0.2 ms waits as long as the lock is held and no longer.
+int retry_briefly(void*, int tries) {
+  if (tries >= kBusyTries) return 0;
+  std::this_thread::sleep_for(kBusyRetry);
+  return 1;
+}
+
 }  // namespace
 
 SQLite::Database open_database(const std::filesystem::path& path) {
@@ -21,7 +38,7 @@ SQLite::Database open_database(const std::filesystem::path& path) {
     SQLite::Database db(path.string(), SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
     // The busy timeout comes first: switching to WAL waits for readers that
     // another process (a stats query, a test) has open at that moment.
-    db.exec("PRAGMA busy_timeout = 5000");
+    sqlite3_busy_handler(db.getHandle(), retry_briefly, nullptr);
     db.exec("PRAGMA journal_mode = WAL");
     db.exec("PRAGMA synchronous = FULL");
     db.exec("PRAGMA foreign_keys = ON");

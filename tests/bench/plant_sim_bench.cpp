@@ -20,6 +20,7 @@
 //                   [--outage-speed 1 (real time; the cells run on through the outage)]
 //                   [--recipe belly-flat (or a food cell's: burger-belt-one)]
 //                   [--phases live,drain,outage]
+//                   [--cells-dir /dev/shm (the cells' stores on a tmpfs)]
 
 #include <spdlog/spdlog.h>
 
@@ -63,6 +64,10 @@ struct Args {
   double outage_speed = 1;  ///< the outage phase's: real time, as a plant's cells run
   std::string recipe = "belly-flat";
   std::string phases = "live,drain,outage";  ///< which to run
+  /// Where the cells' stores go; empty: beside the engines'. Fifty cells on
+  /// one machine share its disk's fsyncs, where a plant's have a disk each:
+  /// a tmpfs here (/dev/shm) stands in for those.
+  std::string cells_dir;
   bool runs(const std::string& phase) const { return phases.find(phase) != std::string::npos; }
 };
 
@@ -214,7 +219,7 @@ SimPlantOptions cells_options(const Args& a, const std::string& uri, const fs::p
   SimPlantOptions o;
   o.cells = a.cells;
   o.mqtt_uri = uri;
-  o.dir = dir / phase;
+  o.dir = (a.cells_dir.empty() ? dir : fs::path(a.cells_dir) / dir.filename()) / phase;
   o.path_prefix = "bench/" + phase + "/line";
   o.recipe = a.recipe;
   o.reconnect_max_s = 0.5;  // back within half a second of the broker
@@ -252,6 +257,10 @@ int main(int argc, char** argv) {
   app.add_option("--recipe", a.recipe, "the cells' recipe")->capture_default_str();
   app.add_option("--phases", a.phases, "which phases to run, comma-separated")
       ->capture_default_str();
+  app.add_option("--cells-dir", a.cells_dir,
+                 "the cells' stores here (a tmpfs: a disk of their own each); default: beside "
+                 "the engines")
+      ->check(CLI::ExistingDirectory);
   if (const auto exit_code = pickcell::bench::parse_flags(app, argc, argv)) return *exit_code;
   const fs::path dir =
       fs::temp_directory_path() / ("pickcell-plant-sim-bench-" + std::to_string(getpid()));
@@ -263,7 +272,8 @@ int main(int argc, char** argv) {
       std::error_code ignored;
       fs::remove_all(path, ignored);
     }
-  } remove_at_exit{dir};
+  } remove_at_exit{dir},
+      remove_cells_at_exit{a.cells_dir.empty() ? dir : fs::path(a.cells_dir) / dir.filename()};
   spdlog::set_level(spdlog::level::err);
   pickcell::test::PostgresServer postgres(dir / "pg", /*durable=*/!a.fast_db);
   // Not persistent by default: a restarted broker has no sessions, the
@@ -274,10 +284,10 @@ int main(int argc, char** argv) {
   broker_settings.persistent = a.persistent_broker;
   pickcell::test::MosquittoBroker broker(dir / "broker", broker_settings);
   std::printf(
-      "plant_sim_bench: %d sim cells (%s, speed max) -> Mosquitto -> %d sink(s), batch %d -> "
-      "PostgreSQL %s\n",
-      a.cells, a.recipe.c_str(), a.sinks, a.batch,
-      a.fast_db ? "fsync off" : "durable (fsync, synchronous_commit on)");
+      "plant_sim_bench: %d sim cells (%s, speed max, stores in %s) -> Mosquitto -> %d sink(s), "
+      "batch %d -> PostgreSQL %s\n",
+      a.cells, a.recipe.c_str(), a.cells_dir.empty() ? "the engines' folder" : a.cells_dir.c_str(),
+      a.sinks, a.batch, a.fast_db ? "fsync off" : "durable (fsync, synchronous_commit on)");
 
   Commits commits;
   std::vector<std::unique_ptr<pickcell::plant::PlantSink>> sinks;
