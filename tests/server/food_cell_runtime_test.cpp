@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <fstream>
+#include <limits>
 #include <thread>
 
 #include "cell_runtime_probe.hpp"
@@ -141,6 +142,37 @@ TEST_F(FoodCellRuntime, PickedProductsAreTrialsEqualToTheSimsRecord) {
     }
   }
   EXPECT_GE(with_bounds, 1);
+}
+
+// A cell nobody watches (sim-plant's) renders its first product's frame only:
+// only that one carries the finder's bounds.
+TEST_F(FoodCellRuntime, AnInfiniteFramePeriodRendersTheFirstFrameOnly) {
+  const Recipe recipe = *food::food_recipe("burger-belt-one");
+  constexpr int kTrials = 8;
+  server::CellRuntimeOptions o = options();
+  // About 0.1 s of wall time per product: the default period would render
+  // several frames over the run.
+  o.speed = 20.0;
+  o.food_frame_period_s = std::numeric_limits<double>::infinity();
+  {
+    server::CellRuntime cell(o);
+    cell.start_cycle(1, 1, recipe, kTrials);
+    ASSERT_TRUE(wait_for(cell, PackmlState::kComplete));
+    cell.shutdown(2.0);
+    const auto frame = cell.food_live()->latest();
+    ASSERT_TRUE(frame);
+    EXPECT_EQ(frame->product, 0u);
+  }
+  db::TrialStore store(file("cell.db"));
+  const db::TrialPage page = store.list_trials({}, std::nullopt, 1000);
+  ASSERT_EQ(page.trials.size(), static_cast<std::size_t>(kTrials));
+  int with_bounds = 0;
+  for (const db::TrialSummary& summary : page.trials) {
+    const auto detail = store.trial(summary.id, db::TrialTraces::kSkip);
+    ASSERT_TRUE(detail && detail->food);
+    with_bounds += detail->food->threshold_lower.has_value();
+  }
+  EXPECT_LE(with_bounds, 1);
 }
 
 TEST_F(FoodCellRuntime, TheCountsAndTheProductStreamSurviveARestart) {

@@ -56,7 +56,8 @@ std::unique_ptr<TrialSource> source_for(const CellRuntimeOptions& o,
       food_live = std::make_shared<FoodLiveView>();
       return std::make_unique<FoodTrialSource>(
           o.seed, o.speed, events, food_live,
-          [&writer](db::FoodUnpicked product) { writer.on_food_unpicked(std::move(product)); });
+          [&writer](db::FoodUnpicked product) { writer.on_food_unpicked(std::move(product)); },
+          o.food_frame_period_s.value_or(FoodTrialSource::kFramePeriod_s));
   }
   throw InvalidInput("no cell of that kind", "/cell");
 }

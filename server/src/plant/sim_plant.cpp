@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -116,6 +117,11 @@ SimPlant::SimPlant(SimPlantOptions options) : options_(std::move(options)) {
     runtime.live_samples = 256;
     runtime.live_chambers = 256;
     runtime.events = 64;
+    // Nor the food cells' camera pictures: rendered five times a second by
+    // each of 50 cells, they took most of the CPU the sims and the transport
+    // share. The trials do not depend on them (the sim measures from the
+    // outlines); only the threshold bounds a frame's finder adds are left out.
+    runtime.food_frame_period_s = std::numeric_limits<double>::infinity();
     cell->runtime = std::make_unique<CellRuntime>(runtime);
     cell->stored_before = cell->runtime->counters().trials;
     CellRuntime& rt = *cell->runtime;
