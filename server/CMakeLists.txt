@@ -108,6 +108,7 @@ pkg_check_modules(PQXX REQUIRED IMPORTED_TARGET libpqxx)
 pkg_check_modules(PQ REQUIRED IMPORTED_TARGET libpq)  # PQconninfoParse checks --postgres
 add_library(pickcell_plant_sink
   src/plant_sink/metrics_listener.cpp
+  src/plant_sink/oee_document.cpp
   src/plant_sink/plant_message.cpp
   src/plant_sink/plant_sink.cpp
   src/plant_sink/plant_sink_command.cpp

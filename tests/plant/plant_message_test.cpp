@@ -67,9 +67,18 @@ TEST(PlantMessage, BadTopicsAndPayloadsSayWhy) {
 }
 
 TEST(PlantMessage, OeeAndStateAreKeptAsDocuments) {
-  const PlantMessage oee = parse_plant_message("pickcell/s/a/l/c/oee", R"({"oee": 0.61})");
+  const PlantMessage oee =
+      parse_plant_message("pickcell/s/a/l/c/oee",
+                          R"({"group_by": "day", "from_utc": "2026-12-16T00:00:00.000Z",)"
+                          R"( "to_utc": "2026-12-16T10:00:00.000Z", "groups": [], "oee": 0.61})");
   ASSERT_TRUE(std::holds_alternative<CellDocument>(oee));
   EXPECT_EQ(std::get<CellDocument>(oee).topic_kind, "oee");
+  ASSERT_TRUE(std::get<CellDocument>(oee).oee.has_value());
+  EXPECT_EQ(std::get<CellDocument>(oee).oee->group_by, "day");
+  // Without its times an oee document cannot be ordered: a bad field.
+  const PlantMessage timeless = parse_plant_message("pickcell/s/a/l/c/oee", R"({"oee": 0.61})");
+  ASSERT_TRUE(std::holds_alternative<BadMessage>(timeless));
+  EXPECT_EQ(std::get<BadMessage>(timeless).code, "field");
   const PlantMessage state = parse_plant_message("pickcell/s/a/l/c/state", "offline");
   ASSERT_TRUE(std::holds_alternative<CellDocument>(state));
   EXPECT_EQ(std::get<CellDocument>(state).document_json, "\"offline\"");

@@ -477,17 +477,29 @@ TEST_F(PlantSinkTest, BadMessagesAreCountedAndDroppedWithoutHoldingBackGoodOnes)
   EXPECT_EQ(query_long("SELECT count(*) FROM plant_dead_letters WHERE code = 'topic'"), 1);
   EXPECT_EQ(query_long("SELECT count(*) FROM plant_dead_letters WHERE code = 'json'"), 2);
   EXPECT_EQ(query_long("SELECT count(*) FROM plant_dead_letters WHERE code = 'field'"), 2);
-  // Retained cell documents: the latest per cell and kind.
-  publisher.publish("pickcell/s/a/l/c/oee", R"({"availability": 0.9})");
-  publisher.publish("pickcell/s/a/l/c/oee", R"({"availability": 0.8})");
+  // Retained cell documents: the newest per cell and kind (an oee document
+  // by its to_utc, so the late 09:00 one does not replace the 10:00 one),
+  // and an oee document without its times is a dead letter.
+  auto oee = [](const char* to_utc, double availability) {
+    return nlohmann::json{{"group_by", "day"},
+                          {"from_utc", "2026-12-16T00:00:00.000Z"},
+                          {"to_utc", to_utc},
+                          {"groups", nlohmann::json::array()},
+                          {"availability", availability}}
+        .dump();
+  };
+  publisher.publish("pickcell/s/a/l/c/oee", oee("2026-12-16T10:00:00.000Z", 0.9));
+  publisher.publish("pickcell/s/a/l/c/oee", oee("2026-12-16T09:00:00.000Z", 0.8));
+  publisher.publish("pickcell/s/a/l/c/oee", R"({"availability": 0.7})");
   publisher.publish("pickcell/s/a/l/c/state", "offline");
   publisher.wait_all();
-  ASSERT_TRUE(eventually([&] { return sink.stats().documents >= 2; }, 10s));
-  ASSERT_TRUE(eventually([&] {
-    return query_long(
-               "SELECT count(*) FROM plant_cell_documents WHERE kind = 'oee' AND "
-               "(document->>'availability')::float = 0.8") == 1;
-  }));
+  ASSERT_TRUE(eventually([&] { return sink.stats().documents >= 2 && sink.stats().bad == 7; }, 10s))
+      << sink.metrics_text();
+  EXPECT_EQ(query_long("SELECT count(*) FROM plant_cell_documents WHERE kind = 'oee' AND "
+                       "(document->>'availability')::float = 0.9"),
+            1);
+  EXPECT_EQ(query_long("SELECT count(*) FROM plant_cell_documents WHERE kind = 'state'"), 1);
+  EXPECT_EQ(query_long("SELECT count(*) FROM plant_dead_letters WHERE code = 'field'"), 3);
 }
 
 TEST_F(PlantSinkTest, UnreachableBrokerIsRetriedUntilItAnswers) {

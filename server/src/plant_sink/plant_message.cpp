@@ -131,15 +131,26 @@ PlantMessage parse_plant_message(const std::string& topic, const std::string& pa
   const std::string& what = levels[5];
   if ((what == "oee" || what == "state") && levels.size() == 6) {
     if (payload.empty()) return BadMessage{"json", "an empty " + what + " message"};
+    json document;
     try {
-      const json document = parse_json_input(payload, what);
-      if (has_nul(document)) return BadMessage{"json", "a string holds a NUL character"};
-      return CellDocument{cell, what, document.dump()};
+      document = parse_json_input(payload, what);
     } catch (const InvalidInput&) {
       // A state may be a bare word ("offline", the last will).
       if (what == "state" && is_level(payload))
-        return CellDocument{cell, what, json(payload).dump()};
+        return CellDocument{cell, what, json(payload).dump(), std::nullopt};
       return BadMessage{"json", "the " + what + " message is not JSON"};
+    }
+    if (has_nul(document)) return BadMessage{"json", "a string holds a NUL character"};
+    if (what == "state") return CellDocument{cell, what, document.dump(), std::nullopt};
+    // An oee document without its times cannot be ordered against the one
+    // stored, nor its periods kept: it is not stored at all.
+    try {
+      OeeDocument oee = parse_oee_document(document);
+      return CellDocument{cell, what, document.dump(), std::move(oee)};
+    } catch (const InvalidInput& e) {
+      return BadMessage{"field", std::string("the oee document: ") + e.what()};
+    } catch (const json::exception&) {
+      return BadMessage{"field", "the oee document: a field has the wrong type"};
     }
   }
   if (what != "trial" || levels.size() != 7)

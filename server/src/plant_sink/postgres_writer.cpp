@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <map>
 #include <pqxx/pqxx>
+#include <tuple>
 
 #include "pickcell/core/errors.hpp"
 #include "pickcell/core/text_input.hpp"
@@ -47,8 +48,39 @@ CREATE TABLE IF NOT EXISTS plant_cell_documents (
   line         text NOT NULL,
   received_utc timestamptz NOT NULL DEFAULT clock_timestamp(),
   document     jsonb NOT NULL,
+  computed_utc timestamptz,      -- an oee document's to_utc: the older never replaces the newer
   PRIMARY KEY (cell, kind)
 );
+ALTER TABLE plant_cell_documents ADD COLUMN IF NOT EXISTS computed_utc timestamptz;
+CREATE TABLE IF NOT EXISTS plant_oee_periods (
+  cell                text NOT NULL,
+  site                text NOT NULL,
+  area                text NOT NULL,
+  line                text NOT NULL,
+  group_by            text NOT NULL CHECK (group_by IN ('shift', 'day')),
+  from_utc            timestamptz NOT NULL,
+  to_utc              timestamptz NOT NULL,
+  period              text NOT NULL,  -- the group: 2026-12-14/early, or 2026-12-14
+  day                 date NOT NULL,  -- the day the shift started
+  shift               text,           -- NULL by day
+  planned_s           double precision NOT NULL,
+  execute_s           double precision NOT NULL,
+  trials              bigint NOT NULL,
+  s                   bigint NOT NULL,
+  fl                  bigint NOT NULL,
+  fm                  bigint NOT NULL,
+  fml                 bigint NOT NULL,
+  picks_per_min       double precision,
+  rated_picks_per_min double precision,
+  availability        double precision,
+  performance         double precision,
+  quality             double precision,
+  oee                 double precision,
+  computed_utc        timestamptz NOT NULL,  -- its document's to_utc
+  received_utc        timestamptz NOT NULL DEFAULT clock_timestamp(),
+  PRIMARY KEY (cell, group_by, from_utc)
+);
+CREATE INDEX IF NOT EXISTS plant_oee_periods_line_day ON plant_oee_periods (site, area, line, day);
 CREATE TABLE IF NOT EXISTS plant_dead_letters (
   id           bigserial PRIMARY KEY,
   received_utc timestamptz NOT NULL DEFAULT clock_timestamp(),
@@ -117,6 +149,39 @@ constexpr const char* kTrialInsert =
     "recipe_version, kind, strategy, product, state, outcome, reason, duration_s, attempts, "
     "jumps, record) VALUES ";
 constexpr const char* kTrialConflict = " ON CONFLICT (cell, trial_id, started_utc) DO NOTHING";
+
+constexpr const char* kPeriodInsert =
+    "INSERT INTO plant_oee_periods (cell, site, area, line, group_by, from_utc, to_utc, period, "
+    "day, shift, planned_s, execute_s, trials, s, fl, fm, fml, picks_per_min, "
+    "rated_picks_per_min, availability, performance, quality, oee, computed_utc) VALUES ";
+// Ordered by the document's to_utc, the time the cell computed it: a period
+// already written from a newer document keeps its figures.
+constexpr const char* kPeriodConflict =
+    " ON CONFLICT (cell, group_by, from_utc) DO UPDATE SET site = EXCLUDED.site, "
+    "area = EXCLUDED.area, line = EXCLUDED.line, to_utc = EXCLUDED.to_utc, "
+    "period = EXCLUDED.period, day = EXCLUDED.day, shift = EXCLUDED.shift, "
+    "planned_s = EXCLUDED.planned_s, execute_s = EXCLUDED.execute_s, trials = EXCLUDED.trials, "
+    "s = EXCLUDED.s, fl = EXCLUDED.fl, fm = EXCLUDED.fm, fml = EXCLUDED.fml, "
+    "picks_per_min = EXCLUDED.picks_per_min, rated_picks_per_min = EXCLUDED.rated_picks_per_min, "
+    "availability = EXCLUDED.availability, performance = EXCLUDED.performance, "
+    "quality = EXCLUDED.quality, oee = EXCLUDED.oee, computed_utc = EXCLUDED.computed_utc, "
+    "received_utc = EXCLUDED.received_utc "
+    "WHERE plant_oee_periods.computed_utc < EXCLUDED.computed_utc";
+
+std::string period_values(const pqxx::transaction_base& w, const CellDocument& d,
+                          const OeePeriod& p) {
+  const auto number = [&](double v) { return sql_optional(w, std::optional<double>(v)); };
+  return "(" + w.quote(d.cell.path()) + "," + w.quote(d.cell.site) + "," + w.quote(d.cell.area) +
+         "," + w.quote(d.cell.line) + "," + w.quote(d.oee->group_by) + "," +
+         w.quote(format_utc(p.from)) + "," + w.quote(format_utc(p.to)) + "," + w.quote(p.group) +
+         "," + w.quote(p.day) + "," + sql_optional(w, p.shift) + "," + number(p.planned_s) + "," +
+         number(p.execute_s) + "," + std::to_string(p.trials) + "," + std::to_string(p.s) + "," +
+         std::to_string(p.fl) + "," + std::to_string(p.fm) + "," + std::to_string(p.fml) + "," +
+         sql_optional(w, p.picks_per_min) + "," + sql_optional(w, p.rated_picks_per_min) + "," +
+         sql_optional(w, p.availability) + "," + sql_optional(w, p.performance) + "," +
+         sql_optional(w, p.quality) + "," + sql_optional(w, p.oee) + "," +
+         w.quote(format_utc(d.oee->to)) + ")";
+}
 
 void dead_letter(pqxx::transaction_base& w, const std::string& topic, const std::string& code,
                  const std::string& detail, const std::string& payload) {
@@ -198,34 +263,70 @@ BatchResult PostgresWriter::write(const std::vector<ReceivedMessage>& batch) {
   try {
     ensure_partitions(batch);
     std::vector<const TrialRow*> trials;
-    // Upserting one key twice in a statement is an error: the last document wins.
-    std::map<std::pair<std::string, std::string>, const CellDocument*> documents;
-    std::vector<const ReceivedMessage*> bad;
+    // Upserting one key twice in a statement is an error: one document per
+    // cell and kind (of oee the newest, by to_utc; else the last), and one
+    // period per key, from the newest document that has it. Every oee
+    // document gives its periods: a batch may span midnight (a backlog).
+    std::map<std::pair<std::string, std::string>, const ReceivedMessage*> documents;
+    std::map<std::tuple<std::string, std::string, UtcMs>,
+             std::pair<const CellDocument*, const OeePeriod*>>
+        periods;
+    std::vector<const ReceivedMessage*> document_messages, partial, bad;
+    auto newer = [](const CellDocument& a, const CellDocument& than) {
+      return !a.oee || !than.oee || a.oee->to >= than.oee->to;
+    };
     for (const auto& m : batch) {
-      if (const auto* t = std::get_if<TrialRow>(&m.parsed))
+      if (const auto* t = std::get_if<TrialRow>(&m.parsed)) {
         trials.push_back(t);
-      else if (const auto* d = std::get_if<CellDocument>(&m.parsed))
-        documents[{d->cell.path(), d->topic_kind}] = d;
-      else
+      } else if (const auto* d = std::get_if<CellDocument>(&m.parsed)) {
+        document_messages.push_back(&m);
+        const ReceivedMessage*& held = documents[{d->cell.path(), d->topic_kind}];
+        if (held == nullptr || newer(*d, std::get<CellDocument>(held->parsed))) held = &m;
+        if (!d->oee) continue;
+        if (!d->oee->skipped.empty()) partial.push_back(&m);
+        for (const OeePeriod& p : d->oee->periods) {
+          auto& kept = periods[{d->cell.path(), d->oee->group_by, p.from}];
+          if (kept.first == nullptr || newer(*d, *kept.first)) kept = {d, &p};
+        }
+      } else {
         bad.push_back(&m);
+      }
     }
+    // The documents and their periods, in one statement each, so that they
+    // commit together: the stored document and the history never disagree.
     auto write_documents = [&](pqxx::transaction_base& w) {
       if (documents.empty()) return;
       std::string sql =
-          "INSERT INTO plant_cell_documents (cell, kind, site, area, line, document) VALUES ";
+          "INSERT INTO plant_cell_documents (cell, kind, site, area, line, document, "
+          "computed_utc) VALUES ";
       bool first = true;
-      for (const auto& [key, d] : documents) {
+      for (const auto& [key, m] : documents) {
+        const auto& d = std::get<CellDocument>(m->parsed);
         sql += (first ? "(" : ",(") + w.quote(key.first) + "," + w.quote(key.second) + "," +
-               w.quote(d->cell.site) + "," + w.quote(d->cell.area) + "," + w.quote(d->cell.line) +
-               "," + w.quote(d->document_json) + "::jsonb)";
+               w.quote(d.cell.site) + "," + w.quote(d.cell.area) + "," + w.quote(d.cell.line) +
+               "," + w.quote(d.document_json) + "::jsonb," +
+               (d.oee ? w.quote(format_utc(d.oee->to)) + "::timestamptz" : "NULL") + ")";
         first = false;
       }
+      // A replayed or late oee document (a retained one redelivered at a
+      // reconnect, two sinks out of order) never replaces a newer one.
       sql +=
           " ON CONFLICT (cell, kind) DO UPDATE SET document = EXCLUDED.document, "
           "received_utc = EXCLUDED.received_utc, site = EXCLUDED.site, area = EXCLUDED.area, "
-          "line = EXCLUDED.line";
+          "line = EXCLUDED.line, computed_utc = EXCLUDED.computed_utc "
+          "WHERE plant_cell_documents.computed_utc IS NULL OR EXCLUDED.computed_utc IS NULL "
+          "OR plant_cell_documents.computed_utc <= EXCLUDED.computed_utc";
       w.exec(sql);
       result.documents = static_cast<long>(documents.size());
+      if (periods.empty()) return;
+      sql = kPeriodInsert;
+      first = true;
+      for (const auto& [key, kept] : periods) {
+        sql += (first ? "" : ",") + period_values(w, *kept.first, *kept.second);
+        first = false;
+      }
+      sql += kPeriodConflict;
+      w.exec(sql);
     };
     auto write_bad = [&](pqxx::transaction_base& w) {
       for (const ReceivedMessage* m : bad) {
@@ -233,6 +334,18 @@ BatchResult PostgresWriter::write(const std::vector<ReceivedMessage>& batch) {
         dead_letter(w, m->topic, b.code, b.detail, m->payload);
       }
       result.dead_letters += static_cast<long>(bad.size());
+    };
+    // An oee document stored without some of its groups: the groups left
+    // out are a dead letter of their own, with the whole document.
+    auto write_partial = [&](pqxx::transaction_base& w) {
+      for (const ReceivedMessage* m : partial) {
+        const auto& skipped = std::get<CellDocument>(m->parsed).oee->skipped;
+        dead_letter(w, m->topic, "field",
+                    "the oee document is stored without " + std::to_string(skipped.size()) +
+                        " malformed group(s); the first, " + skipped.front(),
+                    m->payload);
+      }
+      result.dead_letters += static_cast<long>(partial.size());
     };
     try {
       pqxx::work w(*connection_);
@@ -245,6 +358,7 @@ BatchResult PostgresWriter::write(const std::vector<ReceivedMessage>& batch) {
         result.inserted = static_cast<long>(w.exec(sql).size());
       }
       write_documents(w);
+      write_partial(w);
       write_bad(w);
       w.commit();
       result.duplicates = static_cast<long>(trials.size()) - result.inserted;
@@ -278,6 +392,7 @@ BatchResult PostgresWriter::write(const std::vector<ReceivedMessage>& batch) {
         ++result.dead_letters;
       }
     }
+    bool documents_stored = true;
     try {
       pqxx::subtransaction docs(w);
       write_documents(docs);
@@ -285,12 +400,13 @@ BatchResult PostgresWriter::write(const std::vector<ReceivedMessage>& batch) {
     } catch (const pqxx::broken_connection&) {
       throw;
     } catch (const pqxx::sql_error& e) {
+      documents_stored = false;
       result.documents = 0;
-      for (const auto& [key, d] : documents)
-        dead_letter(w, "pickcell/" + key.first + "/" + key.second, "database",
-                    "refused, SQLSTATE " + e.sqlstate(), d->document_json);
-      result.dead_letters += static_cast<long>(documents.size());
+      for (const ReceivedMessage* m : document_messages)
+        dead_letter(w, m->topic, "database", "refused, SQLSTATE " + e.sqlstate(), m->payload);
+      result.dead_letters += static_cast<long>(document_messages.size());
     }
+    if (documents_stored) write_partial(w);
     write_bad(w);
     w.commit();
     return result;

@@ -7,6 +7,8 @@
 #include <string>
 #include <variant>
 
+#include "pickcell/server/plant_sink/oee_document.hpp"
+
 namespace pickcell::plant {
 
 /// The cell a topic names: pickcell/<site>/<area>/<line>/<cell>/...
@@ -32,11 +34,12 @@ struct TrialRow {
 };
 
 /// A cell's retained oee or state message, kept as it came (its shape is the
-/// publisher's).
+/// publisher's); an oee document also checked, for its periods and its time.
 struct CellDocument {
   CellPath cell;
-  std::string topic_kind;     ///< "oee" or "state"
-  std::string document_json;  ///< JSON (a bare state word becomes a JSON string)
+  std::string topic_kind;          ///< "oee" or "state"
+  std::string document_json;       ///< JSON (a bare state word becomes a JSON string)
+  std::optional<OeeDocument> oee;  ///< an oee document's periods (always there for "oee")
 };
 
 /// Why a message was dropped: a short code for the metric label and the dead
