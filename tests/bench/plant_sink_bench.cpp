@@ -8,7 +8,7 @@
 //
 //   plant_sink_bench [--cells 50] [--trials 20000] [--sinks 2] [--batch 200]
 //                    [--rate 0 (as fast as they can; or trials/s over all cells)]
-//                    [--fast-db (fsync off)]
+//                    [--fast-db (fsync off)] [--spool-sync normal|full]
 
 #include <mqtt/async_client.h>
 #include <spdlog/spdlog.h>
@@ -42,6 +42,7 @@ struct Args {
   int batch = 200;
   double rate = 0;  ///< trials/s over all cells; 0: as fast as they can
   bool fast_db = false;
+  std::string spool_sync = "normal";  ///< the sinks' spool: normal or full (an fsync per record)
 };
 
 std::string cell_path(int k) {
@@ -103,6 +104,9 @@ int main(int argc, char** argv) {
   pickcell::bench::add_sink_flags(app, a.sinks, a.batch, a.fast_db);
   app.add_option("--rate", a.rate, "trials/s over all cells; 0: as fast as they can")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--spool-sync", a.spool_sync, "the sinks' spool durability")
+      ->check(CLI::IsMember({"normal", "full"}))
+      ->capture_default_str();
   if (const auto exit_code = pickcell::bench::parse_flags(app, argc, argv)) return *exit_code;
   a.trials = a.trials / a.cells * a.cells;
   const long per_cell = a.trials / a.cells;
@@ -121,9 +125,9 @@ int main(int argc, char** argv) {
   pickcell::test::PostgresServer postgres(dir / "pg", /*durable=*/!a.fast_db);
   pickcell::test::MosquittoBroker broker(dir / "broker");
   std::printf(
-      "plant_sink_bench: %d cells x %ld trials = %ld records, %d sink(s), batch %d, %s, "
-      "PostgreSQL %s\n",
-      a.cells, per_cell, a.trials, a.sinks, a.batch,
+      "plant_sink_bench: %d cells x %ld trials = %ld records, %d sink(s), batch %d, spool %s, "
+      "%s, PostgreSQL %s\n",
+      a.cells, per_cell, a.trials, a.sinks, a.batch, a.spool_sync.c_str(),
       a.rate > 0 ? ("paced at " + std::to_string(static_cast<long>(a.rate)) + " trials/s").c_str()
                  : "cells as fast as they can",
       a.fast_db ? "fsync off" : "durable (fsync, synchronous_commit on)");
@@ -178,6 +182,7 @@ int main(int argc, char** argv) {
     o.metrics_port = -1;
     o.batch = a.batch;
     o.queue = std::max(2000, 4 * a.batch);
+    o.spool_sync = *pickcell::plant::spool_sync_from(a.spool_sync);
     pickcell::plant::validate_sink_options(o);
     sinks.push_back(std::make_unique<pickcell::plant::PlantSink>(o, hook));
   }

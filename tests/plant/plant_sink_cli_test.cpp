@@ -37,6 +37,19 @@ TEST_F(PlantSinkCli, BadFlagsExit2WithTheReason) {
        "--mqtt-ca needs an ssl://"},
       {"--mqtt ssl://broker:8883 --mqtt-ca /nonexistent.pem --postgres 'host=db'",
        "cannot be read"},
+      {"--mqtt tcp://broker:1883 --postgres 'host=db' --queue 0", "--queue must be 1 to 1000000"},
+      {"--mqtt tcp://broker:1883 --postgres 'host=db' --queue 1000001",
+       "--queue must be 1 to 1000000"},
+      {"--mqtt tcp://broker:1883 --postgres 'host=db' --queue 100", "queue must hold at least"},
+      {"--mqtt tcp://broker:1883 --postgres 'host=db' --queue lots", "queue"},
+      {"--mqtt tcp://broker:1883 --postgres 'host=db' --linger-ms -1",
+       "--linger-ms must be 0 to 10000"},
+      {"--mqtt tcp://broker:1883 --postgres 'host=db' --linger-ms 10001",
+       "--linger-ms must be 0 to 10000"},
+      {"--mqtt tcp://broker:1883 --postgres 'host=db' --spool-sync fast",
+       "--spool-sync must be normal or full"},
+      {"--mqtt tcp://broker:1883 --postgres 'host=db' --spool-sync FULL",
+       "--spool-sync must be normal or full"},
   };
   for (const Case& c : cases) {
     const auto run = test::run_cli("plant-sink " + c.args);
@@ -64,6 +77,17 @@ TEST_F(PlantSinkCli, BadConfigFileExit2AndFlagsWinOverIt) {
     EXPECT_EQ(test::run_cli("plant-sink --config " + file("broken.json").string()).exit_code, 2);
   }
   EXPECT_EQ(test::run_cli("plant-sink --config " + file("none.json").string()).exit_code, 2);
+  for (const auto& [key_value, says] : std::vector<std::pair<std::string, std::string>>{
+           {R"("spool_sync": "fast")", "spool_sync must be \"normal\" or \"full\""},
+           {R"("spool_sync": 1)", "spool_sync must be a string"},
+           {R"("queue": 0)", "queue = 0 is out of range"},
+           {R"("linger_ms": 10001)", "linger_ms = 10001 is out of range"}}) {
+    std::ofstream(file("key.json"))
+        << R"({"mqtt": "tcp://b:1883", "postgres": "host=db", )" << key_value << "}";
+    const auto run = test::run_cli("plant-sink --config " + file("key.json").string());
+    EXPECT_EQ(run.exit_code, 2) << key_value;
+    EXPECT_THAT(run.output, HasSubstr(says)) << key_value;
+  }
   // The file's bad URI is overridden by the flag; the flag's bad batch is not in the file.
   std::ofstream(file("bad_uri.json")) << R"({"mqtt": "nonsense", "postgres": "host=db"})";
   const auto run = test::run_cli("plant-sink --config " + file("bad_uri.json").string() +
@@ -98,6 +122,32 @@ TEST_F(PlantSinkCli, UnreachableBrokerAndDatabaseAreNamedAndRetriedUntilSigint) 
   EXPECT_GE(count("unreachable (no broker answers there)"), 2);
   EXPECT_LE(count("unreachable (no broker answers there)"), 12);
   EXPECT_FALSE(std::filesystem::exists(file("cli.spool")));  // empty: removed at the stop
+}
+
+// --queue, --linger-ms and --spool-sync win over the file: its queue of 10
+// is under a batch (exit 2) until --queue replaces it, and the spool's
+// synchronous level, read back from SQLite, is the flag's.
+TEST_F(PlantSinkCli, QueueLingerAndSpoolSyncFlagsWinOverTheFile) {
+  const unsigned short port = test::free_loopback_port();
+  std::ofstream(file("sink.json"))
+      << R"({"mqtt": "tcp://127.0.0.1:)" << port << R"(", "postgres": "host=127.0.0.1 port=1", )"
+      << R"("metrics_port": -1, "queue": 10, "linger_ms": 50, )"
+      << R"("spool_sync": "normal", "spool": ")" << file("s.spool").string() << R"("})";
+  const std::string config = "plant-sink --config " + file("sink.json").string();
+  const auto small = test::run_cli(config, "timeout 20 ");
+  EXPECT_EQ(small.exit_code, 2) << small.output;
+  EXPECT_THAT(small.output, HasSubstr("queue must hold at least one batch"));
+  const auto file_only =
+      test::run_cli(config + " --queue 500", "timeout --preserve-status -s INT 1 ");
+  EXPECT_EQ(file_only.exit_code, 0) << file_only.output;
+  EXPECT_THAT(file_only.output, HasSubstr("synchronous=NORMAL"));
+  const auto flags = test::run_cli(config + " --queue 500 --spool-sync full --linger-ms 10000",
+                                   "timeout --preserve-status -s INT 1 ");
+  EXPECT_EQ(flags.exit_code, 0) << flags.output;
+  EXPECT_THAT(flags.output, HasSubstr("spool " + file("s.spool").string() + ", synchronous=FULL"));
+  const auto bad = test::run_cli(config + " --queue 500 --linger-ms 10001", "timeout 20 ");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_THAT(bad.output, HasSubstr("--linger-ms must be 0 to 10000"));
 }
 
 // The spool is opened before anything connects: a path it cannot use is an

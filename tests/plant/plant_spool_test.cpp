@@ -95,6 +95,24 @@ TEST_F(PlantSpool, KeepsRecordsInOrderByteForByteUntilRemoved) {
   EXPECT_EQ(again.size(), 0);
 }
 
+// The durability asked for is the one SQLite has in force (PRAGMA
+// synchronous is per connection: read back on the spool's own).
+TEST_F(PlantSpool, SpoolSyncFullIsInForceAndNormalIsTheDefault) {
+  {
+    Spool normal(file("normal.spool"));
+    EXPECT_EQ(normal.synchronous(), "NORMAL");
+  }
+  Spool full(file("full.spool"), plant::SpoolSync::kFull);
+  EXPECT_EQ(full.synchronous(), "FULL");
+  full.append("t", "p", 1);  // and it still stores
+  EXPECT_EQ(full.front(1).at(0).payload, "p");
+  full.remove_through(full.front(1).back().id);
+  EXPECT_EQ(plant::spool_sync_from("full"), plant::SpoolSync::kFull);
+  EXPECT_EQ(plant::spool_sync_from("normal"), plant::SpoolSync::kNormal);
+  EXPECT_FALSE(plant::spool_sync_from("FULL").has_value());
+  EXPECT_FALSE(plant::spool_sync_from("").has_value());
+}
+
 TEST_F(PlantSpool, AnEmptySpoolLeavesNoFileBehind) {
   { Spool spool(file("empty.spool")); }
   EXPECT_FALSE(std::filesystem::exists(file("empty.spool")));

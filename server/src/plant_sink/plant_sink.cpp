@@ -58,7 +58,10 @@ std::string broker_failure(const mqtt::exception& e, const std::string& tls_text
 
 PlantSink::PlantSink(SinkOptions options, CommitHook on_commit)
     : options_(std::move(options)), on_commit_(std::move(on_commit)) {
-  spool_ = std::make_unique<Spool>(options_.spool);
+  spool_ = std::make_unique<Spool>(options_.spool, options_.spool_sync);
+  // What SQLite has in force, read back: the durability the operator asked for.
+  spdlog::info("plant-sink: spool {}, synchronous={}", printable(options_.spool.string(), 256),
+               spool_->synchronous());
   if (const long held = spool_->size(); held > 0)
     spdlog::info("plant-sink: spool {} holds {} record(s) received before; storing them first",
                  printable(options_.spool.string(), 256), held);

@@ -19,6 +19,8 @@ namespace {
 struct PlantSinkFlags {
   std::string config;
   plant::SinkOptions options;
+  long long linger_ms = 0;  ///< SinkOptions::linger, as the flag gives it
+  std::string spool_sync;   ///< normal | full
 };
 
 int run_plant_sink(const PlantSinkFlags& flags, CLI::App& command) {
@@ -42,6 +44,13 @@ int run_plant_sink(const PlantSinkFlags& flags, CLI::App& command) {
     if (command.count("--metrics-port")) options.metrics_port = f.metrics_port;
     if (command.count("--batch")) options.batch = f.batch;
     if (command.count("--spool")) options.spool = f.spool;
+    if (command.count("--queue")) options.queue = f.queue;
+    if (command.count("--linger-ms")) options.linger = std::chrono::milliseconds(flags.linger_ms);
+    if (command.count("--spool-sync")) {
+      const auto sync = plant::spool_sync_from(flags.spool_sync);
+      if (!sync) throw InvalidInput("--spool-sync must be normal or full", "spool_sync");
+      options.spool_sync = *sync;
+    }
     plant::validate_sink_options(options);
   } catch (const pickcell::Error& e) {
     std::cerr << "pickcell plant-sink: " << e.what() << "\n";
@@ -91,6 +100,20 @@ CommandRunner add_plant_sink_command(CLI::App& app) {
   command->add_option("--metrics-port", o.metrics_port, "0: any free port, -1: no /metrics")
       ->capture_default_str();
   command->add_option("--batch", o.batch, "records per transaction at most")->capture_default_str();
+  command
+      ->add_option("--queue", o.queue,
+                   "records received and not yet committed, at most, before the broker waits")
+      ->capture_default_str();
+  flags->linger_ms = o.linger.count();
+  command
+      ->add_option("--linger-ms", flags->linger_ms,
+                   "longest a received record waits for its batch to fill")
+      ->capture_default_str();
+  command
+      ->add_option("--spool-sync", flags->spool_sync,
+                   "normal: an append survives the sink being killed; full: also a power cut "
+                   "(an fsync per record)")
+      ->default_str("normal");
   command->add_option("--spool", o.spool,
                       "SQLite file holding what was received until it is committed (default "
                       "CLIENT_ID.BROKER_HOST.BROKER_PORT.spool in $STATE_DIRECTORY or the working "

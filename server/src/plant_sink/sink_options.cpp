@@ -70,13 +70,17 @@ void apply_sink_config_file(const std::filesystem::path& path, SinkOptions& opti
       options.queue = static_cast<int>(integer_key(value, key, 1, 1000000));
     else if (key == "spool")
       options.spool = string_key(value, key);
-    else if (key == "session_expiry_s")
+    else if (key == "spool_sync") {
+      const auto sync = spool_sync_from(string_key(value, key));
+      if (!sync) throw InvalidInput("spool_sync must be \"normal\" or \"full\"", key);
+      options.spool_sync = *sync;
+    } else if (key == "session_expiry_s")
       options.session_expiry = std::chrono::seconds(integer_key(value, key, 0, 4294967295LL));
     else
       throw InvalidInput(
           path.string() + ": unknown key \"" + printable(key, 64) +
               "\"; known: mqtt, mqtt_ca_file, postgres, group, client_id, metrics_host, "
-              "metrics_port, batch, linger_ms, queue, session_expiry_s, spool",
+              "metrics_port, batch, linger_ms, queue, session_expiry_s, spool, spool_sync",
           key);
   }
 }
@@ -122,6 +126,11 @@ void validate_sink_options(SinkOptions& options) {
     throw InvalidInput("--group must be 1 to 64 of A-Z a-z 0-9 _ -", "group");
   if (options.batch < 1 || options.batch > 10000)
     throw InvalidInput("--batch must be 1 to 10000", "batch");
+  // The config file's ranges (apply_sink_config_file), for the flags.
+  if (options.queue < 1 || options.queue > 1000000)
+    throw InvalidInput("--queue must be 1 to 1000000", "queue");
+  if (options.linger.count() < 0 || options.linger.count() > 10000)
+    throw InvalidInput("--linger-ms must be 0 to 10000", "linger_ms");
   if (options.queue < options.batch)
     throw InvalidInput("queue must hold at least one batch", "queue");
   if (options.metrics_port < -1 || options.metrics_port > 65535)

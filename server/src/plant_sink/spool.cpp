@@ -20,6 +20,14 @@ constexpr int kApplicationId = 0x70636b73;
 
 }  // namespace
 
+std::optional<SpoolSync> spool_sync_from(std::string_view text) {
+  if (text == "normal") return SpoolSync::kNormal;
+  if (text == "full") return SpoolSync::kFull;
+  return std::nullopt;
+}
+
+const char* to_string(SpoolSync sync) { return sync == SpoolSync::kFull ? "full" : "normal"; }
+
 void Spool::fail(const std::string& doing, int rc) const {
   std::string why;
   switch (rc & 0xff) {
@@ -58,7 +66,7 @@ void Spool::exec(const char* sql) {
   if (rc != SQLITE_OK) fail("opening", rc);
 }
 
-Spool::Spool(std::filesystem::path path) : path_(std::move(path)) {
+Spool::Spool(std::filesystem::path path, SpoolSync sync) : path_(std::move(path)) {
   std::error_code ec;
   if (std::filesystem::is_directory(path_, ec))
     throw IoError("spool " + printable(path_.string(), 256) +
@@ -101,10 +109,10 @@ Spool::Spool(std::filesystem::path path) : path_(std::move(path)) {
                     ": is not a plant-sink spool (another program's SQLite file); not touched");
     // Only now anything is written. WAL + NORMAL: a commit is a write into
     // the WAL, no fsync, so it survives the process being killed (the kernel
-    // has it) at one write per record; FULL would fsync per record on
-    // paho's thread (db/PLANT.md weighs the two).
+    // has it) at one write per record; FULL fsyncs per record on paho's
+    // thread, for a host that may lose power (db/PLANT.md weighs the two).
     exec("PRAGMA journal_mode=WAL");
-    exec("PRAGMA synchronous=NORMAL");
+    exec(sync == SpoolSync::kFull ? "PRAGMA synchronous=FULL" : "PRAGMA synchronous=NORMAL");
     // The first write takes the exclusive lock (or fails busy here).
     exec("BEGIN IMMEDIATE");
     exec(("PRAGMA application_id=" + std::to_string(kApplicationId)).c_str());
@@ -199,6 +207,29 @@ std::int64_t Spool::oldest_received_unix_ms() {
   sqlite3_reset(oldest_);
   if (rc != SQLITE_ROW && rc != SQLITE_DONE) fail("reading", rc);
   return at;
+}
+
+std::string Spool::synchronous() {
+  std::lock_guard lock(mutex_);
+  sqlite3_stmt* s = nullptr;
+  int rc = sqlite3_prepare_v2(db_, "PRAGMA synchronous", -1, &s, nullptr);
+  if (rc != SQLITE_OK) fail("reading", rc);
+  rc = sqlite3_step(s);
+  const int level = rc == SQLITE_ROW ? sqlite3_column_int(s, 0) : -1;
+  sqlite3_finalize(s);
+  if (rc != SQLITE_ROW) fail("reading", rc);
+  switch (level) {
+    case 0:
+      return "OFF";
+    case 1:
+      return "NORMAL";
+    case 2:
+      return "FULL";
+    case 3:
+      return "EXTRA";
+    default:
+      return std::to_string(level);
+  }
 }
 
 long Spool::size() const {

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <string>
 
+#include "pickcell/server/plant_sink/spool.hpp"
+
 namespace pickcell::plant {
 
 /// The sink's settings. `validate_sink_options` checks them all at once.
@@ -30,6 +32,8 @@ struct SinkOptions {
   /// the records of (and so two sinks with one client id for two brokers, or
   /// two test runs side by side, never share one).
   std::filesystem::path spool;
+  /// The spool's durability (SpoolSync: normal, or full for an fsync per record).
+  SpoolSync spool_sync = SpoolSync::kNormal;
   std::chrono::seconds session_expiry{24 *
                                       3600};     ///< how long the broker keeps a gone sink's share
   std::chrono::milliseconds backoff_min{200};    ///< reconnection: first wait, doubling
@@ -38,7 +42,7 @@ struct SinkOptions {
 
 /// Reads a JSON config file into `options`: keys mqtt, mqtt_ca_file, postgres, group,
 /// client_id, metrics_host, metrics_port, batch, linger_ms, queue,
-/// session_expiry_s, spool. Throws InvalidInput (unknown key, wrong type, not JSON)
+/// session_expiry_s, spool, spool_sync. Throws InvalidInput (unknown key, wrong type, not JSON)
 /// or IoError (unreadable).
 void apply_sink_config_file(const std::filesystem::path& path, SinkOptions& options);
 
