@@ -77,6 +77,7 @@ add_library(pickcell_server
   src/plant/oee_report.cpp
   src/plant/plant_config.cpp
   src/plant/sim_plant.cpp
+  src/plant/tls_failure.cpp
   src/json_file.cpp
   src/recipe_file.cpp
   src/server_config.cpp

@@ -234,7 +234,8 @@ pickcell_pcb_test(pcb_calibration_tests drivers/pcb/pcb_calibration_test.cpp)
 # started and stopped by the fixtures in tests/plant/.
 pickcell_test(plant_sink_tests plant/plant_sink_test.cpp plant/plant_sink_cli_test.cpp
                                plant/plant_message_test.cpp plant/sim_plant_test.cpp
-                               plant/plant_spool_test.cpp plant/plant_sink_oee_test.cpp)
+                               plant/plant_spool_test.cpp plant/plant_sink_oee_test.cpp
+                               plant/plant_sink_tls_failure_test.cpp)
 target_link_libraries(plant_sink_tests PRIVATE pickcell_plant_sink)
 add_dependencies(plant_sink_tests pickcell)
 # Many cells and two sinks at a broker start (issue 14: nothing acknowledged is lost).

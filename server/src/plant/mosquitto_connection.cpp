@@ -7,6 +7,7 @@
 #include <mutex>
 
 #include "pickcell/core/errors.hpp"
+#include "pickcell/server/plant/tls_failure.hpp"
 
 namespace pickcell::server {
 
@@ -41,15 +42,15 @@ std::string connack_failure(int rc) {
 /// What a TLS failure means, in words (the library's own text goes to the
 /// log only).
 std::string tls_failure(const std::string& library_text) {
-  if (library_text.find("certificate verify failed") != std::string::npos ||
-      library_text.find("unable to get") != std::string::npos ||
-      library_text.find("host name verification failed") != std::string::npos) {
-    return "the TLS handshake failed: the broker's certificate is not trusted (it is not signed "
-           "by the CA in ca_file, or not issued for this host)";
+  switch (classify_tls_failure(library_text)) {
+    case TlsFailure::kUntrusted:
+      return "the TLS handshake failed: the broker's certificate is not trusted (it is not "
+             "signed by the CA in ca_file, or not issued for this host)";
+    case TlsFailure::kNotTls:
+      return "the TLS handshake failed: the broker does not speak TLS on that port";
+    case TlsFailure::kOther:
+      break;
   }
-  if (library_text.find("wrong version number") != std::string::npos ||
-      library_text.find("packet length too long") != std::string::npos)
-    return "the TLS handshake failed: the broker does not speak TLS on that port";
   return "the TLS handshake failed";
 }
 

@@ -10,6 +10,7 @@
 
 #include "pickcell/core/errors.hpp"
 #include "pickcell/core/text_input.hpp"
+#include "pickcell/server/plant/tls_failure.hpp"
 #include "pickcell/server/plant_sink/metrics_listener.hpp"
 
 namespace pickcell::plant {
@@ -36,11 +37,18 @@ std::string seconds_text(std::chrono::milliseconds d) {
 // paho's codes in words an operator can act on; `tls_text` is OpenSSL's
 // (for the log only).
 std::string broker_failure(const mqtt::exception& e, const std::string& tls_text) {
-  if (tls_text.find("certificate verify failed") != std::string::npos ||
-      tls_text.find("unable to get") != std::string::npos)
-    return "failed the TLS handshake: its certificate is not trusted (not signed by the CA of "
-           "--mqtt-ca, or not issued for this host)";
-  if (!tls_text.empty()) return "failed the TLS handshake";
+  if (!tls_text.empty()) {
+    switch (server::classify_tls_failure(tls_text)) {
+      case server::TlsFailure::kUntrusted:
+        return "failed the TLS handshake: its certificate is not trusted (not signed by the CA "
+               "of --mqtt-ca, or not issued for this host)";
+      case server::TlsFailure::kNotTls:
+        return "failed the TLS handshake: the broker does not speak TLS on that port";
+      case server::TlsFailure::kOther:
+        break;
+    }
+    return "failed the TLS handshake";
+  }
   const int reason = e.get_reason_code();
   if (reason == mqtt::ReasonCode::BAD_USER_NAME_OR_PASSWORD ||
       reason == mqtt::ReasonCode::NOT_AUTHORIZED || e.get_return_code() == 4 ||

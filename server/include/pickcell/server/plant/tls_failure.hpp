@@ -1,0 +1,21 @@
+#pragma once
+// What a TLS library's failure text means, for the plant's two MQTT clients
+// (the cell's publisher on libmosquitto, the sink on paho; both OpenSSL
+// underneath). The library's own text goes to the debug log only; each
+// client words the kind for its own settings (ca_file, --mqtt-ca).
+
+#include <string_view>
+
+namespace pickcell::server {
+
+/// Why a TLS handshake failed, as far as an operator can act on it.
+enum class TlsFailure {
+  kUntrusted,  ///< the broker's certificate: not signed by the CA given, or not for this host
+  kNotTls,     ///< the broker does not speak TLS on that port
+  kOther,      ///< anything else the library said
+};
+
+/// Classifies OpenSSL's text, as the client library passed it on.
+TlsFailure classify_tls_failure(std::string_view library_text);
+
+}  // namespace pickcell::server
