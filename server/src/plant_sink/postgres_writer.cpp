@@ -292,8 +292,8 @@ BatchResult PostgresWriter::write(const std::vector<ReceivedMessage>& batch) {
         bad.push_back(&m);
       }
     }
-    // The documents and their periods, in one statement each, so that they
-    // commit together: the stored document and the history never disagree.
+    // The documents and their periods (one statement each) in the batch's
+    // transaction: the stored document and the history commit together.
     auto write_documents = [&](pqxx::transaction_base& w) {
       if (documents.empty()) return;
       std::string sql =
