@@ -77,6 +77,7 @@ add_library(pickcell_server
   src/plant/oee_report.cpp
   src/plant/plant_config.cpp
   src/plant/sim_plant.cpp
+  src/plant/tls_failure.cpp
   src/json_file.cpp
   src/recipe_file.cpp
   src/server_config.cpp
@@ -108,6 +109,7 @@ pkg_check_modules(PQXX REQUIRED IMPORTED_TARGET libpqxx)
 pkg_check_modules(PQ REQUIRED IMPORTED_TARGET libpq)  # PQconninfoParse checks --postgres
 add_library(pickcell_plant_sink
   src/plant_sink/metrics_listener.cpp
+  src/plant_sink/oee_document.cpp
   src/plant_sink/plant_message.cpp
   src/plant_sink/plant_sink.cpp
   src/plant_sink/plant_sink_command.cpp
