@@ -77,7 +77,8 @@ std::optional<int> optional_int(const json& record, const char* key, int low, in
   return static_cast<int>(it->get<long long>());
 }
 
-TrialRow trial_row(const CellPath& cell, std::int64_t trial_id, const json& record) {
+TrialRow trial_row(const CellPath& cell, std::int64_t trial_id, const json& record,
+                   const std::string& payload) {
   if (!record.is_object()) throw InvalidInput("the record is not a JSON object");
   TrialRow row;
   row.cell = cell;
@@ -111,7 +112,11 @@ TrialRow trial_row(const CellPath& cell, std::int64_t trial_id, const json& reco
   }
   row.attempts = optional_int(record, "attempts", 0, 1000);
   row.jumps = optional_int(record, "jumps", 0, 100000);
-  row.record_json = record.dump();
+  // The payload as it came, now known to be one JSON object without NULs:
+  // serialising the parsed record again cost as much as parsing it. Both
+  // read RFC 8259 JSON; a row jsonb still refused would fail its batch, be
+  // retried alone and become a dead letter (postgres_writer).
+  row.record_json = payload;
   return row;
 }
 
@@ -167,7 +172,7 @@ PlantMessage parse_plant_message(const std::string& topic, const std::string& pa
   }
   if (has_nul(record)) return BadMessage{"json", "a string holds a NUL character"};
   try {
-    return trial_row(cell, trial_id, record);
+    return trial_row(cell, trial_id, record, payload);
   } catch (const InvalidInput& e) {
     return BadMessage{"field", e.what()};
   } catch (const json::exception&) {

@@ -30,7 +30,7 @@ struct TrialRow {
   std::string reason;
   std::optional<double> duration_s;
   std::optional<int> attempts, jumps;
-  std::string record_json;  ///< the whole payload, re-serialised, for the JSONB column
+  std::string record_json;  ///< the whole payload as it came, for the JSONB column
 };
 
 /// A cell's retained oee or state message, kept as it came (its shape is the
