@@ -170,6 +170,28 @@ TEST_F(PlantSinkTest, RecordsReachPostgresOnceAndDuplicatesStayOne) {
   EXPECT_EQ(http_get(sink.metrics_port(), "/other").substr(0, 4), "404\n");
 }
 
+// A record as big as a meat trial's (its cloud preview) is stored compressed
+// with lz4, the sink's session setting, and reads back whole.
+TEST_F(PlantSinkTest, BigRecordsAreStoredCompressedWithLz4) {
+  plant::PlantSink sink(options());
+  ASSERT_TRUE(eventually([&] { return connected(sink); }, 10s));
+  test::TrialPublisher publisher(broker_->uri());
+  auto big = test::trial_record(1);
+  nlohmann::json preview = nlohmann::json::array();
+  for (int i = 0; i < 600; ++i) preview.push_back({0.001 * i, -0.002 * i, 0.05});
+  big["cloud_preview_m"] = preview;
+  publisher.publish(test::trial_topic("s/a/l/big", 1), big.dump());
+  publisher.wait_all();
+  ASSERT_TRUE(eventually([&] { return sink.stats().inserted == 1; }, 10s)) << sink.metrics_text();
+  pqxx::connection c(postgres_->conninfo(database_));
+  pqxx::nontransaction w(c);
+  const auto row = w.exec1(
+      "SELECT pg_column_compression(record), jsonb_array_length(record->'cloud_preview_m') "
+      "FROM plant_trials WHERE cell = 's/a/l/big'");
+  EXPECT_EQ(row[0].as<std::string>(), "lz4");
+  EXPECT_EQ(row[1].as<int>(), 600);
+}
+
 TEST_F(PlantSinkTest, TableIPerCellAndMonthHasTheCellsWilsonBounds) {
   plant::PlantSink sink(options());
   ASSERT_TRUE(eventually([&] { return connected(sink); }, 10s));

@@ -221,6 +221,14 @@ void PostgresWriter::connect() {
   drop_connection();
   try {
     auto c = std::make_unique<pqxx::connection>(conninfo_);
+    try {
+      // Records over 2 KB are compressed as they are stored; pglz took more
+      // of the database's CPU than parsing them. A server built without lz4
+      // refuses the setting and keeps pglz.
+      pqxx::nontransaction session(*c);
+      session.exec("SET default_toast_compression = 'lz4'");
+    } catch (const pqxx::sql_error&) {
+    }
     pqxx::work w(*c);
     w.exec("SELECT pg_advisory_xact_lock(" + std::to_string(kDdlLock) + ")");
     w.exec(kPlantSchemaSql);
