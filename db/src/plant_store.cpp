@@ -141,6 +141,17 @@ std::vector<OutboxEntry> TrialStore::outbox_pending(int limit, std::int64_t afte
   return out;
 }
 
+std::int64_t TrialStore::data_version() {
+  if (!data_version_) data_version_.emplace(db_, "PRAGMA data_version");
+  // Reset at once: a statement left stepped would hold its read snapshot.
+  struct Reset {
+    SQLite::Statement& s;
+    ~Reset() { s.reset(); }
+  } reset{*data_version_};
+  data_version_->executeStep();
+  return data_version_->getColumn(0).getInt64();
+}
+
 void TrialStore::mark_outbox_sent(const std::vector<std::int64_t>& ids) {
   if (ids.empty()) return;
   guarded("mark the outbox rows sent", [&] {

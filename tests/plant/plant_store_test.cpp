@@ -55,6 +55,24 @@ TEST_F(PlantStoreTest, EveryStoredTrialGetsAnOutboxRowInOrder) {
   EXPECT_EQ(store.outbox_pending(10).front().trial_id, pending[1].trial_id);
 }
 
+// The publisher's connection sees the writer's commits in its data version,
+// and not its own marks (so marking does not make it read the outbox again).
+TEST_F(PlantStoreTest, TheDataVersionChangesWithTheWritersCommitsOnly) {
+  db::TrialStore writer(file("v.db"), db::StoreLimits{0, 100});
+  db::TrialStore publisher(file("v.db"), db::StoreLimits{0, 100});
+  const std::int64_t before = publisher.data_version();
+  EXPECT_EQ(publisher.data_version(), before);
+  ASSERT_EQ(write_trials(writer, 2, test::recipe("belly-flat")), 2);
+  const std::int64_t written = publisher.data_version();
+  EXPECT_NE(written, before);
+  const auto pending = publisher.outbox_pending(10);
+  ASSERT_EQ(pending.size(), 2u);
+  publisher.mark_outbox_sent({pending[0].id});
+  EXPECT_EQ(publisher.data_version(), written);
+  ASSERT_EQ(write_trials(writer, 1, test::recipe("belly-flat")), 1);
+  EXPECT_NE(publisher.data_version(), written);
+}
+
 TEST_F(PlantStoreTest, WithoutABrokerThereIsNoOutbox) {
   db::TrialStore store(file("a.db"));
   ASSERT_EQ(write_trials(store, 2, test::recipe("belly-flat")), 2);

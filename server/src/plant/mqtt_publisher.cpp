@@ -190,6 +190,9 @@ void MqttPublisher::run() {
     std::deque<InFlight> window;
     std::unordered_map<int, InFlight*> by_mid;  // deque elements stay put at the ends
     std::int64_t queued_after = 0;              // the last row in the window
+    // The store's data version when the outbox last read empty: until the
+    // writer commits again there is nothing new to read (-1: read anyway).
+    std::int64_t read_empty_at = -1;
     std::vector<std::int64_t> acked;
     Clock::time_point first_acked{}, pending_counted{};
     std::optional<Clock::time_point> drain_until;
@@ -245,9 +248,11 @@ void MqttPublisher::run() {
           publish("oee", doc.dump(), true);
           oee_at = now;
         }
-        // Fill the window from the outbox, in order.
-        bool outbox_empty = false;
-        while (window.size() < kWindow) {
+        // Fill the window from the outbox, in order. The version is read
+        // before the rows, so a commit between the two is read next turn.
+        const std::int64_t version = store.data_version();
+        bool outbox_empty = version == read_empty_at;
+        while (!outbox_empty && window.size() < kWindow) {
           const int want =
               static_cast<int>(std::min<std::size_t>(kReadBatch, kWindow - window.size()));
           const auto rows = store.outbox_pending(want, queued_after);
@@ -271,6 +276,7 @@ void MqttPublisher::run() {
           }
           if (static_cast<int>(rows.size()) < want) {
             outbox_empty = true;
+            read_empty_at = version;
             break;
           }
         }
@@ -310,6 +316,7 @@ void MqttPublisher::run() {
           window.clear();
           by_mid.clear();
           queued_after = 0;
+          read_empty_at = -1;  // the rows given to nobody are read again
           mark_acked();
           count_pending();
           {

@@ -4,6 +4,7 @@
 // synchronous FULL, foreign keys on; the schema migrates forward at open.
 
 #include <SQLiteCpp/Database.h>
+#include <SQLiteCpp/Statement.h>
 
 #include <cstdint>
 #include <filesystem>
@@ -317,6 +318,10 @@ class TrialStore {
   /// not fsynced (a lost mark only sends the trial again).
   void mark_outbox_sent(const std::vector<std::int64_t>& ids);
   long outbox_pending_count();
+  /// A number that changes whenever another connection (the cell's writer)
+  /// commits to the file, and only then (PRAGMA data_version): the publisher
+  /// reads the outbox again only when it changed, not on every turn of its loop.
+  std::int64_t data_version();
   /// Trials this store wrote without an outbox row because it was full.
   std::int64_t outbox_refused() const { return outbox_refused_; }
 
@@ -330,6 +335,7 @@ class TrialStore {
   auto guarded(const char* what, Write&& write) -> decltype(write());
   std::string path_;
   SQLite::Database db_;
+  std::optional<SQLite::Statement> data_version_;  ///< prepared once: it is asked often
   StoreLimits limits_;
   std::int64_t outbox_refused_ = 0;
 };
