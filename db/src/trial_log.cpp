@@ -188,27 +188,49 @@ void TrialStore::end_cycle(std::int64_t cycle_id, const std::string& reason) {
   });
 }
 
+std::int64_t TrialStore::insert_trial_row(std::int64_t cycle_id, std::int64_t recipe_version_id,
+                                          const Recipe& recipe, std::uint64_t index,
+                                          const std::string& started_utc) {
+  SQLite::Statement insert(
+      db_,
+      "INSERT INTO trials (cycle_id, recipe_version_id, trial_index, recipe_name, "
+      "strategy, product, started_utc, state, kind) VALUES (?, ?, ?, ?, ?, ?, ?, 'running', "
+      "?)");
+  insert.bind(1, cycle_id);
+  insert.bind(2, recipe_version_id);
+  insert.bind(3, static_cast<std::int64_t>(index));
+  insert.bind(4, recipe.name);
+  insert.bind(5, strategy_label(recipe));
+  insert.bind(6, std::string(to_string(recipe.product)));
+  insert.bind(7, started_utc);
+  insert.bind(8, std::string(to_string(recipe.kind())));
+  insert.exec();
+  const std::int64_t id = db_.getLastInsertRowid();
+  if (recipe.kind() == CellKind::kPcb) insert_smart_cup_params(db_, id, recipe.smart_cup);
+  return id;
+}
+
 std::int64_t TrialStore::begin_trial(std::int64_t cycle_id, std::int64_t recipe_version_id,
                                      const Recipe& recipe, std::uint64_t index) {
   return guarded("start the trial", [&] {
-    SQLite::Statement insert(
-        db_,
-        "INSERT INTO trials (cycle_id, recipe_version_id, trial_index, recipe_name, "
-        "strategy, product, started_utc, state, kind) VALUES (?, ?, ?, ?, ?, ?, ?, 'running', "
-        "?)");
-    insert.bind(1, cycle_id);
-    insert.bind(2, recipe_version_id);
-    insert.bind(3, static_cast<std::int64_t>(index));
-    insert.bind(4, recipe.name);
-    insert.bind(5, strategy_label(recipe));
-    insert.bind(6, std::string(to_string(recipe.product)));
-    insert.bind(7, utc_now());
-    insert.bind(8, std::string(to_string(recipe.kind())));
     // One transaction: a crash leaves either no row or the row with its params.
     SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
-    insert.exec();
-    const std::int64_t id = db_.getLastInsertRowid();
-    if (recipe.kind() == CellKind::kPcb) insert_smart_cup_params(db_, id, recipe.smart_cup);
+    const std::int64_t id = insert_trial_row(cycle_id, recipe_version_id, recipe, index, utc_now());
+    transaction.commit();
+    return id;
+  });
+}
+
+std::int64_t TrialStore::store_trial(std::int64_t cycle_id, std::int64_t recipe_version_id,
+                                     const Recipe& recipe, std::uint64_t index,
+                                     const std::string& started_utc, const TrialRecord& record,
+                                     const Classification& verdict,
+                                     const TrialAnalytics& analytics) {
+  return guarded("write the trial", [&] {
+    SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
+    const std::int64_t id =
+        insert_trial_row(cycle_id, recipe_version_id, recipe, index, started_utc);
+    write_completed_trial(id, record, verdict, analytics);
     transaction.commit();
     return id;
   });
@@ -218,80 +240,86 @@ void TrialStore::complete_trial(std::int64_t trial_id, const TrialRecord& record
                                 const Classification& verdict, const TrialAnalytics& analytics) {
   guarded("write the trial", [&] {
     SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
-    SQLite::Statement update(
-        db_,
-        "UPDATE trials SET ended_utc = ?, state = ?, outcome = ?, reason = ?, confidence = ?, "
-        "failed_cup = ?, duration_s = ?, expected_mass_kg = ?, plan_json = ?, "
-        "analytics_json = ?, cloud_preview = ?, plan_time_s = ?, attempts = ?, kind = ?, jumps = ? "
-        "WHERE id = ?");
-    const bool aborted = verdict.outcome == TrialOutcome::kAborted;
-    update.bind(1, utc_now());
-    update.bind(2, aborted ? "aborted" : "completed");
-    update.bind(3, std::string(to_string(verdict.outcome)));
-    update.bind(4, verdict.reason);
-    update.bind(5, verdict.confidence);
-    if (verdict.cup >= 0) {
-      update.bind(6, verdict.cup);
-    } else {
-      update.bind(6);
-    }
-    update.bind(7, record.duration_s());
-    update.bind(8, record.expected_mass_kg);
-    update.bind(9, record.plan ? plan_to_json(*record.plan).dump() : std::string("null"));
-    update.bind(10, analytics_json(analytics).dump());
-    std::vector<float> preview;
-    preview.reserve(record.cloud_preview.size() * 3);
-    for (const Eigen::Vector3f& p : record.cloud_preview)
-      preview.insert(preview.end(), {p.x(), p.y(), p.z()});
-    const std::string preview_blob = encode_f32le(preview);
-    update.bind(11, preview_blob.data(), static_cast<int>(preview_blob.size()));
-    if (record.plan && record.plan->timing.total_ms > 0.0) {
-      update.bind(12, record.plan->timing.total_ms / 1000.0);
-    } else {
-      update.bind(12);
-    }
-    update.bind(13, stored_attempts(record));
-    update.bind(14, std::string(to_string(record.kind)));
-    if (record.smart_cup) {
-      update.bind(15, record.smart_cup->jumps);
-    } else {
-      update.bind(15);
-    }
-    update.bind(16, trial_id);
-    update.exec();
-    if (!aborted) {
-      SQLite::Statement count(
-          db_,
-          "INSERT INTO outcome_counts (day, kind, recipe_name, strategy, product, outcome, "
-          "attempts, n) SELECT substr(started_utc, 1, 10), kind, recipe_name, strategy, "
-          "product, outcome, attempts, 1 FROM trials WHERE id = ? ON CONFLICT (day, kind, "
-          "recipe_name, strategy, product, outcome, attempts) DO UPDATE SET n = n + 1");
-      count.bind(1, trial_id);
-      count.exec();
-    }
-
-    insert_traces(db_, trial_id, split_by_cup(record.vacuum));
-    insert_payload(db_, trial_id, record.payload);
-    // The complete traces replace the chunks written while the trial ran.
-    SQLite::Statement drop_chunks(db_, "DELETE FROM trace_chunks WHERE trial_id = ?");
-    drop_chunks.bind(1, trial_id);
-    drop_chunks.exec();
-    insert_events(db_, trial_id, record.phases);
-    for (const AttemptRecord& a : record.released_attempts) {
-      insert_released_attempt(db_, trial_id, a);
-      insert_events(db_, trial_id, a.phases);
-    }
-    if (record.smart_cup) {
-      write_smart_cup(db_, trial_id, *record.smart_cup);
-    } else {
-      // A trial that ended before its smart-cup part was made (no capture)
-      // keeps the chamber samples it streamed.
-      chamber_chunks_to_trace(db_, trial_id);
-    }
-    if (record.food) write_food(db_, trial_id, *record.food);
-    queue_outbox(trial_id);  // the MQTT outbox's row commits with the trial, or neither does
+    write_completed_trial(trial_id, record, verdict, analytics);
     transaction.commit();
   });
+}
+
+void TrialStore::write_completed_trial(std::int64_t trial_id, const TrialRecord& record,
+                                       const Classification& verdict,
+                                       const TrialAnalytics& analytics) {
+  SQLite::Statement update(
+      db_,
+      "UPDATE trials SET ended_utc = ?, state = ?, outcome = ?, reason = ?, confidence = ?, "
+      "failed_cup = ?, duration_s = ?, expected_mass_kg = ?, plan_json = ?, "
+      "analytics_json = ?, cloud_preview = ?, plan_time_s = ?, attempts = ?, kind = ?, jumps = ? "
+      "WHERE id = ?");
+  const bool aborted = verdict.outcome == TrialOutcome::kAborted;
+  update.bind(1, utc_now());
+  update.bind(2, aborted ? "aborted" : "completed");
+  update.bind(3, std::string(to_string(verdict.outcome)));
+  update.bind(4, verdict.reason);
+  update.bind(5, verdict.confidence);
+  if (verdict.cup >= 0) {
+    update.bind(6, verdict.cup);
+  } else {
+    update.bind(6);
+  }
+  update.bind(7, record.duration_s());
+  update.bind(8, record.expected_mass_kg);
+  update.bind(9, record.plan ? plan_to_json(*record.plan).dump() : std::string("null"));
+  update.bind(10, analytics_json(analytics).dump());
+  std::vector<float> preview;
+  preview.reserve(record.cloud_preview.size() * 3);
+  for (const Eigen::Vector3f& p : record.cloud_preview)
+    preview.insert(preview.end(), {p.x(), p.y(), p.z()});
+  const std::string preview_blob = encode_f32le(preview);
+  update.bind(11, preview_blob.data(), static_cast<int>(preview_blob.size()));
+  if (record.plan && record.plan->timing.total_ms > 0.0) {
+    update.bind(12, record.plan->timing.total_ms / 1000.0);
+  } else {
+    update.bind(12);
+  }
+  update.bind(13, stored_attempts(record));
+  update.bind(14, std::string(to_string(record.kind)));
+  if (record.smart_cup) {
+    update.bind(15, record.smart_cup->jumps);
+  } else {
+    update.bind(15);
+  }
+  update.bind(16, trial_id);
+  update.exec();
+  if (!aborted) {
+    SQLite::Statement count(
+        db_,
+        "INSERT INTO outcome_counts (day, kind, recipe_name, strategy, product, outcome, "
+        "attempts, n) SELECT substr(started_utc, 1, 10), kind, recipe_name, strategy, "
+        "product, outcome, attempts, 1 FROM trials WHERE id = ? ON CONFLICT (day, kind, "
+        "recipe_name, strategy, product, outcome, attempts) DO UPDATE SET n = n + 1");
+    count.bind(1, trial_id);
+    count.exec();
+  }
+
+  insert_traces(db_, trial_id, split_by_cup(record.vacuum));
+  insert_payload(db_, trial_id, record.payload);
+  // The complete traces replace the chunks written while the trial ran.
+  SQLite::Statement drop_chunks(db_, "DELETE FROM trace_chunks WHERE trial_id = ?");
+  drop_chunks.bind(1, trial_id);
+  drop_chunks.exec();
+  insert_events(db_, trial_id, record.phases);
+  for (const AttemptRecord& a : record.released_attempts) {
+    insert_released_attempt(db_, trial_id, a);
+    insert_events(db_, trial_id, a.phases);
+  }
+  if (record.smart_cup) {
+    write_smart_cup(db_, trial_id, *record.smart_cup);
+  } else {
+    // A trial that ended before its smart-cup part was made (no capture)
+    // keeps the chamber samples it streamed.
+    chamber_chunks_to_trace(db_, trial_id);
+  }
+  if (record.food) write_food(db_, trial_id, *record.food);
+  queue_outbox(trial_id);  // the MQTT outbox's row commits with the trial, or neither does
 }
 
 void TrialStore::rebuild_outcome_counts() {

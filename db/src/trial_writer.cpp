@@ -1,9 +1,11 @@
 #include "pickcell/db/trial_writer.hpp"
 
 #include <future>
+#include <optional>
 
 #include "pickcell/core/meat/trial_classifier.hpp"
 #include "pickcell/core/pcb/smart_cup_classifier.hpp"
+#include "pickcell/core/utc_time.hpp"
 
 namespace pickcell::db {
 
@@ -58,6 +60,7 @@ TrialWriter::TrialWriter(const std::filesystem::path& path, std::size_t capacity
     std::int64_t version_id = 0;
     Recipe recipe;
     std::int64_t trial_id = 0;
+    std::optional<std::string> begun_utc;  // set: the trial's start is not written yet
     for (;;) {
       Job job;
       {
@@ -68,6 +71,17 @@ TrialWriter::TrialWriter(const std::filesystem::path& path, std::size_t capacity
         jobs_.pop_front();
         if (std::holds_alternative<Samples>(job) || std::holds_alternative<ChamberSamples>(job))
           --queued_samples_;
+        // A trial that ended before its start was written (a fast sim's
+        // products): the start and the end in one transaction.
+        begun_utc.reset();
+        if (const auto* begin = std::get_if<BeginTrial>(&job); begin && !jobs_.empty()) {
+          if (auto* end = std::get_if<CompleteTrial>(&jobs_.front());
+              end && end->record.index == begin->index) {
+            begun_utc = begin->started_utc;
+            job = std::move(*end);
+            jobs_.pop_front();
+          }
+        }
         busy_ = true;
       }
       const bool trial_record = std::holds_alternative<CompleteTrial>(job);
@@ -97,13 +111,19 @@ TrialWriter::TrialWriter(const std::filesystem::path& path, std::size_t capacity
           store->record_state(change->at_utc, change->state);
         } else if (auto* complete = std::get_if<CompleteTrial>(&job)) {
           const TrialRecord& record = complete->record;
-          if (!trial_id) trial_id = store->begin_trial(cycle_id, version_id, recipe, record.index);
           const Classification verdict = classify_for_store(record, recipe);
           // The cup analytics are the piston cups' (a pcb trial has no cup traces).
           const TrialAnalytics analytics = record.kind != CellKind::kMeat
                                                ? TrialAnalytics{}
                                                : analyse_traces(record, recipe.signals);
-          store->complete_trial(trial_id, record, verdict, analytics);
+          if (begun_utc) {
+            trial_id = store->store_trial(cycle_id, version_id, recipe, record.index, *begun_utc,
+                                          record, verdict, analytics);
+          } else {
+            if (!trial_id)
+              trial_id = store->begin_trial(cycle_id, version_id, recipe, record.index);
+            store->complete_trial(trial_id, record, verdict, analytics);
+          }
           if (on_written_) {
             WrittenTrial written{trial_id,
                                  cycle_id,
@@ -181,7 +201,7 @@ void TrialWriter::end_cycle(const std::string& reason) { enqueue(EndCycle{reason
 
 void TrialWriter::on_phase(std::uint64_t trial, const PhaseMarker& marker) {
   // A trial begins with its first capture; a regrasp's capture is the same trial.
-  if (marker.phase == Phase::kCapture && marker.attempt == 1) enqueue(BeginTrial{trial});
+  if (marker.phase == Phase::kCapture && marker.attempt == 1) enqueue(BeginTrial{trial, utc_now()});
 }
 
 void TrialWriter::on_vacuum(std::uint64_t, const std::vector<VacuumSample>& batch) {

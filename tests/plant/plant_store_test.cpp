@@ -73,6 +73,45 @@ TEST_F(PlantStoreTest, TheDataVersionChangesWithTheWritersCommitsOnly) {
   EXPECT_NE(publisher.data_version(), written);
 }
 
+// A trial written in one go (its start and end found waiting together) is
+// stored as begin_trial + complete_trial store it, its outbox row with it,
+// and keeps the start it was given.
+TEST_F(PlantStoreTest, ATrialStoredInOneTransactionEqualsOneBegunAndCompleted) {
+  const Recipe recipe = test::recipe("belly-flat");
+  sim::SimRig rig(recipe, 3);
+  const TrialRecord record = rig.cycle.run_trial(recipe, 0);
+  const Classification verdict = classify_trial(record, recipe.signals);
+  const TrialAnalytics analytics = analyse_traces(record, recipe.signals);
+  db::TrialStore two(file("two.db"), db::StoreLimits{0, 100});
+  db::TrialStore one(file("one.db"), db::StoreLimits{0, 100});
+  const auto v2 = two.save_recipe(recipe);
+  const auto v1 = one.save_recipe(recipe);
+  const auto id2 = two.begin_trial(two.start_cycle(v2, 1), v2, recipe, 0);
+  two.complete_trial(id2, record, verdict, analytics);
+  const std::string started = "2026-12-17T07:00:00.125Z";
+  const auto id1 =
+      one.store_trial(one.start_cycle(v1, 1), v1, recipe, 0, started, record, verdict, analytics);
+  const auto a = one.trial(id1);
+  const auto b = two.trial(id2);
+  ASSERT_TRUE(a && b);
+  EXPECT_EQ(a->summary.started_utc, started);
+  EXPECT_EQ(a->summary.state, b->summary.state);
+  EXPECT_EQ(a->summary.outcome, b->summary.outcome);
+  EXPECT_EQ(a->summary.reason, b->summary.reason);
+  EXPECT_EQ(a->summary.attempts, b->summary.attempts);
+  EXPECT_EQ(a->plan_json, b->plan_json);
+  EXPECT_EQ(a->analytics_json, b->analytics_json);
+  EXPECT_EQ(a->events.size(), b->events.size());
+  ASSERT_EQ(a->traces.size(), b->traces.size());
+  for (std::size_t k = 0; k < a->traces.size(); ++k)
+    EXPECT_EQ(a->traces[k].vacuum_pa, b->traces[k].vacuum_pa);
+  const auto pending = one.outbox_pending(10);
+  ASSERT_EQ(pending.size(), 1u);
+  EXPECT_EQ(pending[0].trial_id, id1);
+  EXPECT_EQ(rows(file("one.db"), "SELECT count(*) FROM trials WHERE state = 'running'"), 0);
+  EXPECT_EQ(one.stats(db::StatsGroup::kRecipe).at(0).trials, 1);
+}
+
 TEST_F(PlantStoreTest, WithoutABrokerThereIsNoOutbox) {
   db::TrialStore store(file("a.db"));
   ASSERT_EQ(write_trials(store, 2, test::recipe("belly-flat")), 2);

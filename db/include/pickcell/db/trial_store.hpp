@@ -247,6 +247,14 @@ class TrialStore {
   /// pcb record (kind kPcb) also its jumps, attempts and chamber trace.
   void complete_trial(std::int64_t trial_id, const TrialRecord& record,
                       const Classification& verdict, const TrialAnalytics& analytics);
+  /// begin_trial and complete_trial in one transaction, for a trial that had
+  /// ended before its start was written (the writer found both waiting: a
+  /// fast sim's): one commit, one fsync, instead of two. `started_utc` is
+  /// when it began. Returns its id.
+  std::int64_t store_trial(std::int64_t cycle_id, std::int64_t recipe_version_id,
+                           const Recipe& recipe, std::uint64_t index,
+                           const std::string& started_utc, const TrialRecord& record,
+                           const Classification& verdict, const TrialAnalytics& analytics);
 
   /// Stores samples of a running trial as they arrive (one transaction).
   void append_samples(std::int64_t trial_id, const std::vector<VacuumSample>& samples);
@@ -326,6 +334,15 @@ class TrialStore {
   std::int64_t outbox_refused() const { return outbox_refused_; }
 
  private:
+  /// The trial's running row (and a smart-cup recipe's parameters), inside
+  /// the caller's transaction.
+  std::int64_t insert_trial_row(std::int64_t cycle_id, std::int64_t recipe_version_id,
+                                const Recipe& recipe, std::uint64_t index,
+                                const std::string& started_utc);
+  /// The finished trial's row, counts, traces, events and outbox row, inside
+  /// the caller's transaction.
+  void write_completed_trial(std::int64_t trial_id, const TrialRecord& record,
+                             const Classification& verdict, const TrialAnalytics& analytics);
   void migrate();
   void ensure_plant_tables();
   /// In complete_trial's transaction: the trial's outbox row, if there is room.

@@ -101,6 +101,7 @@ class TrialWriter final : public CycleObserver {
   };
   struct BeginTrial {
     std::uint64_t index;
+    std::string started_utc;  ///< when the cycle began it, not when it is written
   };
   struct Samples {
     std::vector<VacuumSample> samples;
