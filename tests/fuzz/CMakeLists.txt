@@ -23,9 +23,11 @@ target_compile_definitions(fuzz_ply PRIVATE PICKCELL_FUZZ_EXTENSION=".ply")
 pickcell_fuzz(fuzz_smart_cup_line pickcell_drivers smart_cup_line_fuzz.cpp)
 pickcell_fuzz(fuzz_rtde pickcell_drivers rtde_fuzz.cpp)
 pickcell_fuzz(fuzz_food_vision pickcell_core food_vision_fuzz.cpp)
-# The sink's parser alone: its one source over core, not the sink's paho and libpqxx.
+# The sink's parser alone: its sources over core (the message and the oee
+# document's checks), not the sink's paho and libpqxx.
 pickcell_fuzz(fuzz_plant_message pickcell_core plant_message_fuzz.cpp
-              ${PROJECT_SOURCE_DIR}/server/src/plant_sink/plant_message.cpp)
+              ${PROJECT_SOURCE_DIR}/server/src/plant_sink/plant_message.cpp
+              ${PROJECT_SOURCE_DIR}/server/src/plant_sink/oee_document.cpp)
 target_include_directories(fuzz_plant_message PRIVATE ${PROJECT_SOURCE_DIR}/server/include)
 
 get_property(targets GLOBAL PROPERTY PICKCELL_FUZZ_TARGETS)
