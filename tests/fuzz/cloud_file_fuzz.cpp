@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -21,6 +22,12 @@ const std::filesystem::path& input_path() {
         std::filesystem::exists("/dev/shm") ? "/dev/shm" : std::filesystem::temp_directory_path();
     return base / ("pickcell-fuzz-" + std::to_string(getpid()) + PICKCELL_FUZZ_EXTENSION);
   }();
+  // libFuzzer ends with exit(): the file goes then, not left on the tmpfs.
+  static const int removed_at_exit = std::atexit([] {
+    std::error_code ignored;
+    std::filesystem::remove(input_path(), ignored);
+  });
+  (void)removed_at_exit;
   return path;
 }
 

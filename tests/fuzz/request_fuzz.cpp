@@ -37,6 +37,14 @@ std::filesystem::path fresh_directory() {
   const std::filesystem::path dir = base / ("pickcell-fuzz-request-" + std::to_string(getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  // libFuzzer ends with exit(): the store and its audit log go then (open
+  // files stay readable to the server's threads until the process is gone).
+  static std::filesystem::path removed;
+  removed = dir;
+  std::atexit([] {
+    std::error_code ignored;
+    std::filesystem::remove_all(removed, ignored);
+  });
   return dir;
 }
 
@@ -89,7 +97,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   if (!parser.is_done()) {
     if (!parser.got_some()) return 0;  // put_eof asserts that something came
-    parser.put_eof(ec);  // a body that runs to the end of the connection
+    parser.put_eof(ec);                // a body that runs to the end of the connection
     if (ec || !parser.is_done()) return 0;
   }
   // A stream handshake goes to the stream's own check, as HttpSession sends it.
