@@ -60,9 +60,9 @@ TrialWriter::TrialWriter(const std::filesystem::path& path, std::size_t capacity
     std::int64_t version_id = 0;
     Recipe recipe;
     std::int64_t trial_id = 0;
-    std::optional<std::string> begun_utc;  // set: the trial's start is not written yet
     for (;;) {
       Job job;
+      std::optional<std::string> begun_utc;  // set: the trial's start is not written yet
       {
         std::unique_lock lock(mutex_);
         work_ready_.wait(lock, [&] { return stopping_ || !jobs_.empty(); });
@@ -73,7 +73,6 @@ TrialWriter::TrialWriter(const std::filesystem::path& path, std::size_t capacity
           --queued_samples_;
         // A trial that ended before its start was written (a fast sim's
         // products): the start and the end in one transaction.
-        begun_utc.reset();
         if (const auto* begin = std::get_if<BeginTrial>(&job); begin && !jobs_.empty()) {
           if (auto* end = std::get_if<CompleteTrial>(&jobs_.front());
               end && end->record.index == begin->index) {
