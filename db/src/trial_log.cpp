@@ -211,11 +211,13 @@ std::int64_t TrialStore::insert_trial_row(std::int64_t cycle_id, std::int64_t re
 }
 
 std::int64_t TrialStore::begin_trial(std::int64_t cycle_id, std::int64_t recipe_version_id,
-                                     const Recipe& recipe, std::uint64_t index) {
+                                     const Recipe& recipe, std::uint64_t index,
+                                     const std::string& started_utc) {
   return guarded("start the trial", [&] {
     // One transaction: a crash leaves either no row or the row with its params.
     SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
-    const std::int64_t id = insert_trial_row(cycle_id, recipe_version_id, recipe, index, utc_now());
+    const std::int64_t id = insert_trial_row(cycle_id, recipe_version_id, recipe, index,
+                                             started_utc.empty() ? utc_now() : started_utc);
     transaction.commit();
     return id;
   });

@@ -99,7 +99,8 @@ TrialWriter::TrialWriter(const std::filesystem::path& path, std::size_t capacity
         } else if (auto* end = std::get_if<EndCycle>(&job)) {
           if (cycle_id) store->end_cycle(cycle_id, end->reason);
         } else if (auto* trial = std::get_if<BeginTrial>(&job)) {
-          trial_id = store->begin_trial(cycle_id, version_id, recipe, trial->index);
+          trial_id =
+              store->begin_trial(cycle_id, version_id, recipe, trial->index, trial->started_utc);
         } else if (auto* samples = std::get_if<Samples>(&job)) {
           if (trial_id) store->append_samples(trial_id, samples->samples);
         } else if (auto* chambers = std::get_if<ChamberSamples>(&job)) {

@@ -10,12 +10,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <thread>
 
 #include "pickcell/core/cycle/cycle_runner.hpp"
 #include "pickcell/core/errors.hpp"
+#include "pickcell/core/utc_time.hpp"
 #include "pickcell/db/access_store.hpp"
 #include "pickcell/db/trace_blob.hpp"
 #include "pickcell/db/trial_writer.hpp"
@@ -395,6 +398,27 @@ TEST_F(TrialStoreTest, TheWriterMakesOneRowPerTrialHoweverManyAttemptsItTakes) {
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0].trials, 8);
   EXPECT_GT(rows[0].attempts.rbegin()->first, 1) << "no trial of 8 regrasped";
+}
+
+// A trial's start is the time the cycle began it, also when the writer gets to
+// it late (here: another connection holds the write lock meanwhile) and writes
+// the start on its own (nothing queued behind it to merge with).
+TEST_F(TrialStoreTest, AStartWrittenLateKeepsTheTimeTheCycleBeganTheTrial) {
+  const Recipe recipe = test::recipe("belly-flat-regrasp");
+  db::TrialWriter writer(path("late.db"));
+  writer.begin_cycle(recipe, 1).get();
+  writer.flush();
+  SQLite::Database other(path("late.db").string(), SQLite::OPEN_READWRITE);
+  other.exec("BEGIN IMMEDIATE");
+  const std::string before = utc_now();
+  writer.on_phase(1, PhaseMarker{Phase::kCapture, 0.0, 0.0, 1});
+  const std::string after = utc_now();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  other.exec("COMMIT");
+  writer.flush();
+  const std::string started = other.execAndGet("SELECT started_utc FROM trials").getString();
+  EXPECT_GE(started, before);
+  EXPECT_LE(started, after) << "the start is the time it was written, 300 ms late";
 }
 
 TEST_F(TrialStoreTest, AFileFromBeforeTheAccessSchemaSplitKeepsItsUsers) {

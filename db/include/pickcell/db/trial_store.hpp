@@ -241,8 +241,11 @@ class TrialStore {
   /// Marks a trial as running (so a crash leaves a trace of it); returns its id.
   /// The row takes the recipe's kind and strategy_label(); a smart-cup
   /// recipe's station, hold level and noise threshold are kept with it.
+  /// `started_utc`: when the cycle began the trial (the writer passes the
+  /// time it was queued, not the time it is written); empty: now.
   std::int64_t begin_trial(std::int64_t cycle_id, std::int64_t recipe_version_id,
-                           const Recipe& recipe, std::uint64_t index);
+                           const Recipe& recipe, std::uint64_t index,
+                           const std::string& started_utc = {});
   /// Writes the finished trial, its traces and events in one transaction; a
   /// pcb record (kind kPcb) also its jumps, attempts and chamber trace.
   void complete_trial(std::int64_t trial_id, const TrialRecord& record,
