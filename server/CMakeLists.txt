@@ -72,6 +72,7 @@ add_library(pickcell_server
   src/http/websocket_session.cpp
   src/http/websocket_session_on.cpp
   src/pickcell_server.cpp
+  src/plant/broker_address.cpp
   src/plant/mosquitto_connection.cpp
   src/plant/mqtt_publisher.cpp
   src/plant/oee_report.cpp

@@ -342,6 +342,32 @@ TEST_F(MqttWrongCaTest, AnUntrustedBrokerIsARetriedStateInWordsAndTheCellRuns) {
   EXPECT_FALSE(server_->mqtt_status()->connected);
 }
 
+// ssl:// at the broker's plain listener: named as that, not as a broker that
+// is down, and the cell runs.
+class MqttSslAtAPlainListenerTest : public MqttTlsTest {
+ protected:
+  void adjust_mqtt(json& mqtt) const override {
+    MqttTlsTest::adjust_mqtt(mqtt);
+    mqtt["uri"] = "ssl://" + broker_->uri().substr(std::string("tcp://").size());
+  }
+};
+
+TEST_F(MqttSslAtAPlainListenerTest, IsNamedAsAPlainListenerAndTheCellRuns) {
+  std::optional<server::MqttPublisherStatus> status;
+  ASSERT_TRUE(test::eventually(
+      [&] {
+        status = server_->mqtt_status();
+        return status && status->connection_failures >= 1;
+      },
+      15s, 20ms));
+  EXPECT_FALSE(status->connected);
+  EXPECT_NE(status->last_error.find("is it a plain MQTT listener? use tcp:// for it"),
+            std::string::npos)
+      << status->last_error;
+  run_cycle(2);
+  EXPECT_EQ(outbox_pending(), 2);
+}
+
 TEST(MqttConfigCli, AMalformedMqttSectionStopsTheStartWithExit2) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("pickcell-mqtt-cli-" + std::to_string(getpid()));

@@ -600,5 +600,39 @@ TEST_F(PlantSinkTest, ASinkOverTlsStoresRecordsAndAWrongCaIsNamed) {
             "--mqtt-ca, or not issued for this host)");
 }
 
+// Each scheme pointed at the other's listener is named as that, not as a
+// broker that is down (the plain listener closes on a TLS hello without a
+// TLS alert, so OpenSSL has nothing to say).
+TEST_F(PlantSinkTest, ASchemeAtTheOtherListenerIsNamedNotUnreachable) {
+  const auto tls = test::make_test_certificates(dir_ / "tls");
+  test::BrokerSettings settings;
+  settings.tls = tls;
+  broker_ = std::make_unique<test::MosquittoBroker>(dir_ / "tls-broker", settings);
+  const plant::SinkOptions base = options();
+  const auto error_of = [&](std::string uri, const std::string& client_id) {
+    plant::SinkOptions o = base;
+    o.mqtt_uri = std::move(uri);
+    if (o.mqtt_uri.rfind("ssl://", 0) == 0) o.mqtt_ca_file = tls.ca;
+    o.client_id = client_id;
+    plant::validate_sink_options(o);
+    plant::PlantSink sink(o);
+    EXPECT_TRUE(eventually([&] { return sink.stats().broker_errors >= 1; }, 10s));
+    EXPECT_FALSE(sink.stats().broker_connected);
+    return sink.stats().broker_error;
+  };
+  const std::string plain = broker_->uri();  // tcp://127.0.0.1:port
+  const std::string secure = broker_->tls_uri();
+  const std::string ssl_at_plain = error_of("ssl://" + plain.substr(6), "sink-ssl-at-plain");
+  EXPECT_EQ(ssl_at_plain.rfind("failed the TLS handshake: ", 0), 0u) << ssl_at_plain;
+  EXPECT_NE(ssl_at_plain.find("(is it a plain MQTT listener? use tcp:// for it)"),
+            std::string::npos)
+      << ssl_at_plain;
+  EXPECT_EQ(error_of("tcp://" + secure.substr(6), "sink-tcp-at-tls"),
+            "gave no MQTT answer: the port accepts connections but did not answer the MQTT "
+            "connect (is it a TLS listener? use ssl:// for it)");
+  broker_.reset();
+  EXPECT_EQ(error_of(plain, "sink-nobody"), "unreachable (no broker answers there)");
+}
+
 }  // namespace
 }  // namespace pickcell

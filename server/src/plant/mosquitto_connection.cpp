@@ -48,26 +48,13 @@ std::string tls_failure(const std::string& library_text) {
              "signed by the CA in ca_file, or not issued for this host)";
     case TlsFailure::kNotTls:
       return "the TLS handshake failed: the broker does not speak TLS on that port";
+    case TlsFailure::kClosedInHandshake:
+      return "the TLS handshake failed: the port closed the connection in it (is it a plain "
+             "MQTT listener? use tcp:// for it)";
     case TlsFailure::kOther:
       break;
   }
   return "the TLS handshake failed";
-}
-
-/// tcp://host[:port] / ssl://host[:port] (checked by mqtt_config); an IPv6
-/// host comes in brackets.
-void split_uri(const MqttConfig& c, std::string& host, int& port) {
-  std::string rest = c.uri.substr(c.uri.find("://") + 3);
-  port = c.tls() ? 8883 : 1883;
-  if (!rest.empty() && rest.front() == '[') {
-    const auto close = rest.find(']');
-    host = rest.substr(1, close - 1);
-    if (close + 1 < rest.size() && rest[close + 1] == ':') port = std::stoi(rest.substr(close + 2));
-    return;
-  }
-  const auto colon = rest.rfind(':');
-  host = rest.substr(0, colon);
-  if (colon != std::string::npos) port = std::stoi(rest.substr(colon + 1));
 }
 
 void init_library_once() {
@@ -81,7 +68,7 @@ MosquittoConnection::MosquittoConnection(const MqttConfig& config, const std::st
                                          const std::string& will_topic,
                                          const std::string& will_payload) {
   init_library_once();
-  split_uri(config, host_, port_);
+  address_ = broker_address(config.uri);
   mosq_ = mosquitto_new(config.client_id.c_str(), /*clean_start=*/true, this);
   if (mosq_ == nullptr) throw IoError("mqtt: cannot create a client (out of memory)");
   mosquitto_int_option(mosq_, MOSQ_OPT_PROTOCOL_VERSION, MQTT_PROTOCOL_V5);
@@ -142,7 +129,8 @@ std::string MosquittoConnection::connect(std::chrono::milliseconds timeout,
   library_text_.clear();
   connack_ = false;
   connected_ = false;
-  int rc = mosquitto_connect_bind_async(mosq_, host_.c_str(), port_, kKeepAliveS, nullptr);
+  int rc = mosquitto_connect_bind_async(mosq_, address_.host.c_str(), address_.port, kKeepAliveS,
+                                        nullptr);
   const auto end = std::chrono::steady_clock::now() + timeout;
   while ((rc == MOSQ_ERR_SUCCESS || rc == MOSQ_ERR_CONN_PENDING) && !connack_ &&
          std::chrono::steady_clock::now() < end)
@@ -154,7 +142,9 @@ std::string MosquittoConnection::connect(std::chrono::milliseconds timeout,
     return tls_failure(library_text_);
   if (rc == MOSQ_ERR_EAI) return "no connection (the broker's host name does not resolve)";
   if (rc == MOSQ_ERR_ERRNO && library_text.empty()) library_text = std::strerror(errno);
-  return "no connection (the broker is unreachable, or the TLS handshake failed)";
+  // Neither a CONNACK nor a word from OpenSSL (a plain listener closes on a
+  // TLS hello without an alert): whether anything listens tells them apart.
+  return "no connection: " + silent_connect_failure(address_, std::chrono::seconds(1));
 }
 
 int MosquittoConnection::publish(const std::string& topic, const std::string& payload,

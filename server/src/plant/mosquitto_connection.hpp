@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "pickcell/server/plant/broker_address.hpp"
 #include "pickcell/server/plant/plant_config.hpp"
 
 struct mosquitto;
@@ -62,8 +63,7 @@ class MosquittoConnection {
   static void on_log(struct mosquitto*, void* self, int level, const char* text);
 
   struct mosquitto* mosq_ = nullptr;
-  std::string host_;
-  int port_ = 1883;
+  BrokerAddress address_;
   bool connected_ = false;
   bool connack_ = false;
   int connack_rc_ = 0;

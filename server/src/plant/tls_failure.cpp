@@ -11,6 +11,7 @@ TlsFailure classify_tls_failure(std::string_view text) {
     return TlsFailure::kUntrusted;
   // A plain MQTT listener's bytes read as a TLS record.
   if (has("wrong version number") || has("packet length too long")) return TlsFailure::kNotTls;
+  if (has("unexpected eof while reading")) return TlsFailure::kClosedInHandshake;
   return TlsFailure::kOther;
 }
 

@@ -10,6 +10,7 @@
 
 #include "pickcell/core/errors.hpp"
 #include "pickcell/core/text_input.hpp"
+#include "pickcell/server/plant/broker_address.hpp"
 #include "pickcell/server/plant/tls_failure.hpp"
 #include "pickcell/server/plant_sink/metrics_listener.hpp"
 
@@ -36,7 +37,8 @@ std::string seconds_text(std::chrono::milliseconds d) {
 
 // paho's codes in words an operator can act on; `tls_text` is OpenSSL's
 // (for the log only).
-std::string broker_failure(const mqtt::exception& e, const std::string& tls_text) {
+std::string broker_failure(const mqtt::exception& e, const std::string& tls_text,
+                           const std::string& uri) {
   if (!tls_text.empty()) {
     switch (server::classify_tls_failure(tls_text)) {
       case server::TlsFailure::kUntrusted:
@@ -44,6 +46,9 @@ std::string broker_failure(const mqtt::exception& e, const std::string& tls_text
                "of --mqtt-ca, or not issued for this host)";
       case server::TlsFailure::kNotTls:
         return "failed the TLS handshake: the broker does not speak TLS on that port";
+      case server::TlsFailure::kClosedInHandshake:
+        return "failed the TLS handshake: the port closed the connection in it (is it a plain "
+               "MQTT listener? use tcp:// for it)";
       case server::TlsFailure::kOther:
         break;
     }
@@ -56,8 +61,10 @@ std::string broker_failure(const mqtt::exception& e, const std::string& tls_text
     return "the broker refused our credentials";
   if (reason == mqtt::ReasonCode::SHARED_SUBSCRIPTIONS_NOT_SUPPORTED)
     return "the broker does not support shared subscriptions (MQTT 5 $share)";
+  // No answer, and OpenSSL said nothing (a plain listener closes on a TLS
+  // hello without a TLS alert): whether anything listens tells the two apart.
   if (e.get_return_code() == MQTTASYNC_FAILURE || e.get_return_code() == -1)
-    return "unreachable (no broker answers there)";
+    return server::silent_connect_failure(server::broker_address(uri), kBrokerTimeout / 2);
   return "refused the connection (" +
          printable(e.get_message().empty() ? e.what() : e.get_message(), 120) + ")";
 }
@@ -225,7 +232,6 @@ bool PlantSink::connect_broker() {
                  options_.client_id, session_present ? "session resumed" : "new session", shared);
     return true;
   } catch (const mqtt::exception& e) {
-    ++broker_errors_;
     try {
       if (client_->is_connected()) client_->disconnect()->wait_for(kBrokerTimeout);
     } catch (const mqtt::exception&) {
@@ -235,12 +241,13 @@ bool PlantSink::connect_broker() {
       std::lock_guard lock(tls_mutex_);
       tls_text = tls_error_;
     }
-    last_broker_error_ = broker_failure(e, tls_text);
+    last_broker_error_ = broker_failure(e, tls_text, options_.mqtt_uri);
     if (!tls_text.empty()) spdlog::debug("plant-sink: TLS: {}", printable(tls_text, 300));
     {
       std::lock_guard lock(mutex_);
       broker_error_ = last_broker_error_;
     }
+    ++broker_errors_;  // after its reason, so that a reader of the count finds the reason
     return false;
   }
 }

@@ -12,7 +12,10 @@ namespace pickcell::server {
 enum class TlsFailure {
   kUntrusted,  ///< the broker's certificate: not signed by the CA given, or not for this host
   kNotTls,     ///< the broker does not speak TLS on that port
-  kOther,      ///< anything else the library said
+  /// The peer closed the connection in the handshake, with no TLS alert:
+  /// what a plain MQTT listener does with a TLS hello.
+  kClosedInHandshake,
+  kOther,  ///< anything else the library said
 };
 
 /// Classifies OpenSSL's text, as the client library passed it on.
