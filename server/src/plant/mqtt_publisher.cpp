@@ -1,5 +1,6 @@
 #include "pickcell/server/plant/mqtt_publisher.hpp"
 
+#include <pthread.h>
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -38,6 +39,11 @@ constexpr auto kMarkDelay = std::chrono::milliseconds(250);
 constexpr auto kIdleMarkDelay = std::chrono::milliseconds(20);  ///< all sent: mark soon
 constexpr auto kPendingCountPeriod = std::chrono::milliseconds(200);
 constexpr double kLoopPeriodS = 0.05;
+/// The wait for PUBACKs while trials are in flight: a PUBACK ends it at once
+/// (the socket is readable); it bounds only how soon new outbox rows are read
+/// meanwhile. At 2 ms, 50 publishers waiting on a slow broker spent a quarter
+/// of their CPU turning the loop.
+constexpr auto kInFlightLoopPeriod = std::chrono::milliseconds(20);
 constexpr double kTagsPeriodS = 1.0;
 constexpr double kTagsRefreshS = 60.0;
 constexpr double kOeePeriodS = 60.0;
@@ -81,6 +87,7 @@ MqttPublisher::~MqttPublisher() { stop(0.0); }
 void MqttPublisher::start() {
   if (thread_.joinable()) return;
   thread_ = std::thread([this] {
+    pthread_setname_np(pthread_self(), "pickcell-mqtt");  // for `top -H`
     try {
       run();
     } catch (const std::exception& e) {
@@ -282,7 +289,8 @@ void MqttPublisher::run() {
         }
         // Send and read the PUBACKs; wait a little only when there is nothing to do.
         const bool idle = window.empty();
-        if (!conn.loop(std::chrono::milliseconds(idle ? static_cast<int>(kLoopPeriodS * 1000) : 2)))
+        if (!conn.loop(idle ? std::chrono::milliseconds(static_cast<int>(kLoopPeriodS * 1000))
+                            : kInFlightLoopPeriod))
           throw IoError("the connection was lost");
         for (const PublishAck& ack : conn.take_acks()) {
           const auto it = by_mid.find(ack.mid);

@@ -3,6 +3,7 @@
 #include "pickcell/server/plant_sink/plant_sink.hpp"
 
 #include <mqtt/async_client.h>
+#include <pthread.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -253,6 +254,7 @@ bool PlantSink::connect_broker() {
 }
 
 void PlantSink::broker_loop() {
+  pthread_setname_np(pthread_self(), "sink-broker");  // for `top -H`
   auto backoff = options_.backoff_min;
   std::unique_lock lock(mutex_);
   while (!stopping_) {
@@ -314,6 +316,7 @@ bool PlantSink::writer_wait(std::chrono::milliseconds backoff, bool have_batch) 
 }
 
 void PlantSink::writer_loop() {
+  pthread_setname_np(pthread_self(), "sink-writer");
   PostgresWriter db(options_.postgres);
   auto backoff = options_.backoff_min;
   auto fail = [&](const IoError& e) {
