@@ -4,6 +4,7 @@
 
 #include <SQLiteCpp/Statement.h>
 #include <SQLiteCpp/Transaction.h>
+#include <sqlite3.h>
 
 #include <algorithm>
 #include <map>
@@ -215,7 +216,7 @@ std::int64_t TrialStore::begin_trial(std::int64_t cycle_id, std::int64_t recipe_
                                      const std::string& started_utc) {
   return guarded("start the trial", [&] {
     // One transaction: a crash leaves either no row or the row with its params.
-    SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
+    WriteTransaction transaction(db_, batch_open_);
     const std::int64_t id = insert_trial_row(cycle_id, recipe_version_id, recipe, index,
                                              started_utc.empty() ? utc_now() : started_utc);
     transaction.commit();
@@ -229,7 +230,7 @@ std::int64_t TrialStore::store_trial(std::int64_t cycle_id, std::int64_t recipe_
                                      const Classification& verdict,
                                      const TrialAnalytics& analytics) {
   return guarded("write the trial", [&] {
-    SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
+    WriteTransaction transaction(db_, batch_open_);
     const std::int64_t id =
         insert_trial_row(cycle_id, recipe_version_id, recipe, index, started_utc);
     write_completed_trial(id, record, verdict, analytics);
@@ -241,7 +242,7 @@ std::int64_t TrialStore::store_trial(std::int64_t cycle_id, std::int64_t recipe_
 void TrialStore::complete_trial(std::int64_t trial_id, const TrialRecord& record,
                                 const Classification& verdict, const TrialAnalytics& analytics) {
   guarded("write the trial", [&] {
-    SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
+    WriteTransaction transaction(db_, batch_open_);
     write_completed_trial(trial_id, record, verdict, analytics);
     transaction.commit();
   });
@@ -324,6 +325,24 @@ void TrialStore::write_completed_trial(std::int64_t trial_id, const TrialRecord&
   queue_outbox(trial_id);  // the MQTT outbox's row commits with the trial, or neither does
 }
 
+void TrialStore::begin_batch() {
+  guarded("start writing", [&] { db_.exec("BEGIN IMMEDIATE"); });
+  batch_open_ = true;
+  outbox_refused_before_batch_ = outbox_refused_;
+}
+
+void TrialStore::commit_batch() {
+  guarded("write the queued trials", [&] { db_.exec("COMMIT"); });
+  batch_open_ = false;
+}
+
+void TrialStore::rollback_batch() noexcept {
+  batch_open_ = false;
+  outbox_refused_ = outbox_refused_before_batch_;  // the writes are done again
+  // Some failures (a full disk) have SQLite end the transaction itself.
+  if (sqlite3_get_autocommit(db_.getHandle()) == 0) db_.tryExec("ROLLBACK");
+}
+
 void TrialStore::rebuild_outcome_counts() {
   SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
   db_.exec("DELETE FROM outcome_counts");
@@ -360,7 +379,7 @@ void TrialStore::write_reclassified(const std::vector<Reclassified>& verdicts) {
 void TrialStore::append_samples(std::int64_t trial_id, const std::vector<VacuumSample>& samples) {
   guarded("write samples", [&] {
     const std::map<int, CupSamples> cups = split_by_cup(samples);
-    SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
+    WriteTransaction transaction(db_, batch_open_);
     SQLite::Statement insert(
         db_,
         "INSERT INTO trace_chunks (trial_id, cup, seq, first_s, last_s, samples) VALUES "
@@ -385,7 +404,7 @@ void TrialStore::append_samples(std::int64_t trial_id, const std::vector<VacuumS
 void TrialStore::append_chamber_samples(std::int64_t trial_id,
                                         const std::vector<pcb::ChamberSample>& samples) {
   guarded("write chamber samples", [&] {
-    SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
+    WriteTransaction transaction(db_, batch_open_);
     append_chamber_chunk(db_, trial_id, samples);
     transaction.commit();
   });

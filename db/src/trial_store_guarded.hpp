@@ -2,6 +2,9 @@
 // TrialStore::guarded, shared by the files that implement TrialStore. Private to db/.
 
 #include <SQLiteCpp/Exception.h>
+#include <SQLiteCpp/Transaction.h>
+
+#include <optional>
 
 #include "pickcell/core/errors.hpp"
 #include "pickcell/db/trial_store.hpp"
@@ -17,5 +20,21 @@ auto TrialStore::guarded(const char* what, Write&& write) -> decltype(write()) {
     throw IoError(path_ + ": cannot " + what + " (" + e.what() + ")");
   }
 }
+
+/// One write's transaction: BEGIN IMMEDIATE ... COMMIT of its own (rolled
+/// back if not committed), or nothing inside a batch (TrialStore::begin_batch),
+/// whose commit is then its commit.
+class WriteTransaction {
+ public:
+  WriteTransaction(SQLite::Database& db, bool in_batch) {
+    if (!in_batch) transaction_.emplace(db, SQLite::TransactionBehavior::IMMEDIATE);
+  }
+  void commit() {
+    if (transaction_) transaction_->commit();
+  }
+
+ private:
+  std::optional<SQLite::Transaction> transaction_;
+};
 
 }  // namespace pickcell::db

@@ -181,5 +181,73 @@ TEST_F(PlantStoreTest, TrialPointsCarryTheirRecipeVersionsRatedRate) {
     EXPECT_DOUBLE_EQ(p.rated_picks_per_min, Recipe{}.rated_picks_per_min);
 }
 
+// Group commit (the writer's, when it finds several writes queued): a batch's
+// trials, outbox rows and refused count appear together at its commit, or not
+// at all when it is rolled back.
+TEST_F(PlantStoreTest, ABatchStoresItsTrialsTogetherOrNone) {
+  const Recipe recipe = test::recipe("belly-flat");
+  sim::SimRig rig(recipe, 5);
+  const TrialRecord record = rig.cycle.run_trial(recipe, 0);
+  const Classification verdict = classify_trial(record, recipe.signals);
+  const TrialAnalytics analytics = analyse_traces(record, recipe.signals);
+  db::TrialStore store(file("batch.db"), db::StoreLimits{0, 2});
+  db::TrialStore reader(file("batch.db"));
+  const auto version = store.save_recipe(recipe);
+  const auto cycle = store.start_cycle(version, 6);
+  const auto write_three = [&] {
+    for (std::uint64_t k = 0; k < 3; ++k)
+      store.store_trial(cycle, version, recipe, k, utc_now(), record, verdict, analytics);
+  };
+  store.begin_batch();
+  write_three();
+  EXPECT_EQ(store.count_trials(), 3);  // its own writes, uncommitted
+  EXPECT_EQ(reader.count_trials(), 0);
+  EXPECT_EQ(store.outbox_refused(), 1);
+  store.rollback_batch();
+  EXPECT_EQ(store.count_trials(), 0);
+  EXPECT_EQ(store.outbox_pending_count(), 0);
+  EXPECT_EQ(store.outbox_refused(), 0);
+  store.begin_batch();
+  write_three();
+  store.commit_batch();
+  EXPECT_EQ(reader.count_trials("completed"), 3);
+  EXPECT_EQ(reader.outbox_pending_count(), 2);
+  EXPECT_EQ(store.outbox_refused(), 1);
+  EXPECT_EQ(reader.stats(db::StatsGroup::kRecipe).at(0).trials, 3);
+  // Each write outside a batch commits on its own again.
+  store.store_trial(cycle, version, recipe, 3, utc_now(), record, verdict, analytics);
+  EXPECT_EQ(reader.count_trials(), 4);
+}
+
+// Trials queued while the writer waits (here on another connection's lock) go
+// into one batch; one of them that the database refuses (a trigger) is the
+// only one lost, counted once, and the rest are stored with their outbox rows.
+TEST_F(PlantStoreTest, AWriteThatFailsInTheWritersBatchLosesOnlyItself) {
+  const Recipe recipe = test::recipe("belly-flat");
+  sim::SimRig rig(recipe, 7);
+  db::TrialWriter writer(file("w.db"), 64, db::StoreLimits{0, 100});
+  writer.begin_cycle(recipe, 6).get();
+  writer.flush();
+  SQLite::Database other(file("w.db").string(), SQLite::OPEN_READWRITE);
+  other.exec(
+      "CREATE TRIGGER refuse_the_fourth BEFORE INSERT ON trials WHEN NEW.trial_index = 3 "
+      "BEGIN SELECT RAISE(ABORT, 'refused by the test'); END");
+  other.exec("BEGIN IMMEDIATE");
+  for (std::uint64_t k = 0; k < 6; ++k) {
+    writer.on_phase(k, PhaseMarker{Phase::kCapture, 0.0, 0.0, 1});
+    writer.on_trial(rig.cycle.run_trial(recipe, k));
+  }
+  other.exec("COMMIT");
+  writer.flush();
+  EXPECT_EQ(writer.written(), 5u);
+  EXPECT_EQ(writer.write_errors(), 1u);
+  EXPECT_NE(writer.last_error().find("refused by the test"), std::string::npos)
+      << writer.last_error();
+  EXPECT_EQ(rows(file("w.db"), "SELECT count(*) FROM trials WHERE state = 'completed'"), 5);
+  EXPECT_EQ(rows(file("w.db"), "SELECT count(*) FROM trials WHERE trial_index = 3"), 0);
+  EXPECT_EQ(rows(file("w.db"), "SELECT count(*) FROM mqtt_outbox"), 5);
+  EXPECT_EQ(rows(file("w.db"), "SELECT sum(n) FROM outcome_counts"), 5);
+}
+
 }  // namespace
 }  // namespace pickcell

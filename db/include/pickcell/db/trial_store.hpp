@@ -336,6 +336,15 @@ class TrialStore {
   /// Trials this store wrote without an outbox row because it was full.
   std::int64_t outbox_refused() const { return outbox_refused_; }
 
+  /// Group commit, for a writer that finds several writes queued: the writes
+  /// from begin_batch() to commit_batch() share one transaction (one commit,
+  /// one fsync, one lock), instead of one each. Any write in it that throws
+  /// leaves the whole batch to rollback_batch(); the caller then does the
+  /// writes again one by one, so that each fails or succeeds on its own.
+  void begin_batch();
+  void commit_batch();
+  void rollback_batch() noexcept;
+
  private:
   /// The trial's running row (and a smart-cup recipe's parameters), inside
   /// the caller's transaction.
@@ -358,6 +367,8 @@ class TrialStore {
   std::optional<SQLite::Statement> data_version_;  ///< prepared once: it is asked often
   StoreLimits limits_;
   std::int64_t outbox_refused_ = 0;
+  bool batch_open_ = false;  ///< the writes join the batch's transaction
+  std::int64_t outbox_refused_before_batch_ = 0;
 };
 
 }  // namespace pickcell::db

@@ -12,6 +12,7 @@
 #include <mutex>
 #include <thread>
 #include <variant>
+#include <vector>
 
 #include "pickcell/core/meat/pick_cycle.hpp"
 #include "pickcell/db/trial_store.hpp"
@@ -119,8 +120,36 @@ class TrialWriter final : public CycleObserver {
   using Job = std::variant<BeginCycle, EndCycle, BeginTrial, Samples, ChamberSamples, CompleteTrial,
                            StateChange, FoodUnpicked>;
 
+  /// What the writer thread is writing into: the cycle, its recipe version,
+  /// and the running trial.
+  struct Cursor {
+    std::int64_t cycle_id = 0;
+    std::int64_t version_id = 0;
+    std::int64_t trial_id = 0;
+    Recipe recipe;
+  };
+  /// A job written: the trial for on_written_ and the counters, or the error.
+  struct Written {
+    bool trial_record = false;
+    std::optional<WrittenTrial> trial;
+    std::optional<std::string> error;
+    std::int64_t outbox_refused = 0;
+  };
+  /// Jobs the thread took from the queue at once share a transaction.
+  static constexpr std::size_t kMaxBatch = 256;
+
   void enqueue(Job job);
-  void run();
+  /// Writes the jobs taken together: in one transaction, or, if any fails,
+  /// each in its own.
+  void write_jobs(TrialStore& store, Cursor& cursor, std::vector<Job>& jobs);
+  /// Writes them in order; with `batch`, collects what each wrote and stops
+  /// at the first failure (false), without it, settles each as it goes.
+  bool write_in_order(TrialStore& store, Cursor& cursor, std::vector<Job>& jobs,
+                      std::vector<Written>* batch);
+  Written write_job(TrialStore& store, Cursor& cursor, Job& job,
+                    const std::optional<std::string>& begun_utc);
+  /// Once committed: on_written_ and the counters.
+  void settle(const Written& written);
 
   const std::size_t capacity_;
   mutable std::mutex mutex_;
