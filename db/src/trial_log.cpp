@@ -343,6 +343,15 @@ void TrialStore::rollback_batch() noexcept {
   if (sqlite3_get_autocommit(db_.getHandle()) == 0) db_.tryExec("ROLLBACK");
 }
 
+TrialStore::ReadTransaction::ReadTransaction(TrialStore& store) : store_(store) {
+  store_.guarded("start reading", [&] { store_.db_.exec("BEGIN DEFERRED"); });
+}
+
+TrialStore::ReadTransaction::~ReadTransaction() {
+  // Nothing was written: ending it cannot fail in a way that loses anything.
+  if (sqlite3_get_autocommit(store_.db_.getHandle()) == 0) store_.db_.tryExec("COMMIT");
+}
+
 void TrialStore::rebuild_outcome_counts() {
   SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
   db_.exec("DELETE FROM outcome_counts");

@@ -249,5 +249,23 @@ TEST_F(PlantStoreTest, AWriteThatFailsInTheWritersBatchLosesOnlyItself) {
   EXPECT_EQ(rows(file("w.db"), "SELECT sum(n) FROM outcome_counts"), 5);
 }
 
+// The publisher reads a window of rows and their trials in one read
+// transaction: one snapshot, which a commit meanwhile does not change.
+TEST_F(PlantStoreTest, AReadTransactionReadsOneSnapshot) {
+  const Recipe recipe = test::recipe("belly-flat");
+  db::TrialStore writer(file("snap.db"), db::StoreLimits{0, 100});
+  db::TrialStore reader(file("snap.db"), db::StoreLimits{0, 100});
+  ASSERT_EQ(write_trials(writer, 2, recipe), 2);
+  {
+    db::TrialStore::ReadTransaction reading(reader);
+    ASSERT_EQ(reader.outbox_pending(10).size(), 2u);
+    ASSERT_EQ(write_trials(writer, 1, recipe), 1);  // not blocked by the reader
+    EXPECT_EQ(reader.outbox_pending(10).size(), 2u);
+    EXPECT_EQ(reader.count_trials(), 2);
+  }
+  EXPECT_EQ(reader.outbox_pending(10).size(), 3u);
+  EXPECT_EQ(reader.count_trials(), 3);
+}
+
 }  // namespace
 }  // namespace pickcell

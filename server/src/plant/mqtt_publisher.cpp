@@ -262,6 +262,8 @@ void MqttPublisher::run() {
         while (!outbox_empty && window.size() < kWindow) {
           const int want =
               static_cast<int>(std::min<std::size_t>(kReadBatch, kWindow - window.size()));
+          // The rows and their trials from one snapshot, locked once.
+          db::TrialStore::ReadTransaction reading(store);
           const auto rows = store.outbox_pending(want, queued_after);
           for (const db::OutboxEntry& row : rows) {
             const double t0 = thread_cpu_s();

@@ -345,6 +345,20 @@ class TrialStore {
   void commit_batch();
   void rollback_batch() noexcept;
 
+  /// Reads from its construction to its end share one read transaction: one
+  /// snapshot, and the file's locks taken once instead of once per statement
+  /// (the publisher reads a window of trials, each several statements).
+  class ReadTransaction {
+   public:
+    explicit ReadTransaction(TrialStore& store);
+    ~ReadTransaction();
+    ReadTransaction(const ReadTransaction&) = delete;
+    ReadTransaction& operator=(const ReadTransaction&) = delete;
+
+   private:
+    TrialStore& store_;
+  };
+
  private:
   /// The trial's running row (and a smart-cup recipe's parameters), inside
   /// the caller's transaction.
