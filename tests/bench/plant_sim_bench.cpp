@@ -23,14 +23,18 @@
 //                   [--cells-dir /dev/shm (the cells' stores on a tmpfs)]
 
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <mutex>
 #include <pqxx/pqxx>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -214,6 +218,58 @@ void print_publishers(const SimPlant& plant) {
       1e3 * mark_s / std::max(1.0, double(marks)));
 }
 
+/// CPU seconds used so far by this process's threads, by thread name (the
+/// cells' pickcell-cycle, pickcell-writer and pickcell-mqtt, the sinks'
+/// sink-writer, paho's MQTTAsync_rcv), and by the machine's postgres and
+/// mosquitto processes: the difference over a phase is where its CPU went.
+std::map<std::string, double> cpu_by_thread() {
+  std::map<std::string, double> out;
+  const double ticks_per_s = static_cast<double>(sysconf(_SC_CLK_TCK));
+  const auto add = [&](const fs::path& stat_file, const std::string& prefix) {
+    std::ifstream in(stat_file);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto open = text.find('('), close = text.rfind(')');
+    if (open == std::string::npos || close == std::string::npos || close + 2 > text.size()) return;
+    std::istringstream fields(text.substr(close + 2));
+    std::string skipped;
+    for (int k = 0; k < 11; ++k) fields >> skipped;  // state .. cmajflt (fields 3 to 13)
+    double user_ticks = 0, system_ticks = 0;
+    if (!(fields >> user_ticks >> system_ticks)) return;
+    out[prefix + text.substr(open + 1, close - open - 1)] +=
+        (user_ticks + system_ticks) / ticks_per_s;
+  };
+  std::error_code ec;
+  for (const auto& task : fs::directory_iterator("/proc/self/task", ec))
+    add(task.path() / "stat", "");
+  for (const auto& process : fs::directory_iterator("/proc", ec)) {
+    std::ifstream comm_file(process.path() / "comm");
+    std::string comm;
+    if (std::getline(comm_file, comm) && (comm == "postgres" || comm == "mosquitto"))
+      add(process.path() / "stat", "");
+  }
+  return out;
+}
+
+/// The CPU a phase's `trials` took, by thread name, in ms per trial.
+void print_cpu(const std::map<std::string, double>& before,
+               const std::map<std::string, double>& after, long trials) {
+  std::vector<std::pair<double, std::string>> used;
+  double total = 0;
+  for (const auto& [name, s] : after) {
+    const auto was = before.find(name);
+    const double d = s - (was == before.end() ? 0.0 : was->second);
+    if (d <= 0) continue;
+    used.emplace_back(d, name);
+    total += d;
+  }
+  std::sort(used.rbegin(), used.rend());
+  const double n = std::max(1L, trials);
+  std::printf("  CPU: %.3f ms per trial in all:", 1e3 * total / n);
+  for (const auto& [s, name] : used)
+    if (s >= 0.01 * total) std::printf(" %s %.3f,", name.c_str(), 1e3 * s / n);
+  std::printf("\n");
+}
+
 SimPlantOptions cells_options(const Args& a, const std::string& uri, const fs::path& dir,
                               const std::string& phase) {
   SimPlantOptions o;
@@ -322,6 +378,7 @@ int main(int argc, char** argv) {
     o.trials_per_cell = a.live;
     o.speed = a.live_speed;
     o.cycle_trials = static_cast<int>(std::min(a.live, 1000L));
+    const auto cpu_before = cpu_by_thread();
     SimPlant plant(o);
     const auto t0 = Clock::now();
     plant.start();
@@ -330,6 +387,7 @@ int main(int argc, char** argv) {
     const long stored = plant.trials_stored();
     const bool all = wait_until([&] { return settled(commits, "live", stored, plant); }, 300s);
     const double e2e_s = std::chrono::duration<double>(commits.last_commit("live") - t0).count();
+    const auto cpu_after = cpu_by_thread();  // the cells' threads end with stop()
     plant.stop(1.0, 10.0);
     const auto latency = commits.latency_s("live");
     std::printf(
@@ -343,6 +401,7 @@ int main(int argc, char** argv) {
                 1e3 * quantile(latency, 0.5), 1e3 * quantile(latency, 0.99),
                 1e3 * quantile(latency, 1.0));
     print_publishers(plant);
+    print_cpu(cpu_before, cpu_after, stored);
     ok = check_rows(postgres.conninfo(), "live", stored) && all && ok;
   }
 
