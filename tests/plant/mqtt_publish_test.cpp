@@ -72,6 +72,19 @@ class MqttPublishTest : public test::ServerTest {
     ASSERT_EQ(started.result_int(), 202) << started.body();
     if (!until.empty()) wait_for_state(until, 120.0);
   }
+  /// The publisher's status once it has failed to connect `failures` times
+  /// (nullopt if it did not within `timeout`): a retried state, with its reason.
+  std::optional<server::MqttPublisherStatus> status_after_failures(
+      int failures, std::chrono::milliseconds timeout) {
+    std::optional<server::MqttPublisherStatus> status;
+    const bool failed = test::eventually(
+        [&] {
+          status = server_->mqtt_status();
+          return status && status->connection_failures >= failures;
+        },
+        timeout, 20ms);
+    return failed ? status : std::nullopt;
+  }
   long outbox_pending() {
     db::TrialStore store(config_.db);
     return store.outbox_pending_count();
@@ -210,13 +223,8 @@ TEST_F(MqttNoBrokerTest, AFullOutboxRaisesItsAlarmAndTheCellKeepsRunning) {
                           [](const json& a) { return a["code"] == "mqtt_outbox_full"; }),
             1);
   // The connection is a retried state, with its reason in words.
-  std::optional<server::MqttPublisherStatus> status;
-  ASSERT_TRUE(test::eventually(
-      [&] {
-        status = server_->mqtt_status();
-        return status && status->connection_failures >= 1;
-      },
-      10s, 20ms));
+  const auto status = status_after_failures(1, 10s);
+  ASSERT_TRUE(status) << "the publisher did not retry";
   EXPECT_FALSE(status->connected);
   EXPECT_NE(status->last_error.find("unreachable"), std::string::npos) << status->last_error;
   // A second cycle runs too.
@@ -274,13 +282,8 @@ class MqttCredentialsTest : public MqttPublishTest {
 };
 
 TEST_F(MqttCredentialsTest, BadCredentialsAreARetriedStateWithAClearReason) {
-  std::optional<server::MqttPublisherStatus> status;
-  ASSERT_TRUE(test::eventually(
-      [&] {
-        status = server_->mqtt_status();
-        return status && status->connection_failures >= 2;
-      },
-      10s, 20ms));
+  const auto status = status_after_failures(2, 10s);
+  ASSERT_TRUE(status) << "the publisher did not retry";
   EXPECT_FALSE(status->connected);
   EXPECT_NE(status->last_error.find("refused"), std::string::npos) << status->last_error;
   // The cell runs all the same.
@@ -323,13 +326,8 @@ class MqttWrongCaTest : public MqttTlsTest {
 };
 
 TEST_F(MqttWrongCaTest, AnUntrustedBrokerIsARetriedStateInWordsAndTheCellRuns) {
-  std::optional<server::MqttPublisherStatus> status;
-  ASSERT_TRUE(test::eventually(
-      [&] {
-        status = server_->mqtt_status();
-        return status && status->connection_failures >= 2;
-      },
-      15s, 20ms));
+  const auto status = status_after_failures(2, 15s);
+  ASSERT_TRUE(status) << "the publisher did not retry";
   EXPECT_FALSE(status->connected);
   EXPECT_EQ(status->last_error,
             "the TLS handshake failed: the broker's certificate is not trusted (it is not signed "
@@ -353,13 +351,8 @@ class MqttSslAtAPlainListenerTest : public MqttTlsTest {
 };
 
 TEST_F(MqttSslAtAPlainListenerTest, IsNamedAsAPlainListenerAndTheCellRuns) {
-  std::optional<server::MqttPublisherStatus> status;
-  ASSERT_TRUE(test::eventually(
-      [&] {
-        status = server_->mqtt_status();
-        return status && status->connection_failures >= 1;
-      },
-      15s, 20ms));
+  const auto status = status_after_failures(1, 15s);
+  ASSERT_TRUE(status) << "the publisher did not retry";
   EXPECT_FALSE(status->connected);
   EXPECT_NE(status->last_error.find("is it a plain MQTT listener? use tcp:// for it"),
             std::string::npos)

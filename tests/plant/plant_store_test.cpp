@@ -35,6 +35,20 @@ class PlantStoreTest : public test::TempDirTest {
     }
     return n;
   }
+  /// One seeded sim trial with the verdict and analytics the writer stores with it.
+  struct ClassifiedTrial {
+    TrialRecord record;
+    Classification verdict;
+    TrialAnalytics analytics;
+  };
+  static ClassifiedTrial classified_trial(const Recipe& recipe, std::uint64_t seed) {
+    sim::SimRig rig(recipe, seed);
+    ClassifiedTrial t;
+    t.record = rig.cycle.run_trial(recipe, 0);
+    t.verdict = classify_trial(t.record, recipe.signals);
+    t.analytics = analyse_traces(t.record, recipe.signals);
+    return t;
+  }
   static long rows(const std::filesystem::path& db, const std::string& sql) {
     SQLite::Database raw(db.string());
     return raw.execAndGet(sql).getInt();
@@ -78,10 +92,7 @@ TEST_F(PlantStoreTest, TheDataVersionChangesWithTheWritersCommitsOnly) {
 // and keeps the start it was given.
 TEST_F(PlantStoreTest, ATrialStoredInOneTransactionEqualsOneBegunAndCompleted) {
   const Recipe recipe = test::recipe("belly-flat");
-  sim::SimRig rig(recipe, 3);
-  const TrialRecord record = rig.cycle.run_trial(recipe, 0);
-  const Classification verdict = classify_trial(record, recipe.signals);
-  const TrialAnalytics analytics = analyse_traces(record, recipe.signals);
+  const auto [record, verdict, analytics] = classified_trial(recipe, 3);
   db::TrialStore two(file("two.db"), db::StoreLimits{0, 100});
   db::TrialStore one(file("one.db"), db::StoreLimits{0, 100});
   const auto v2 = two.save_recipe(recipe);
@@ -186,17 +197,14 @@ TEST_F(PlantStoreTest, TrialPointsCarryTheirRecipeVersionsRatedRate) {
 // at all when it is rolled back.
 TEST_F(PlantStoreTest, ABatchStoresItsTrialsTogetherOrNone) {
   const Recipe recipe = test::recipe("belly-flat");
-  sim::SimRig rig(recipe, 5);
-  const TrialRecord record = rig.cycle.run_trial(recipe, 0);
-  const Classification verdict = classify_trial(record, recipe.signals);
-  const TrialAnalytics analytics = analyse_traces(record, recipe.signals);
+  const ClassifiedTrial t = classified_trial(recipe, 5);
   db::TrialStore store(file("batch.db"), db::StoreLimits{0, 2});
   db::TrialStore reader(file("batch.db"));
   const auto version = store.save_recipe(recipe);
   const auto cycle = store.start_cycle(version, 6);
   const auto write_three = [&] {
     for (std::uint64_t k = 0; k < 3; ++k)
-      store.store_trial(cycle, version, recipe, k, utc_now(), record, verdict, analytics);
+      store.store_trial(cycle, version, recipe, k, utc_now(), t.record, t.verdict, t.analytics);
   };
   store.begin_batch();
   write_three();
@@ -215,7 +223,7 @@ TEST_F(PlantStoreTest, ABatchStoresItsTrialsTogetherOrNone) {
   EXPECT_EQ(store.outbox_refused(), 1);
   EXPECT_EQ(reader.stats(db::StatsGroup::kRecipe).at(0).trials, 3);
   // Each write outside a batch commits on its own again.
-  store.store_trial(cycle, version, recipe, 3, utc_now(), record, verdict, analytics);
+  store.store_trial(cycle, version, recipe, 3, utc_now(), t.record, t.verdict, t.analytics);
   EXPECT_EQ(reader.count_trials(), 4);
 }
 
