@@ -6,12 +6,15 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <atomic>
 #include <boost/asio/connect.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <fstream>
+#include <functional>
+#include <memory>
 #include <pqxx/pqxx>
 #include <sstream>
 #include <thread>
@@ -632,6 +635,58 @@ TEST_F(PlantSinkTest, ASchemeAtTheOtherListenerIsNamedNotUnreachable) {
             "connect (is it a TLS listener? use ssl:// for it)");
   broker_.reset();
   EXPECT_EQ(error_of(plain, "sink-nobody"), "unreachable (no broker answers there)");
+}
+
+// A broker that takes the connection (CONNACK) and then never answers the
+// subscription: named as that, not as a port that speaks another protocol.
+TEST_F(PlantSinkTest, ASubscriptionWithoutAnAnswerIsNamedAfterTheConnect) {
+  namespace asio = boost::asio;
+  using asio::ip::tcp;
+  asio::io_context io;
+  tcp::acceptor acceptor(io, {asio::ip::make_address("127.0.0.1"), 0});
+  // Each connection: its CONNECT read, a bare MQTT 5 CONNACK (accepted, no
+  // properties), and from then on whatever comes is read and left unanswered.
+  struct Peer {
+    tcp::socket socket;
+    std::array<char, 4096> buffer{};
+  };
+  std::vector<std::shared_ptr<Peer>> peers;
+  std::function<void()> accept_next;
+  const std::array<unsigned char, 5> connack{0x20, 0x03, 0x00, 0x00, 0x00};
+  std::function<void(std::shared_ptr<Peer>)> read_on = [&](std::shared_ptr<Peer> peer) {
+    peer->socket.async_read_some(asio::buffer(peer->buffer),
+                                 [&, peer](boost::system::error_code ec, std::size_t) {
+                                   if (!ec) read_on(peer);
+                                 });
+  };
+  accept_next = [&] {
+    acceptor.async_accept([&](boost::system::error_code ec, tcp::socket socket) {
+      if (ec) return;
+      auto peer = std::make_shared<Peer>(Peer{std::move(socket)});
+      peers.push_back(peer);
+      peer->socket.async_read_some(asio::buffer(peer->buffer),
+                                   [&, peer](boost::system::error_code read_ec, std::size_t) {
+                                     if (read_ec) return;
+                                     asio::write(peer->socket, asio::buffer(connack), read_ec);
+                                     read_on(peer);
+                                   });
+      accept_next();
+    });
+  };
+  accept_next();
+  std::thread serving([&] { io.run(); });
+  {
+    plant::SinkOptions o = options();
+    o.mqtt_uri = "tcp://127.0.0.1:" + std::to_string(acceptor.local_endpoint().port());
+    o.client_id = "sink-no-suback";
+    plant::validate_sink_options(o);
+    plant::PlantSink sink(o);
+    EXPECT_TRUE(eventually([&] { return sink.stats().broker_errors >= 1; }, 10s));
+    EXPECT_FALSE(sink.stats().broker_connected);
+    EXPECT_EQ(sink.stats().broker_error, "connected, but no SUBACK");
+  }
+  io.stop();
+  serving.join();
 }
 
 }  // namespace

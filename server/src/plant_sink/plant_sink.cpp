@@ -39,7 +39,7 @@ std::string seconds_text(std::chrono::milliseconds d) {
 // paho's codes in words an operator can act on; `tls_text` is OpenSSL's
 // (for the log only).
 std::string broker_failure(const mqtt::exception& e, const std::string& tls_text,
-                           const std::string& uri) {
+                           const std::string& uri, bool connected) {
   if (!tls_text.empty()) {
     switch (server::classify_tls_failure(tls_text)) {
       case server::TlsFailure::kUntrusted:
@@ -62,10 +62,13 @@ std::string broker_failure(const mqtt::exception& e, const std::string& tls_text
     return "the broker refused our credentials";
   if (reason == mqtt::ReasonCode::SHARED_SUBSCRIPTIONS_NOT_SUPPORTED)
     return "the broker does not support shared subscriptions (MQTT 5 $share)";
-  // No answer, and OpenSSL said nothing (a plain listener closes on a TLS
-  // hello without a TLS alert): whether anything listens tells the two apart.
-  if (e.get_return_code() == MQTTASYNC_FAILURE || e.get_return_code() == -1)
+  if (e.get_return_code() == MQTTASYNC_FAILURE || e.get_return_code() == -1) {
+    // The connect went through; what came after it did not (the subscriptions).
+    if (connected) return "connected, but " + printable(e.get_message(), 160);
+    // No answer, and OpenSSL said nothing (a plain listener closes on a TLS
+    // hello without a TLS alert): whether anything listens tells the two apart.
     return server::silent_connect_failure(server::broker_address(uri), kBrokerTimeout / 2);
+  }
   return "refused the connection (" +
          printable(e.get_message().empty() ? e.what() : e.get_message(), 120) + ")";
 }
@@ -233,8 +236,9 @@ bool PlantSink::connect_broker() {
                  options_.client_id, session_present ? "session resumed" : "new session", shared);
     return true;
   } catch (const mqtt::exception& e) {
+    const bool connected = client_->is_connected();
     try {
-      if (client_->is_connected()) client_->disconnect()->wait_for(kBrokerTimeout);
+      if (connected) client_->disconnect()->wait_for(kBrokerTimeout);
     } catch (const mqtt::exception&) {
     }
     std::string tls_text;
@@ -242,7 +246,7 @@ bool PlantSink::connect_broker() {
       std::lock_guard lock(tls_mutex_);
       tls_text = tls_error_;
     }
-    last_broker_error_ = broker_failure(e, tls_text, options_.mqtt_uri);
+    last_broker_error_ = broker_failure(e, tls_text, options_.mqtt_uri, connected);
     if (!tls_text.empty()) spdlog::debug("plant-sink: TLS: {}", printable(tls_text, 300));
     {
       std::lock_guard lock(mutex_);
