@@ -4,6 +4,8 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
 
+#include "pickcell/server/plant/tls_failure.hpp"
+
 namespace pickcell::server {
 
 BrokerAddress broker_address(std::string_view uri) {
@@ -60,7 +62,8 @@ std::string silent_connect_failure(const BrokerAddress& address,
   // Something accepted the connection but gave no MQTT answer.
   if (address.tls)
     return "failed the TLS handshake: the port accepts connections but no TLS handshake "
-           "completed (is it a plain MQTT listener? use tcp:// for it)";
+           "completed " +
+           std::string(kPlainListenerHint);
   return "gave no MQTT answer: the port accepts connections but did not answer the MQTT "
          "connect (is it a TLS listener? use ssl:// for it)";
 }

@@ -49,8 +49,8 @@ std::string tls_failure(const std::string& library_text) {
     case TlsFailure::kNotTls:
       return "the TLS handshake failed: the broker does not speak TLS on that port";
     case TlsFailure::kClosedInHandshake:
-      return "the TLS handshake failed: the port closed the connection in it (is it a plain "
-             "MQTT listener? use tcp:// for it)";
+      return "the TLS handshake failed: the port closed the connection in it " +
+             std::string(kPlainListenerHint);
     case TlsFailure::kOther:
       break;
   }

@@ -48,8 +48,8 @@ std::string broker_failure(const mqtt::exception& e, const std::string& tls_text
       case server::TlsFailure::kNotTls:
         return "failed the TLS handshake: the broker does not speak TLS on that port";
       case server::TlsFailure::kClosedInHandshake:
-        return "failed the TLS handshake: the port closed the connection in it (is it a plain "
-               "MQTT listener? use tcp:// for it)";
+        return "failed the TLS handshake: the port closed the connection in it " +
+               std::string(server::kPlainListenerHint);
       case server::TlsFailure::kOther:
         break;
     }

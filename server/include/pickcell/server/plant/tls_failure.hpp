@@ -18,6 +18,11 @@ enum class TlsFailure {
   kOther,  ///< anything else the library said
 };
 
+/// What both clients add when the TLS peer looks like a plain listener (it
+/// closed in the handshake, or accepted and never answered it).
+inline constexpr std::string_view kPlainListenerHint =
+    "(is it a plain MQTT listener? use tcp:// for it)";
+
 /// Classifies OpenSSL's text, as the client library passed it on.
 TlsFailure classify_tls_failure(std::string_view library_text);
 
