@@ -38,7 +38,8 @@ constexpr std::size_t kMarkBatch = 256;
 constexpr auto kMarkDelay = std::chrono::milliseconds(250);
 constexpr auto kIdleMarkDelay = std::chrono::milliseconds(20);  ///< all sent: mark soon
 constexpr auto kPendingCountPeriod = std::chrono::milliseconds(200);
-constexpr double kLoopPeriodS = 0.05;
+/// The wait when nothing is in flight.
+constexpr auto kIdleLoopPeriod = std::chrono::milliseconds(50);
 /// The wait for PUBACKs while trials are in flight: a PUBACK ends it at once
 /// (the socket is readable); it bounds only how soon new outbox rows are read
 /// meanwhile. At 2 ms, 50 publishers waiting on a slow broker spent a quarter
@@ -291,8 +292,7 @@ void MqttPublisher::run() {
         }
         // Send and read the PUBACKs; wait a little only when there is nothing to do.
         const bool idle = window.empty();
-        if (!conn.loop(idle ? std::chrono::milliseconds(static_cast<int>(kLoopPeriodS * 1000))
-                            : kInFlightLoopPeriod))
+        if (!conn.loop(idle ? kIdleLoopPeriod : kInFlightLoopPeriod))
           throw IoError("the connection was lost");
         for (const PublishAck& ack : conn.take_acks()) {
           const auto it = by_mid.find(ack.mid);
