@@ -225,7 +225,7 @@ void print_publishers(const SimPlant& plant) {
 std::map<std::string, double> cpu_by_thread() {
   std::map<std::string, double> out;
   const double ticks_per_s = static_cast<double>(sysconf(_SC_CLK_TCK));
-  const auto add = [&](const fs::path& stat_file, const std::string& prefix) {
+  const auto add = [&](const fs::path& stat_file) {
     std::ifstream in(stat_file);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     const auto open = text.find('('), close = text.rfind(')');
@@ -235,17 +235,15 @@ std::map<std::string, double> cpu_by_thread() {
     for (int k = 0; k < 11; ++k) fields >> skipped;  // state .. cmajflt (fields 3 to 13)
     double user_ticks = 0, system_ticks = 0;
     if (!(fields >> user_ticks >> system_ticks)) return;
-    out[prefix + text.substr(open + 1, close - open - 1)] +=
-        (user_ticks + system_ticks) / ticks_per_s;
+    out[text.substr(open + 1, close - open - 1)] += (user_ticks + system_ticks) / ticks_per_s;
   };
   std::error_code ec;
-  for (const auto& task : fs::directory_iterator("/proc/self/task", ec))
-    add(task.path() / "stat", "");
+  for (const auto& task : fs::directory_iterator("/proc/self/task", ec)) add(task.path() / "stat");
   for (const auto& process : fs::directory_iterator("/proc", ec)) {
     std::ifstream comm_file(process.path() / "comm");
     std::string comm;
     if (std::getline(comm_file, comm) && (comm == "postgres" || comm == "mosquitto"))
-      add(process.path() / "stat", "");
+      add(process.path() / "stat");
   }
   return out;
 }
