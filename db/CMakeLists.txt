@@ -10,6 +10,7 @@ add_library(pickcell_db
   src/recipe_catalogue.cpp
   src/smart_cup_rows.cpp
   src/sqlite_common.cpp
+  src/statement_cache.cpp
   src/store_integrity.cpp
   src/trace_blob.cpp
   src/plant_store.cpp

@@ -122,6 +122,7 @@ pickcell_test(db_tests
   db/access_store_test.cpp
   db/cycle_recovery_test.cpp
   db/pcb_trial_store_test.cpp
+  db/statement_cache_test.cpp
   db/store_integrity_test.cpp
   db/trial_store_test.cpp
 )

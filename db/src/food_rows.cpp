@@ -14,6 +14,7 @@
 #include "pickcell/core/errors.hpp"
 #include "pickcell/core/utc_time.hpp"
 #include "pickcell/db/trial_store.hpp"
+#include "statement_cache.hpp"
 #include "trial_store_guarded.hpp"
 
 namespace pickcell::db {
@@ -76,9 +77,9 @@ std::string_view to_string(FoodUnpickedFate fate) {
   return "missed";
 }
 
-void write_food(SQLite::Database& db, std::int64_t trial_id, const FoodTrialRecord& f) {
-  SQLite::Statement row(
-      db,
+void write_food(StatementCache& statements, std::int64_t trial_id, const FoodTrialRecord& f) {
+  CachedStatement row(
+      statements,
       "INSERT OR REPLACE INTO food_trials (trial_id, product, product_index, capture_t_s, "
       "pick_t_s, size_deviation, inertia_x_m, inertia_y_m, inertia_angle_rad, planned_x_m, "
       "planned_y_m, planned_angle_rad, executed_x_m, executed_y_m, executed_angle_rad, "
@@ -107,9 +108,9 @@ void write_food(SQLite::Database& db, std::int64_t trial_id, const FoodTrialReco
   row.exec();
 }
 
-std::optional<FoodTrialRecord> read_food(SQLite::Database& db, std::int64_t trial_id) {
-  SQLite::Statement row(
-      db,
+std::optional<FoodTrialRecord> read_food(StatementCache& statements, std::int64_t trial_id) {
+  CachedStatement row(
+      statements,
       "SELECT product, product_index, capture_t_s, pick_t_s, size_deviation, inertia_x_m, "
       "inertia_y_m, inertia_angle_rad, planned_x_m, planned_y_m, planned_angle_rad, "
       "executed_x_m, executed_y_m, executed_angle_rad, force_x_n, force_y_n, moment_nm, "
@@ -140,10 +141,10 @@ std::optional<FoodTrialRecord> read_food(SQLite::Database& db, std::int64_t tria
 
 void TrialStore::add_food_unpicked(std::int64_t cycle_id, const FoodUnpicked& p) {
   guarded("count the product", [&] {
-    SQLite::Statement insert(db_,
-                             "INSERT INTO food_unpicked (cycle_id, recipe_name, product, "
-                             "product_index, fate, size_deviation, recorded_utc) VALUES (?, ?, "
-                             "?, ?, ?, ?, ?)");
+    CachedStatement insert(*statements_,
+                           "INSERT INTO food_unpicked (cycle_id, recipe_name, product, "
+                           "product_index, fate, size_deviation, recorded_utc) VALUES (?, ?, "
+                           "?, ?, ?, ?, ?)");
     if (cycle_id > 0) {
       insert.bind(1, cycle_id);
     } else {
@@ -161,9 +162,9 @@ void TrialStore::add_food_unpicked(std::int64_t cycle_id, const FoodUnpicked& p)
 
 FoodCounts TrialStore::food_counts(std::int64_t cycle_id) {
   FoodCounts out;
-  SQLite::Statement trials(db_,
-                           "SELECT outcome, count(*) FROM trials WHERE kind = 'food' AND state = "
-                           "'completed' AND (?1 = 0 OR cycle_id = ?1) GROUP BY outcome");
+  CachedStatement trials(*statements_,
+                         "SELECT outcome, count(*) FROM trials WHERE kind = 'food' AND state = "
+                         "'completed' AND (?1 = 0 OR cycle_id = ?1) GROUP BY outcome");
   trials.bind(1, cycle_id);
   while (trials.executeStep()) {
     const std::string outcome = trials.getColumn(0).getString();
@@ -172,9 +173,9 @@ FoodCounts TrialStore::food_counts(std::int64_t cycle_id) {
     if (outcome == "S") out.held += n;
     if (outcome == "FL") out.failed += n;
   }
-  SQLite::Statement unpicked(db_,
-                             "SELECT fate, count(*) FROM food_unpicked WHERE (?1 = 0 OR "
-                             "cycle_id = ?1) GROUP BY fate");
+  CachedStatement unpicked(*statements_,
+                           "SELECT fate, count(*) FROM food_unpicked WHERE (?1 = 0 OR "
+                           "cycle_id = ?1) GROUP BY fate");
   unpicked.bind(1, cycle_id);
   while (unpicked.executeStep()) {
     const std::string fate = unpicked.getColumn(0).getString();
@@ -197,8 +198,8 @@ std::vector<FoodDeviationBin> TrialStore::food_size_deviation(const FoodDeviatio
     out[i].hi = i + 1 == bins ? std::numeric_limits<double>::infinity() : (i + 1) * q.bin_width;
   }
   // The bin index in SQL: one row per bin, not per trial.
-  SQLite::Statement picked(
-      db_,
+  CachedStatement picked(
+      *statements_,
       "SELECT min(CAST(f.size_deviation / ?1 AS INTEGER), ?2 - 1), count(*), "
       "sum(t.outcome = 'FL') FROM food_trials f JOIN trials t ON t.id = f.trial_id WHERE "
       "t.state = 'completed' AND f.size_deviation IS NOT NULL AND (?3 = '' OR t.recipe_name = "
@@ -212,8 +213,8 @@ std::vector<FoodDeviationBin> TrialStore::food_size_deviation(const FoodDeviatio
     out[i].trials = picked.getColumn(1).getInt64();
     out[i].failed = picked.getColumn(2).getInt64();
   }
-  SQLite::Statement rejected(
-      db_,
+  CachedStatement rejected(
+      *statements_,
       "SELECT min(CAST(size_deviation / ?1 AS INTEGER), ?2 - 1), count(*) FROM food_unpicked "
       "WHERE fate = 'rejected_size' AND size_deviation IS NOT NULL AND (?3 = '' OR recipe_name = "
       "?3) GROUP BY 1");

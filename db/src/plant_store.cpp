@@ -9,6 +9,7 @@
 #include "pickcell/core/plant/pack_tags.hpp"
 #include "pickcell/core/utc_time.hpp"
 #include "pickcell/db/trial_store.hpp"
+#include "statement_cache.hpp"
 #include "trial_store_guarded.hpp"
 
 namespace pickcell::db {
@@ -62,7 +63,7 @@ void TrialStore::ensure_plant_tables() {
 
 void TrialStore::record_state(const std::string& at_utc, PackmlState state) {
   guarded("record the state", [&] {
-    SQLite::Statement insert(db_, "INSERT INTO state_history (at_utc, state) VALUES (?, ?)");
+    CachedStatement insert(*statements_, "INSERT INTO state_history (at_utc, state) VALUES (?, ?)");
     insert.bind(1, at_utc);
     insert.bind(2, std::string(to_string(state)));
     insert.exec();
@@ -79,14 +80,14 @@ std::vector<plant::StateChange> TrialStore::state_changes(plant::UtcMs from, pla
       if (when && state) out.push_back({*when, *state});
     }
   };
-  SQLite::Statement before(db_,
-                           "SELECT at_utc, state FROM state_history WHERE at_utc < ? "
-                           "ORDER BY at_utc DESC, id DESC LIMIT 1");
+  CachedStatement before(*statements_,
+                         "SELECT at_utc, state FROM state_history WHERE at_utc < ? "
+                         "ORDER BY at_utc DESC, id DESC LIMIT 1");
   before.bind(1, from_text);
   read(before);
-  SQLite::Statement within(db_,
-                           "SELECT at_utc, state FROM state_history WHERE at_utc >= ? AND "
-                           "at_utc < ? ORDER BY at_utc, id");
+  CachedStatement within(*statements_,
+                         "SELECT at_utc, state FROM state_history WHERE at_utc >= ? AND "
+                         "at_utc < ? ORDER BY at_utc, id");
   within.bind(1, from_text);
   within.bind(2, to_text);
   read(within);
@@ -95,8 +96,8 @@ std::vector<plant::StateChange> TrialStore::state_changes(plant::UtcMs from, pla
 
 std::vector<plant::TrialPoint> TrialStore::trial_points(plant::UtcMs from, plant::UtcMs to) {
   // started_utc is indexed; a trial ends within the hour it started.
-  SQLite::Statement q(
-      db_,
+  CachedStatement q(
+      *statements_,
       "SELECT t.ended_utc, t.outcome, json_extract(v.json, '$.rated_picks_per_min') "
       "FROM trials t JOIN recipe_versions v ON v.id = t.recipe_version_id "
       "WHERE t.started_utc >= ? AND t.started_utc < ? AND t.ended_utc >= ? AND t.ended_utc < ? "
@@ -123,17 +124,17 @@ void TrialStore::queue_outbox(std::int64_t trial_id) {
     ++outbox_refused_;
     return;
   }
-  SQLite::Statement insert(
-      db_, "INSERT OR IGNORE INTO mqtt_outbox (trial_id, queued_utc) VALUES (?, ?)");
+  CachedStatement insert(*statements_,
+                         "INSERT OR IGNORE INTO mqtt_outbox (trial_id, queued_utc) VALUES (?, ?)");
   insert.bind(1, trial_id);
   insert.bind(2, utc_now());
   insert.exec();
 }
 
 std::vector<OutboxEntry> TrialStore::outbox_pending(int limit, std::int64_t after_id) {
-  SQLite::Statement q(db_,
-                      "SELECT id, trial_id FROM mqtt_outbox WHERE sent_utc IS NULL AND id > ? "
-                      "ORDER BY id LIMIT ?");
+  CachedStatement q(*statements_,
+                    "SELECT id, trial_id FROM mqtt_outbox WHERE sent_utc IS NULL AND id > ? "
+                    "ORDER BY id LIMIT ?");
   q.bind(1, after_id);
   q.bind(2, limit);
   std::vector<OutboxEntry> out;
@@ -169,7 +170,7 @@ void TrialStore::mark_outbox_sent(const std::vector<std::int64_t>& ids) {
       }
     } restore{db_};
     SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
-    SQLite::Statement mark(db_, "UPDATE mqtt_outbox SET sent_utc = ? WHERE id = ?");
+    CachedStatement mark(*statements_, "UPDATE mqtt_outbox SET sent_utc = ? WHERE id = ?");
     const std::string now = utc_now();
     for (const std::int64_t id : ids) {
       mark.bind(1, now);
@@ -177,7 +178,8 @@ void TrialStore::mark_outbox_sent(const std::vector<std::int64_t>& ids) {
       mark.exec();
       mark.reset();
     }
-    SQLite::Statement prune(db_, "DELETE FROM mqtt_outbox WHERE sent_utc IS NOT NULL AND id < ?");
+    CachedStatement prune(*statements_,
+                          "DELETE FROM mqtt_outbox WHERE sent_utc IS NOT NULL AND id < ?");
     prune.bind(1, *std::max_element(ids.begin(), ids.end()) - kSentRowsKept);
     prune.exec();
     transaction.commit();
@@ -185,7 +187,9 @@ void TrialStore::mark_outbox_sent(const std::vector<std::int64_t>& ids) {
 }
 
 long TrialStore::outbox_pending_count() {
-  return db_.execAndGet("SELECT count(*) FROM mqtt_outbox WHERE sent_utc IS NULL").getInt();
+  CachedStatement count(*statements_, "SELECT count(*) FROM mqtt_outbox WHERE sent_utc IS NULL");
+  count.executeStep();
+  return count.getColumn(0).getInt();
 }
 
 }  // namespace pickcell::db

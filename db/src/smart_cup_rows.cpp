@@ -9,6 +9,7 @@
 #include "nullable_numbers.hpp"
 #include "pickcell/core/errors.hpp"
 #include "pickcell/db/trace_blob.hpp"
+#include "statement_cache.hpp"
 
 namespace pickcell::db {
 namespace {
@@ -79,17 +80,17 @@ std::string blob_of(const SQLite::Column& c) {
   return std::string(static_cast<const char*>(c.getBlob()), static_cast<std::size_t>(c.getBytes()));
 }
 
-void insert_chamber_trace(SQLite::Database& db, std::int64_t trial_id,
+void insert_chamber_trace(StatementCache& statements, std::int64_t trial_id,
                           const std::vector<pcb::ChamberSample>& samples) {
-  SQLite::Statement drop(db, "DELETE FROM chamber_traces WHERE trial_id = ?");
+  CachedStatement drop(statements, "DELETE FROM chamber_traces WHERE trial_id = ?");
   drop.bind(1, trial_id);
   drop.exec();
   if (samples.empty()) return;
   const auto [t_blob, pa_blob] = encode_chambers(samples);
   const double span_s = samples.back().t_s - samples.front().t_s;
-  SQLite::Statement insert(db,
-                           "INSERT INTO chamber_traces (trial_id, chambers, start_s, "
-                           "sample_rate_hz, encoding, t_s, samples) VALUES (?, ?, ?, ?, ?, ?, ?)");
+  CachedStatement insert(statements,
+                         "INSERT INTO chamber_traces (trial_id, chambers, start_s, "
+                         "sample_rate_hz, encoding, t_s, samples) VALUES (?, ?, ?, ?, ?, ?, ?)");
   insert.bind(1, trial_id);
   insert.bind(2, kChambers);
   bind_real(insert, 3, samples.front().t_s);
@@ -103,14 +104,14 @@ void insert_chamber_trace(SQLite::Database& db, std::int64_t trial_id,
 
 }  // namespace
 
-void insert_smart_cup_params(SQLite::Database& db, std::int64_t trial_id,
+void insert_smart_cup_params(StatementCache& statements, std::int64_t trial_id,
                              const pcb::SmartCupParams& params) {
-  SQLite::Statement insert(db,
-                           "INSERT INTO smart_cup_trials (trial_id, station, hold_vacuum_pa, "
-                           "noise_threshold_pa) VALUES (?, ?, ?, ?) ON CONFLICT (trial_id) DO "
-                           "UPDATE SET station = excluded.station, hold_vacuum_pa = "
-                           "excluded.hold_vacuum_pa, noise_threshold_pa = "
-                           "excluded.noise_threshold_pa");
+  CachedStatement insert(statements,
+                         "INSERT INTO smart_cup_trials (trial_id, station, hold_vacuum_pa, "
+                         "noise_threshold_pa) VALUES (?, ?, ?, ?) ON CONFLICT (trial_id) DO "
+                         "UPDATE SET station = excluded.station, hold_vacuum_pa = "
+                         "excluded.hold_vacuum_pa, noise_threshold_pa = "
+                         "excluded.noise_threshold_pa");
   insert.bind(1, trial_id);
   insert.bind(2, std::string(pcb::to_string(params.station)));
   bind_real(insert, 3, params.hold_vacuum_pa);
@@ -118,14 +119,15 @@ void insert_smart_cup_params(SQLite::Database& db, std::int64_t trial_id,
   insert.exec();
 }
 
-void write_smart_cup(SQLite::Database& db, std::int64_t trial_id, const pcb::SmartCupTrial& trial) {
-  SQLite::Statement row(db,
-                        "INSERT INTO smart_cup_trials (trial_id, first_attempt_success, "
-                        "board_outline_m, first_grasp_x_m, first_grasp_y_m) VALUES (?, ?, ?, ?, "
-                        "?) ON CONFLICT (trial_id) DO UPDATE SET first_attempt_success = "
-                        "excluded.first_attempt_success, board_outline_m = "
-                        "excluded.board_outline_m, first_grasp_x_m = excluded.first_grasp_x_m, "
-                        "first_grasp_y_m = excluded.first_grasp_y_m");
+void write_smart_cup(StatementCache& statements, std::int64_t trial_id,
+                     const pcb::SmartCupTrial& trial) {
+  CachedStatement row(statements,
+                      "INSERT INTO smart_cup_trials (trial_id, first_attempt_success, "
+                      "board_outline_m, first_grasp_x_m, first_grasp_y_m) VALUES (?, ?, ?, ?, "
+                      "?) ON CONFLICT (trial_id) DO UPDATE SET first_attempt_success = "
+                      "excluded.first_attempt_success, board_outline_m = "
+                      "excluded.board_outline_m, first_grasp_x_m = excluded.first_grasp_x_m, "
+                      "first_grasp_y_m = excluded.first_grasp_y_m");
   row.bind(1, trial_id);
   row.bind(2, trial.first_attempt_success ? 1 : 0);
   row.bind(3, outline(trial.board_outline_m));
@@ -133,11 +135,11 @@ void write_smart_cup(SQLite::Database& db, std::int64_t trial_id, const pcb::Sma
   bind_real(row, 5, trial.first_grasp_xy_m.y());
   row.exec();
 
-  SQLite::Statement drop(db, "DELETE FROM smart_cup_attempts WHERE trial_id = ?");
+  CachedStatement drop(statements, "DELETE FROM smart_cup_attempts WHERE trial_id = ?");
   drop.bind(1, trial_id);
   drop.exec();
-  SQLite::Statement attempt(
-      db,
+  CachedStatement attempt(
+      statements,
       "INSERT INTO smart_cup_attempts (trial_id, seq, attempt, t_s, cup_x_m, cup_y_m, "
       "capture_x_m, capture_y_m, grasp_pa, lifted_pa, direction_x, direction_y, held) "
       "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
@@ -160,21 +162,21 @@ void write_smart_cup(SQLite::Database& db, std::int64_t trial_id, const pcb::Sma
     attempt.reset();
   }
 
-  insert_chamber_trace(db, trial_id, trial.chambers);
+  insert_chamber_trace(statements, trial_id, trial.chambers);
   // The complete trace replaces the chunks written while the trial ran.
-  SQLite::Statement chunks(db, "DELETE FROM chamber_chunks WHERE trial_id = ?");
+  CachedStatement chunks(statements, "DELETE FROM chamber_chunks WHERE trial_id = ?");
   chunks.bind(1, trial_id);
   chunks.exec();
 }
 
-void append_chamber_chunk(SQLite::Database& db, std::int64_t trial_id,
+void append_chamber_chunk(StatementCache& statements, std::int64_t trial_id,
                           const std::vector<pcb::ChamberSample>& samples) {
   if (samples.empty()) return;
   const auto [t_blob, pa_blob] = encode_chambers(samples);
-  SQLite::Statement insert(db,
-                           "INSERT INTO chamber_chunks (trial_id, seq, t_s, samples) VALUES (?, "
-                           "(SELECT coalesce(max(seq), -1) + 1 FROM chamber_chunks WHERE "
-                           "trial_id = ?), ?, ?)");
+  CachedStatement insert(statements,
+                         "INSERT INTO chamber_chunks (trial_id, seq, t_s, samples) VALUES (?, "
+                         "(SELECT coalesce(max(seq), -1) + 1 FROM chamber_chunks WHERE "
+                         "trial_id = ?), ?, ?)");
   insert.bind(1, trial_id);
   insert.bind(2, trial_id);
   insert.bind(3, t_blob.data(), static_cast<int>(t_blob.size()));
@@ -182,10 +184,10 @@ void append_chamber_chunk(SQLite::Database& db, std::int64_t trial_id,
   insert.exec();
 }
 
-void chamber_chunks_to_trace(SQLite::Database& db, std::int64_t trial_id) {
-  SQLite::Statement chunks(db,
-                           "SELECT t_s, samples FROM chamber_chunks WHERE trial_id = ? ORDER BY "
-                           "seq");
+void chamber_chunks_to_trace(StatementCache& statements, std::int64_t trial_id) {
+  CachedStatement chunks(statements,
+                         "SELECT t_s, samples FROM chamber_chunks WHERE trial_id = ? ORDER BY "
+                         "seq");
   chunks.bind(1, trial_id);
   std::vector<pcb::ChamberSample> samples;
   while (chunks.executeStep()) {
@@ -196,19 +198,19 @@ void chamber_chunks_to_trace(SQLite::Database& db, std::int64_t trial_id) {
     }
   }
   if (samples.empty()) return;
-  insert_chamber_trace(db, trial_id, samples);
-  SQLite::Statement drop(db, "DELETE FROM chamber_chunks WHERE trial_id = ?");
+  insert_chamber_trace(statements, trial_id, samples);
+  CachedStatement drop(statements, "DELETE FROM chamber_chunks WHERE trial_id = ?");
   drop.bind(1, trial_id);
   drop.exec();
 }
 
-std::optional<StoredSmartCup> read_smart_cup(SQLite::Database& db, std::int64_t trial_id,
+std::optional<StoredSmartCup> read_smart_cup(StatementCache& statements, std::int64_t trial_id,
                                              TrialTraces with) {
-  SQLite::Statement row(db,
-                        "SELECT coalesce(s.station, ''), s.hold_vacuum_pa, s.noise_threshold_pa, "
-                        "s.first_attempt_success, s.board_outline_m, s.first_grasp_x_m, "
-                        "s.first_grasp_y_m, coalesce(t.jumps, 0) FROM smart_cup_trials s JOIN "
-                        "trials t ON t.id = s.trial_id WHERE s.trial_id = ?");
+  CachedStatement row(statements,
+                      "SELECT coalesce(s.station, ''), s.hold_vacuum_pa, s.noise_threshold_pa, "
+                      "s.first_attempt_success, s.board_outline_m, s.first_grasp_x_m, "
+                      "s.first_grasp_y_m, coalesce(t.jumps, 0) FROM smart_cup_trials s JOIN "
+                      "trials t ON t.id = s.trial_id WHERE s.trial_id = ?");
   row.bind(1, trial_id);
   if (!row.executeStep()) return std::nullopt;
   StoredSmartCup out;
@@ -221,10 +223,10 @@ std::optional<StoredSmartCup> read_smart_cup(SQLite::Database& db, std::int64_t 
   trial.first_grasp_xy_m = Vec2(real_or_nan(row.getColumn(5)), real_or_nan(row.getColumn(6)));
   trial.jumps = row.getColumn(7).getInt();
 
-  SQLite::Statement attempts(db,
-                             "SELECT attempt, t_s, cup_x_m, cup_y_m, capture_x_m, capture_y_m, "
-                             "grasp_pa, lifted_pa, direction_x, direction_y, held FROM "
-                             "smart_cup_attempts WHERE trial_id = ? ORDER BY seq");
+  CachedStatement attempts(statements,
+                           "SELECT attempt, t_s, cup_x_m, cup_y_m, capture_x_m, capture_y_m, "
+                           "grasp_pa, lifted_pa, direction_x, direction_y, held FROM "
+                           "smart_cup_attempts WHERE trial_id = ? ORDER BY seq");
   attempts.bind(1, trial_id);
   while (attempts.executeStep()) {
     pcb::SmartCupAttempt a;
@@ -241,7 +243,7 @@ std::optional<StoredSmartCup> read_smart_cup(SQLite::Database& db, std::int64_t 
   }
 
   if (with == TrialTraces::kSkip) return out;
-  SQLite::Statement trace(db, "SELECT t_s, samples FROM chamber_traces WHERE trial_id = ?");
+  CachedStatement trace(statements, "SELECT t_s, samples FROM chamber_traces WHERE trial_id = ?");
   trace.bind(1, trial_id);
   if (trace.executeStep())
     decode_chambers(blob_of(trace.getColumn(0)), blob_of(trace.getColumn(1)), trial.chambers);

@@ -16,6 +16,7 @@
 #include "pickcell/db/trial_store.hpp"
 #include "smart_cup_rows.hpp"
 #include "sqlite_common.hpp"
+#include "statement_cache.hpp"
 #include "trial_store_guarded.hpp"
 
 namespace pickcell::db {
@@ -61,10 +62,10 @@ std::map<int, CupSamples> split_by_cup(const std::vector<VacuumSample>& samples)
   return cups;
 }
 
-void insert_traces(SQLite::Database& db, std::int64_t trial_id,
+void insert_traces(StatementCache& statements, std::int64_t trial_id,
                    const std::map<int, CupSamples>& cups) {
-  SQLite::Statement trace(
-      db,
+  CachedStatement trace(
+      statements,
       "INSERT OR REPLACE INTO traces (trial_id, cup, sample_rate_hz, start_s, encoding, "
       "samples) VALUES (?, ?, ?, ?, ?, ?)");
   for (const auto& [cup, samples] : cups) {
@@ -81,15 +82,15 @@ void insert_traces(SQLite::Database& db, std::int64_t trial_id,
 }
 
 /// The payload trace, like a cup's: evenly sampled from `start_s`.
-void insert_payload(SQLite::Database& db, std::int64_t trial_id,
+void insert_payload(StatementCache& statements, std::int64_t trial_id,
                     const std::vector<PayloadSample>& payload) {
   if (payload.empty()) return;
   CupSamples samples;
   for (const PayloadSample& p : payload) samples.append({p.mass_kg}, p.t_s, p.t_s);
   const std::string blob = encode_f32le(samples.vacuum_pa);
-  SQLite::Statement insert(db,
-                           "INSERT OR REPLACE INTO payload_traces (trial_id, sample_rate_hz, "
-                           "start_s, encoding, samples) VALUES (?, ?, ?, ?, ?)");
+  CachedStatement insert(statements,
+                         "INSERT OR REPLACE INTO payload_traces (trial_id, sample_rate_hz, "
+                         "start_s, encoding, samples) VALUES (?, ?, ?, ?, ?)");
   insert.bind(1, trial_id);
   insert.bind(2, samples.rate_hz());
   insert.bind(3, samples.first_s);
@@ -99,11 +100,12 @@ void insert_payload(SQLite::Database& db, std::int64_t trial_id,
 }
 
 /// An attempt given up before the final one: its row, its traces and events.
-void insert_released_attempt(SQLite::Database& db, std::int64_t trial_id, const AttemptRecord& a) {
-  SQLite::Statement row(db,
-                        "INSERT OR REPLACE INTO attempts (trial_id, attempt, strategy, start_s, "
-                        "end_s, failed_cups, attach_vacuum_pa, reason, next_change, plan_json) "
-                        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+void insert_released_attempt(StatementCache& statements, std::int64_t trial_id,
+                             const AttemptRecord& a) {
+  CachedStatement row(statements,
+                      "INSERT OR REPLACE INTO attempts (trial_id, attempt, strategy, start_s, "
+                      "end_s, failed_cups, attach_vacuum_pa, reason, next_change, plan_json) "
+                      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   row.bind(1, trial_id);
   row.bind(2, a.attempt);
   row.bind(3, std::string(to_string(a.strategy)));
@@ -117,10 +119,9 @@ void insert_released_attempt(SQLite::Database& db, std::int64_t trial_id, const 
   row.bind(9, a.next_change);
   row.bind(10, a.plan ? plan_to_json(*a.plan).dump() : std::string("null"));
   row.exec();
-  SQLite::Statement trace(
-      db,
-      "INSERT OR REPLACE INTO attempt_traces (trial_id, attempt, cup, "
-      "sample_rate_hz, start_s, encoding, samples) VALUES (?, ?, ?, ?, ?, ?, ?)");
+  CachedStatement trace(statements,
+                        "INSERT OR REPLACE INTO attempt_traces (trial_id, attempt, cup, "
+                        "sample_rate_hz, start_s, encoding, samples) VALUES (?, ?, ?, ?, ?, ?, ?)");
   for (const auto& [cup, samples] : split_by_cup(a.vacuum)) {
     const std::string blob = encode_f32le(samples.vacuum_pa);
     trace.bind(1, trial_id);
@@ -135,10 +136,11 @@ void insert_released_attempt(SQLite::Database& db, std::int64_t trial_id, const 
   }
 }
 
-void insert_events(SQLite::Database& db, std::int64_t trial_id,
+void insert_events(StatementCache& statements, std::int64_t trial_id,
                    const std::vector<PhaseMarker>& phases) {
-  SQLite::Statement event(
-      db, "INSERT INTO events (trial_id, phase, start_s, end_s, attempt) VALUES (?, ?, ?, ?, ?)");
+  CachedStatement event(
+      statements,
+      "INSERT INTO events (trial_id, phase, start_s, end_s, attempt) VALUES (?, ?, ?, ?, ?)");
   for (const PhaseMarker& m : phases) {
     event.bind(1, trial_id);
     event.bind(2, std::string(to_string(m.phase)));
@@ -167,10 +169,9 @@ int stored_attempts(const TrialRecord& record) {
 
 std::int64_t TrialStore::start_cycle(std::int64_t recipe_version_id, int requested_trials) {
   return guarded("start the cycle", [&] {
-    SQLite::Statement insert(
-        db_,
-        "INSERT INTO cycles (recipe_version_id, requested_trials, started_utc) "
-        "VALUES (?, ?, ?)");
+    CachedStatement insert(*statements_,
+                           "INSERT INTO cycles (recipe_version_id, requested_trials, started_utc) "
+                           "VALUES (?, ?, ?)");
     insert.bind(1, recipe_version_id);
     insert.bind(2, requested_trials);
     insert.bind(3, utc_now());
@@ -181,7 +182,8 @@ std::int64_t TrialStore::start_cycle(std::int64_t recipe_version_id, int request
 
 void TrialStore::end_cycle(std::int64_t cycle_id, const std::string& reason) {
   guarded("end the cycle", [&] {
-    SQLite::Statement update(db_, "UPDATE cycles SET ended_utc = ?, end_reason = ? WHERE id = ?");
+    CachedStatement update(*statements_,
+                           "UPDATE cycles SET ended_utc = ?, end_reason = ? WHERE id = ?");
     update.bind(1, utc_now());
     update.bind(2, reason);
     update.bind(3, cycle_id);
@@ -192,8 +194,8 @@ void TrialStore::end_cycle(std::int64_t cycle_id, const std::string& reason) {
 std::int64_t TrialStore::insert_trial_row(std::int64_t cycle_id, std::int64_t recipe_version_id,
                                           const Recipe& recipe, std::uint64_t index,
                                           const std::string& started_utc) {
-  SQLite::Statement insert(
-      db_,
+  CachedStatement insert(
+      *statements_,
       "INSERT INTO trials (cycle_id, recipe_version_id, trial_index, recipe_name, "
       "strategy, product, started_utc, state, kind) VALUES (?, ?, ?, ?, ?, ?, ?, 'running', "
       "?)");
@@ -207,7 +209,7 @@ std::int64_t TrialStore::insert_trial_row(std::int64_t cycle_id, std::int64_t re
   insert.bind(8, std::string(to_string(recipe.kind())));
   insert.exec();
   const std::int64_t id = db_.getLastInsertRowid();
-  if (recipe.kind() == CellKind::kPcb) insert_smart_cup_params(db_, id, recipe.smart_cup);
+  if (recipe.kind() == CellKind::kPcb) insert_smart_cup_params(*statements_, id, recipe.smart_cup);
   return id;
 }
 
@@ -251,8 +253,8 @@ void TrialStore::complete_trial(std::int64_t trial_id, const TrialRecord& record
 void TrialStore::write_completed_trial(std::int64_t trial_id, const TrialRecord& record,
                                        const Classification& verdict,
                                        const TrialAnalytics& analytics) {
-  SQLite::Statement update(
-      db_,
+  CachedStatement update(
+      *statements_,
       "UPDATE trials SET ended_utc = ?, state = ?, outcome = ?, reason = ?, confidence = ?, "
       "failed_cup = ?, duration_s = ?, expected_mass_kg = ?, plan_json = ?, "
       "analytics_json = ?, cloud_preview = ?, plan_time_s = ?, attempts = ?, kind = ?, jumps = ? "
@@ -293,8 +295,8 @@ void TrialStore::write_completed_trial(std::int64_t trial_id, const TrialRecord&
   update.bind(16, trial_id);
   update.exec();
   if (!aborted) {
-    SQLite::Statement count(
-        db_,
+    CachedStatement count(
+        *statements_,
         "INSERT INTO outcome_counts (day, kind, recipe_name, strategy, product, outcome, "
         "attempts, n) SELECT substr(started_utc, 1, 10), kind, recipe_name, strategy, "
         "product, outcome, attempts, 1 FROM trials WHERE id = ? ON CONFLICT (day, kind, "
@@ -303,25 +305,25 @@ void TrialStore::write_completed_trial(std::int64_t trial_id, const TrialRecord&
     count.exec();
   }
 
-  insert_traces(db_, trial_id, split_by_cup(record.vacuum));
-  insert_payload(db_, trial_id, record.payload);
+  insert_traces(*statements_, trial_id, split_by_cup(record.vacuum));
+  insert_payload(*statements_, trial_id, record.payload);
   // The complete traces replace the chunks written while the trial ran.
-  SQLite::Statement drop_chunks(db_, "DELETE FROM trace_chunks WHERE trial_id = ?");
+  CachedStatement drop_chunks(*statements_, "DELETE FROM trace_chunks WHERE trial_id = ?");
   drop_chunks.bind(1, trial_id);
   drop_chunks.exec();
-  insert_events(db_, trial_id, record.phases);
+  insert_events(*statements_, trial_id, record.phases);
   for (const AttemptRecord& a : record.released_attempts) {
-    insert_released_attempt(db_, trial_id, a);
-    insert_events(db_, trial_id, a.phases);
+    insert_released_attempt(*statements_, trial_id, a);
+    insert_events(*statements_, trial_id, a.phases);
   }
   if (record.smart_cup) {
-    write_smart_cup(db_, trial_id, *record.smart_cup);
+    write_smart_cup(*statements_, trial_id, *record.smart_cup);
   } else {
     // A trial that ended before its smart-cup part was made (no capture)
     // keeps the chamber samples it streamed.
-    chamber_chunks_to_trace(db_, trial_id);
+    chamber_chunks_to_trace(*statements_, trial_id);
   }
-  if (record.food) write_food(db_, trial_id, *record.food);
+  if (record.food) write_food(*statements_, trial_id, *record.food);
   queue_outbox(trial_id);  // the MQTT outbox's row commits with the trial, or neither does
 }
 
@@ -362,9 +364,9 @@ void TrialStore::rebuild_outcome_counts() {
 void TrialStore::write_reclassified(const std::vector<Reclassified>& verdicts) {
   guarded("write the new classifications", [&] {
     SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
-    SQLite::Statement update(db_,
-                             "UPDATE trials SET outcome = ?, reason = ?, confidence = ?, "
-                             "failed_cup = ? WHERE id = ? AND state = 'completed'");
+    CachedStatement update(*statements_,
+                           "UPDATE trials SET outcome = ?, reason = ?, confidence = ?, "
+                           "failed_cup = ? WHERE id = ? AND state = 'completed'");
     for (const Reclassified& r : verdicts) {
       update.bind(1, std::string(to_string(r.verdict.outcome)));
       update.bind(2, r.verdict.reason);
@@ -389,8 +391,8 @@ void TrialStore::append_samples(std::int64_t trial_id, const std::vector<VacuumS
   guarded("write samples", [&] {
     const std::map<int, CupSamples> cups = split_by_cup(samples);
     WriteTransaction transaction(db_, batch_open_);
-    SQLite::Statement insert(
-        db_,
+    CachedStatement insert(
+        *statements_,
         "INSERT INTO trace_chunks (trial_id, cup, seq, first_s, last_s, samples) VALUES "
         "(?, ?, (SELECT coalesce(max(seq), -1) + 1 FROM trace_chunks WHERE trial_id = ? "
         "AND cup = ?), ?, ?, ?)");
@@ -414,7 +416,7 @@ void TrialStore::append_chamber_samples(std::int64_t trial_id,
                                         const std::vector<pcb::ChamberSample>& samples) {
   guarded("write chamber samples", [&] {
     WriteTransaction transaction(db_, batch_open_);
-    append_chamber_chunk(db_, trial_id, samples);
+    append_chamber_chunk(*statements_, trial_id, samples);
     transaction.commit();
   });
 }
@@ -422,12 +424,12 @@ void TrialStore::append_chamber_samples(std::int64_t trial_id,
 int TrialStore::abort_interrupted_trials() {
   SQLite::Transaction transaction(db_, SQLite::TransactionBehavior::IMMEDIATE);
   // Keep what a cut-short trial had: its chunks become its traces.
-  SQLite::Statement running(db_, "SELECT id FROM trials WHERE state = 'running'");
+  CachedStatement running(*statements_, "SELECT id FROM trials WHERE state = 'running'");
   std::vector<std::int64_t> ids;
   while (running.executeStep()) ids.push_back(running.getColumn(0).getInt64());
   for (const std::int64_t id : ids) {
-    SQLite::Statement chunks(
-        db_,
+    CachedStatement chunks(
+        *statements_,
         "SELECT cup, first_s, last_s, samples FROM trace_chunks WHERE trial_id = ? "
         "ORDER BY cup, seq");
     chunks.bind(1, id);
@@ -437,8 +439,8 @@ int TrialStore::abort_interrupted_trials() {
                                                 chunks.getColumn(1).getDouble(),
                                                 chunks.getColumn(2).getDouble());
     }
-    insert_traces(db_, id, cups);
-    chamber_chunks_to_trace(db_, id);  // a pcb trial's chamber samples, likewise
+    insert_traces(*statements_, id, cups);
+    chamber_chunks_to_trace(*statements_, id);  // a pcb trial's chamber samples, likewise
   }
   db_.exec(
       "DELETE FROM trace_chunks WHERE trial_id IN (SELECT id FROM trials WHERE state = 'running')");

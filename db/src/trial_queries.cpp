@@ -12,13 +12,14 @@
 #include "pickcell/db/trace_blob.hpp"
 #include "pickcell/db/trial_store.hpp"
 #include "smart_cup_rows.hpp"
+#include "statement_cache.hpp"
 
 namespace pickcell::db {
 namespace {
 
-std::optional<StoredPayload> read_payload(SQLite::Database& db, std::int64_t trial_id) {
-  SQLite::Statement query(
-      db, "SELECT sample_rate_hz, start_s, samples FROM payload_traces WHERE trial_id = ?");
+std::optional<StoredPayload> read_payload(StatementCache& statements, std::int64_t trial_id) {
+  CachedStatement query(
+      statements, "SELECT sample_rate_hz, start_s, samples FROM payload_traces WHERE trial_id = ?");
   query.bind(1, trial_id);
   if (!query.executeStep()) return std::nullopt;
   StoredPayload p;
@@ -37,10 +38,11 @@ Phase phase_from_name(const std::string& name) {
 }
 
 /// The events of one attempt; 0 for every attempt's.
-std::vector<PhaseMarker> read_events(SQLite::Database& db, std::int64_t trial_id, int attempt) {
-  SQLite::Statement events(db,
-                           "SELECT phase, start_s, end_s, attempt FROM events WHERE trial_id = ? "
-                           "AND (?2 = 0 OR attempt = ?2) ORDER BY start_s");
+std::vector<PhaseMarker> read_events(StatementCache& statements, std::int64_t trial_id,
+                                     int attempt) {
+  CachedStatement events(statements,
+                         "SELECT phase, start_s, end_s, attempt FROM events WHERE trial_id = ? "
+                         "AND (?2 = 0 OR attempt = ?2) ORDER BY start_s");
   events.bind(1, trial_id);
   events.bind(2, attempt);
   std::vector<PhaseMarker> out;
@@ -79,12 +81,12 @@ std::vector<T> number_list(const std::string& text) {
   return out;
 }
 
-std::vector<StoredAttempt> read_released_attempts(SQLite::Database& db, std::int64_t trial_id,
+std::vector<StoredAttempt> read_released_attempts(StatementCache& statements, std::int64_t trial_id,
                                                   TrialTraces with) {
-  SQLite::Statement query(db,
-                          "SELECT attempt, strategy, start_s, end_s, failed_cups, "
-                          "attach_vacuum_pa, reason, next_change, coalesce(plan_json, 'null') "
-                          "FROM attempts WHERE trial_id = ? ORDER BY attempt");
+  CachedStatement query(statements,
+                        "SELECT attempt, strategy, start_s, end_s, failed_cups, "
+                        "attach_vacuum_pa, reason, next_change, coalesce(plan_json, 'null') "
+                        "FROM attempts WHERE trial_id = ? ORDER BY attempt");
   query.bind(1, trial_id);
   std::vector<StoredAttempt> out;
   while (query.executeStep()) {
@@ -101,11 +103,11 @@ std::vector<StoredAttempt> read_released_attempts(SQLite::Database& db, std::int
     out.push_back(std::move(a));
   }
   for (StoredAttempt& a : out) {
-    a.events = read_events(db, trial_id, a.attempt);
+    a.events = read_events(statements, trial_id, a.attempt);
     if (with == TrialTraces::kSkip) continue;
-    SQLite::Statement traces(db,
-                             "SELECT cup, sample_rate_hz, start_s, samples FROM attempt_traces "
-                             "WHERE trial_id = ? AND attempt = ? ORDER BY cup");
+    CachedStatement traces(statements,
+                           "SELECT cup, sample_rate_hz, start_s, samples FROM attempt_traces "
+                           "WHERE trial_id = ? AND attempt = ? ORDER BY cup");
     traces.bind(1, trial_id);
     traces.bind(2, a.attempt);
     a.traces = read_traces(traces);
@@ -145,7 +147,7 @@ StatsGroup stats_group_from_string(const std::string& text) {
 
 long TrialStore::count_trials(const std::string& state) {
   if (state.empty()) return db_.execAndGet("SELECT count(*) FROM trials").getInt64();
-  SQLite::Statement query(db_, "SELECT count(*) FROM trials WHERE state = ?");
+  CachedStatement query(*statements_, "SELECT count(*) FROM trials WHERE state = ?");
   query.bind(1, state);
   query.executeStep();
   return query.getColumn(0).getInt64();
@@ -205,8 +207,8 @@ std::string TrialStore::export_csv() {
   out << "id,cycle_id,trial_index,recipe,strategy,product,started_utc,ended_utc,state,outcome,"
          "failed_cup,"
          "confidence,duration_s,expected_mass_kg,reason,attempts,kind,jumps\n";
-  SQLite::Statement query(
-      db_,
+  CachedStatement query(
+      *statements_,
       "SELECT id, cycle_id, trial_index, recipe_name, strategy, product, started_utc, "
       "ended_utc, state, outcome, failed_cup, confidence, duration_s, expected_mass_kg, "
       "reason, attempts, kind, jumps FROM trials ORDER BY id");
@@ -293,10 +295,10 @@ TrialPage TrialStore::list_trials(const TrialFilter& filter, std::optional<std::
 }
 
 std::optional<TrialDetail> TrialStore::trial(std::int64_t id, TrialTraces with) {
-  SQLite::Statement query(db_,
-                          std::string("SELECT ") + kSummaryColumns +
-                              ", coalesce(plan_json, 'null'), coalesce(analytics_json, 'null'), "
-                              "cloud_preview FROM trials WHERE id = ?");
+  CachedStatement query(*statements_,
+                        std::string("SELECT ") + kSummaryColumns +
+                            ", coalesce(plan_json, 'null'), coalesce(analytics_json, 'null'), "
+                            "cloud_preview FROM trials WHERE id = ?");
   query.bind(1, id);
   if (!query.executeStep()) return std::nullopt;
   TrialDetail detail;
@@ -312,23 +314,24 @@ std::optional<TrialDetail> TrialStore::trial(std::int64_t id, TrialTraces with) 
   }
   // A meat trial's own events are its final attempt's (the released ones
   // have theirs); a pcb trial's phases are all the trial's, whichever attempt.
-  detail.events = read_events(db_, id, detail.summary.kind == "pcb" ? 0 : detail.summary.attempts);
+  detail.events =
+      read_events(*statements_, id, detail.summary.kind == "pcb" ? 0 : detail.summary.attempts);
   if (with == TrialTraces::kRead) {
-    SQLite::Statement traces(
-        db_,
+    CachedStatement traces(
+        *statements_,
         "SELECT cup, sample_rate_hz, start_s, samples FROM traces WHERE trial_id = ? "
         "ORDER BY cup");
     traces.bind(1, id);
     detail.traces = read_traces(traces);
-    detail.payload = read_payload(db_, id);
+    detail.payload = read_payload(*statements_, id);
   }
-  detail.released_attempts = read_released_attempts(db_, id, with);
-  SQLite::Statement plan_time(db_, "SELECT plan_time_s FROM trials WHERE id = ?");
+  detail.released_attempts = read_released_attempts(*statements_, id, with);
+  CachedStatement plan_time(*statements_, "SELECT plan_time_s FROM trials WHERE id = ?");
   plan_time.bind(1, id);
   if (plan_time.executeStep() && !plan_time.getColumn(0).isNull())
     detail.plan_time_s = plan_time.getColumn(0).getDouble();
-  detail.smart_cup = read_smart_cup(db_, id, with);
-  if (detail.summary.kind == "food") detail.food = read_food(db_, id);
+  detail.smart_cup = read_smart_cup(*statements_, id, with);
+  if (detail.summary.kind == "food") detail.food = read_food(*statements_, id);
   return detail;
 }
 
@@ -371,9 +374,9 @@ std::optional<StoredSignals> TrialStore::trial_signals(std::int64_t id) {
   out.started_utc = detail->summary.started_utc;
   out.outcome = detail->summary.outcome;
   out.reason = detail->summary.reason;
-  SQLite::Statement row(db_,
-                        "SELECT recipe_version_id, coalesce(expected_mass_kg, 0) FROM trials "
-                        "WHERE id = ?");
+  CachedStatement row(*statements_,
+                      "SELECT recipe_version_id, coalesce(expected_mass_kg, 0) FROM trials "
+                      "WHERE id = ?");
   row.bind(1, id);
   row.executeStep();
   out.recipe_version_id = row.getColumn(0).getInt64();
@@ -411,7 +414,7 @@ std::optional<StoredSignals> TrialStore::trial_signals(std::int64_t id) {
 }
 
 Recipe TrialStore::recipe_version(std::int64_t version_id) {
-  SQLite::Statement query(db_, "SELECT json FROM recipe_versions WHERE id = ?");
+  CachedStatement query(*statements_, "SELECT json FROM recipe_versions WHERE id = ?");
   query.bind(1, version_id);
   if (!query.executeStep()) throw NotFound("no recipe version " + std::to_string(version_id));
   const auto json = nlohmann::json::parse(query.getColumn(0).getString(), nullptr, false);
@@ -421,7 +424,7 @@ Recipe TrialStore::recipe_version(std::int64_t version_id) {
 }
 
 std::optional<CycleInfo> TrialStore::cycle(std::int64_t id) {
-  SQLite::Statement query(db_, R"sql(
+  CachedStatement query(*statements_, R"sql(
     SELECT c.id, r.id, r.name, v.version, c.requested_trials, c.started_utc,
            coalesce(c.ended_utc, ''), coalesce(c.end_reason, ''),
            count(t.id) FILTER (WHERE t.state = 'running'),

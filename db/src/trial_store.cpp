@@ -7,6 +7,7 @@
 
 #include "checked_open.hpp"
 #include "sqlite_common.hpp"
+#include "statement_cache.hpp"
 #include "trial_store_guarded.hpp"
 
 // The store's methods live beside this file, one job each: trial_schema.cpp
@@ -17,7 +18,10 @@
 namespace pickcell::db {
 
 TrialStore::TrialStore(const std::filesystem::path& path, StoreLimits limits, Recovery recovery)
-    : path_(path.string()), db_(open_checked_database(path)), limits_(limits) {
+    : path_(path.string()),
+      db_(open_checked_database(path)),
+      statements_(std::make_unique<StatementCache>(db_)),
+      limits_(limits) {
   if (limits.max_size_bytes > 0) {
     const std::int64_t page = db_.execAndGet("PRAGMA page_size").getInt64();
     db_.exec("PRAGMA max_page_count = " +
@@ -29,5 +33,7 @@ TrialStore::TrialStore(const std::filesystem::path& path, StoreLimits limits, Re
     if (recovery == Recovery::kAbortInterrupted) abort_interrupted_trials();
   });
 }
+
+TrialStore::~TrialStore() = default;
 
 }  // namespace pickcell::db

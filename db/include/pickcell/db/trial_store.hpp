@@ -23,6 +23,8 @@
 
 namespace pickcell::db {
 
+class StatementCache;
+
 /// The schema version this build writes; open() upgrades older files to it.
 inline constexpr int kSchemaVersion = 12;
 
@@ -216,6 +218,9 @@ class TrialStore {
   /// kAbortInterrupted: a second opener must not end a live cell's trial.
   explicit TrialStore(const std::filesystem::path& path, StoreLimits limits = {},
                       Recovery recovery = Recovery::kNone);
+  ~TrialStore();
+  TrialStore(const TrialStore&) = delete;
+  TrialStore& operator=(const TrialStore&) = delete;
 
   int schema_version();
 
@@ -378,6 +383,9 @@ class TrialStore {
   auto guarded(const char* what, Write&& write) -> decltype(write());
   std::string path_;
   SQLite::Database db_;
+  /// The statements of db_ (statement_cache.hpp), kept after it: they are
+  /// finalized before it closes.
+  std::unique_ptr<StatementCache> statements_;
   std::optional<SQLite::Statement> data_version_;  ///< prepared once: it is asked often
   StoreLimits limits_;
   std::int64_t outbox_refused_ = 0;
