@@ -120,7 +120,15 @@ std::vector<plant::TrialPoint> TrialStore::trial_points(plant::UtcMs from, plant
 
 void TrialStore::queue_outbox(std::int64_t trial_id) {
   if (limits_.outbox_max_rows <= 0) return;
-  if (outbox_pending_count() >= limits_.outbox_max_rows) {
+  // Counting the unsent rows reads all of them (about 10 ms at 100 000), so
+  // it is done once and then only when the bound says full and the
+  // publisher may have marked rows sent since.
+  if (!outbox_bound_ ||
+      (*outbox_bound_ >= limits_.outbox_max_rows && data_version() != outbox_counted_at_)) {
+    outbox_counted_at_ = data_version();
+    outbox_bound_ = outbox_pending_count();
+  }
+  if (*outbox_bound_ >= limits_.outbox_max_rows) {
     ++outbox_refused_;
     return;
   }
@@ -129,6 +137,7 @@ void TrialStore::queue_outbox(std::int64_t trial_id) {
   insert.bind(1, trial_id);
   insert.bind(2, utc_now());
   insert.exec();
+  ++*outbox_bound_;
 }
 
 std::vector<OutboxEntry> TrialStore::outbox_pending(int limit, std::int64_t after_id) {

@@ -341,6 +341,7 @@ void TrialStore::commit_batch() {
 void TrialStore::rollback_batch() noexcept {
   batch_open_ = false;
   outbox_refused_ = outbox_refused_before_batch_;  // the writes are done again
+  outbox_bound_.reset();                           // it counted the batch's rows
   // Some failures (a full disk) have SQLite end the transaction itself.
   if (sqlite3_get_autocommit(db_.getHandle()) == 0) db_.tryExec("ROLLBACK");
 }

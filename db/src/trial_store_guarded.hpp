@@ -16,7 +16,9 @@ auto TrialStore::guarded(const char* what, Write&& write) -> decltype(write()) {
   try {
     return write();
   } catch (const SQLite::Exception& e) {
-    // The failed write's transaction has been rolled back by its guard.
+    // The failed write's transaction has been rolled back by its guard,
+    // with any outbox row it had counted.
+    outbox_bound_.reset();
     throw IoError(path_ + ": cannot " + what + " (" + e.what() + ")");
   }
 }

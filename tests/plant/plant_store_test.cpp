@@ -137,6 +137,22 @@ TEST_F(PlantStoreTest, AFullOutboxStoresTheTrialAndCountsIt) {
   EXPECT_EQ(store.outbox_refused(), 2);
 }
 
+// The bound is kept without counting the outbox for every trial; a full
+// outbox takes rows again as soon as the publisher marks some sent.
+TEST_F(PlantStoreTest, AFullOutboxTakesRowsAgainOnceThePublisherMarksSome) {
+  const Recipe recipe = test::recipe("belly-flat");
+  db::TrialStore store(file("a.db"), db::StoreLimits{0, 3});
+  db::TrialStore publisher(file("a.db"));
+  ASSERT_EQ(write_trials(store, 4, recipe), 4);
+  EXPECT_EQ(store.outbox_refused(), 1);
+  const auto pending = publisher.outbox_pending(2);
+  ASSERT_EQ(pending.size(), 2u);
+  publisher.mark_outbox_sent({pending[0].id, pending[1].id});
+  ASSERT_EQ(write_trials(store, 3, recipe), 3);
+  EXPECT_EQ(store.outbox_pending_count(), 3);
+  EXPECT_EQ(store.outbox_refused(), 2);  // the room for two, then full again
+}
+
 // The outbox row is in the trial's transaction: when the disk fills, the
 // write that fails leaves neither, so every completed trial has its row.
 TEST_F(PlantStoreTest, AFailedTrialWriteLeavesNoOutboxRowAndNoTrial) {

@@ -389,7 +389,12 @@ class TrialStore {
   std::optional<SQLite::Statement> data_version_;  ///< prepared once: it is asked often
   StoreLimits limits_;
   std::int64_t outbox_refused_ = 0;
-  bool batch_open_ = false;  ///< the writes join the batch's transaction
+  /// queue_outbox's upper bound of the unsent rows: counted, then raised by
+  /// each row this store adds (only another connection's marks lower the
+  /// true count, and they change data_version); none: count again.
+  std::optional<std::int64_t> outbox_bound_;
+  std::int64_t outbox_counted_at_ = -1;  ///< data_version() when it was counted
+  bool batch_open_ = false;              ///< the writes join the batch's transaction
   std::int64_t outbox_refused_before_batch_ = 0;
 };
 
