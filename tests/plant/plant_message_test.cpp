@@ -66,6 +66,40 @@ TEST(PlantMessage, BadTopicsAndPayloadsSayWhy) {
   }
 }
 
+TEST(PlantMessage, TrialTimesAreTheStoresUtcFormat) {
+  auto started = [](const std::string& utc) {
+    auto r = test::trial_record(1);
+    r["started_utc"] = utc;
+    return std::holds_alternative<TrialRow>(
+        parse_plant_message("pickcell/s/a/l/c/trial/1", r.dump()));
+  };
+  for (const char* good : {"2026-12-17T10:00Z", "2026-12-17T10:00:59Z", "2026-12-17T23:59:00.5Z",
+                           "2099-01-31T00:00:00.123456Z", "2000-10-01T09:05:07.000Z"})
+    EXPECT_TRUE(started(good)) << good;
+  for (const char* bad :
+       {"2026-12-17T10:00", "2026-12-17 10:00:00Z", "2026-13-01T10:00Z", "2026-00-01T10:00Z",
+        "2026-12-00T10:00Z", "2026-12-32T10:00Z", "2026-12-17T24:00Z", "2026-12-17T10:60Z",
+        "2026-12-17T10:00:60Z", "2026-12-17T10:00:00.Z", "2026-12-17T10:00:00.1234567Z",
+        "2026-12-17T10:00.5Z", "2126-12-17T10:00Z", "1999-12-17T10:00Z", "2026-1-17T10:00Z",
+        "2026-12-17T10:00ZZ", "2026-12-17T1a:00Z", ""})
+    EXPECT_FALSE(started(bad)) << bad;
+}
+
+TEST(PlantMessage, CellLevelsAndTrialIdsAreCheckedByCharacter) {
+  const std::string good = test::trial_record(1).dump();
+  auto kept = [&](const std::string& topic) {
+    return std::holds_alternative<TrialRow>(parse_plant_message(topic, good));
+  };
+  EXPECT_TRUE(kept("pickcell/site.1/area_2/line-3/" + std::string(64, 'c') + "/trial/1"));
+  EXPECT_TRUE(kept("pickcell/s/a/l/c/trial/999999999999999999"));  // 18 digits
+  EXPECT_FALSE(kept("pickcell/s/a/l/" + std::string(65, 'c') + "/trial/1"));
+  EXPECT_FALSE(kept("pickcell/s/a/l//trial/1"));
+  EXPECT_FALSE(kept("pickcell/s/a/l/c d/trial/1"));
+  EXPECT_FALSE(kept("pickcell/s/a/l/c/trial/01"));
+  EXPECT_FALSE(kept("pickcell/s/a/l/c/trial/1000000000000000000"));  // 19 digits
+  EXPECT_FALSE(kept("pickcell/s/a/l/c/trial/1e3"));
+}
+
 TEST(PlantMessage, OeeAndStateAreKeptAsDocuments) {
   const PlantMessage oee =
       parse_plant_message("pickcell/s/a/l/c/oee",

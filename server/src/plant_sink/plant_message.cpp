@@ -6,7 +6,6 @@
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <vector>
 
 #include "pickcell/core/errors.hpp"
@@ -29,9 +28,33 @@ std::vector<std::string> split_topic(const std::string& topic) {
   }
 }
 
+// The checks below run for every message a sink takes, several each:
+// written out, since std::regex took microseconds per string.
+
+bool is_digit(char c) { return c >= '0' && c <= '9'; }
+
+/// 1 to 64 of A-Z a-z 0-9 _ . -
 bool is_level(const std::string& s) {
-  static const std::regex word(R"([A-Za-z0-9_.\-]{1,64})");
-  return std::regex_match(s, word);
+  if (s.empty() || s.size() > 64) return false;
+  for (const char c : s) {
+    const bool letter = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z');
+    if (!letter && !is_digit(c) && c != '_' && c != '.' && c != '-') return false;
+  }
+  return true;
+}
+
+/// A positive decimal integer of at most 18 digits (it fits an int64).
+bool is_trial_id(const std::string& s) {
+  if (s.empty() || s.size() > 18 || s[0] == '0') return false;
+  for (const char c : s)
+    if (!is_digit(c)) return false;
+  return true;
+}
+
+/// The two digits at `at` as a number, or -1.
+int two_digits(const std::string& s, std::size_t at) {
+  if (at + 1 >= s.size() || !is_digit(s[at]) || !is_digit(s[at + 1])) return -1;
+  return (s[at] - '0') * 10 + (s[at + 1] - '0');
 }
 
 // PostgreSQL's jsonb refuses \u0000 in a string, and a row it refuses would
@@ -48,13 +71,30 @@ bool has_nul(const json& j) {
   return false;
 }
 
+/// The store's format (utc_now): 20YY-MM-DDTHH:MM[:SS[.ffffff]]Z, seconds
+/// and fraction optional; years a plant can have, so that a hostile record
+/// cannot make a partition per year of the calendar.
 bool utc_time(const std::string& s) {
-  // The store's format (utc_now), seconds and fraction optional; years a
-  // plant can have, so that a hostile record cannot make a partition per
-  // year of the calendar.
-  static const std::regex t(
-      R"((20[0-9]{2})-(0[1-9]|1[0-2])-(0[1-9]|[12][0-9]|3[01])T([01][0-9]|2[0-3]):[0-5][0-9](:[0-5][0-9](\.[0-9]{1,6})?)?Z)");
-  return std::regex_match(s, t);
+  if (s.size() < 17 || s[0] != '2' || s[1] != '0' || two_digits(s, 2) < 0 || s[4] != '-' ||
+      s[7] != '-' || s[10] != 'T' || s[13] != ':')
+    return false;
+  const int month = two_digits(s, 5), day = two_digits(s, 8);
+  const int hour = two_digits(s, 11), minute = two_digits(s, 14);
+  if (month < 1 || month > 12 || day < 1 || day > 31 || hour < 0 || hour > 23 || minute < 0 ||
+      minute > 59)
+    return false;
+  std::size_t at = 16;
+  if (s[at] == ':') {
+    const int second = two_digits(s, at + 1);
+    if (second < 0 || second > 59) return false;
+    at += 3;
+    if (at < s.size() && s[at] == '.') {
+      const std::size_t first = ++at;
+      while (at < s.size() && is_digit(s[at])) ++at;
+      if (at == first || at - first > 6) return false;
+    }
+  }
+  return at + 1 == s.size() && s[at] == 'Z';
 }
 
 std::optional<std::string> optional_string(const json& record, const char* key) {
@@ -160,8 +200,7 @@ PlantMessage parse_plant_message(const std::string& topic, const std::string& pa
   }
   if (what != "trial" || levels.size() != 7)
     return BadMessage{"topic", "the topic is not .../trial/<id>, .../oee or .../state"};
-  static const std::regex id(R"([1-9][0-9]{0,17})");
-  if (!std::regex_match(levels[6], id))
+  if (!is_trial_id(levels[6]))
     return BadMessage{"topic", "the trial id in the topic is not a positive integer"};
   const std::int64_t trial_id = std::stoll(levels[6]);
   json record;
