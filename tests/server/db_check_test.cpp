@@ -21,8 +21,6 @@ using test::CliRun;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-CliRun run(const std::string& args) { return test::run_cli(args); }
-
 /// run_cli under `timeout`: a serve that wrongly started would otherwise run forever.
 CliRun run_with_timeout(const std::string& args) { return test::run_cli(args, "timeout 60 "); }
 
@@ -32,9 +30,10 @@ class DbCheck : public test::TempDirTest {
 };
 
 TEST_F(DbCheck, ASoundFileIsOkAndUnchanged) {
-  ASSERT_EQ(run("batch --recipe belly-flat --trials 3 --db " + path("a.db")).exit_code, 0);
+  ASSERT_EQ(test::run_cli("batch --recipe belly-flat --trials 3 --db " + path("a.db")).exit_code,
+            0);
   const std::string before = test::file_bytes(path("a.db"));
-  const CliRun check = run("db check --db " + path("a.db"));
+  const CliRun check = test::run_cli("db check --db " + path("a.db"));
   EXPECT_EQ(check.exit_code, 0) << check.output;
   EXPECT_EQ(check.output, "ok\n");
   EXPECT_EQ(test::file_bytes(path("a.db")), before);
@@ -43,7 +42,7 @@ TEST_F(DbCheck, ASoundFileIsOkAndUnchanged) {
 TEST_F(DbCheck, ADamagedFileGetsItsProblemsListed) {
   ASSERT_NO_FATAL_FAILURE(test::write_corrupt_trial_db(path("bad.db")));
   const std::string before = test::file_bytes(path("bad.db"));
-  const CliRun check = run("db check --db " + path("bad.db"));
+  const CliRun check = test::run_cli("db check --db " + path("bad.db"));
   EXPECT_EQ(check.exit_code, 2) << check.output;
   EXPECT_THAT(check.output, HasSubstr("integrity_check found"));
   EXPECT_THAT(check.output, HasSubstr("out of range"));
@@ -52,15 +51,15 @@ TEST_F(DbCheck, ADamagedFileGetsItsProblemsListed) {
 }
 
 TEST_F(DbCheck, MissingOrNotADatabaseExitsTwoAndCreatesNothing) {
-  const CliRun missing = run("db check --db " + path("missing.db"));
+  const CliRun missing = test::run_cli("db check --db " + path("missing.db"));
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_THAT(missing.output, HasSubstr("no such database"));
   EXPECT_FALSE(fs::exists(path("missing.db")));
   std::ofstream(path("junk.db")) << std::string(4096, 'x');
-  const CliRun junk = run("db check --db " + path("junk.db"));
+  const CliRun junk = test::run_cli("db check --db " + path("junk.db"));
   EXPECT_EQ(junk.exit_code, 2);
   EXPECT_THAT(junk.output, HasSubstr("cannot open"));
-  EXPECT_EQ(run("db check").exit_code, 2);  // --db is required
+  EXPECT_EQ(test::run_cli("db check").exit_code, 2);  // --db is required
 }
 
 TEST_F(DbCheck, StatsBatchAndServeRefuseADamagedFileAndWriteNothing) {

@@ -26,23 +26,23 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 using test::CliRun;
-CliRun run(const std::string& args) { return test::run_cli(args); }
-
 class DbCli : public test::TempDirTest {
  protected:
   std::string path(const std::string& name) const { return file(name).string(); }
 };
 
 TEST_F(DbCli, BatchStatsAndExport) {
-  ASSERT_EQ(run("batch --recipe belly-flat --trials 20 --db " + path("a.db")).exit_code, 0);
+  ASSERT_EQ(test::run_cli("batch --recipe belly-flat --trials 20 --db " + path("a.db")).exit_code,
+            0);
   ASSERT_EQ(
-      run("batch --recipe belly-rolling --trials 20 --db " + path("a.db") + " --seed 3").exit_code,
+      test::run_cli("batch --recipe belly-rolling --trials 20 --db " + path("a.db") + " --seed 3")
+          .exit_code,
       0);
-  const CliRun table = run("stats --db " + path("a.db"));
+  const CliRun table = test::run_cli("stats --db " + path("a.db"));
   ASSERT_EQ(table.exit_code, 0) << table.output;
   EXPECT_THAT(table.output, HasSubstr("flat"));
   EXPECT_THAT(table.output, HasSubstr("rolling"));
-  const CliRun json = run("stats --db " + path("a.db") + " --group-by recipe --json");
+  const CliRun json = test::run_cli("stats --db " + path("a.db") + " --group-by recipe --json");
   ASSERT_EQ(json.exit_code, 0);
   const auto j = nlohmann::json::parse(json.output);
   ASSERT_EQ(j["groups"].size(), 2u);
@@ -52,17 +52,17 @@ TEST_F(DbCli, BatchStatsAndExport) {
                   g["FM"]["count"].get<int>() + g["FML"]["count"].get<int>(),
               20);
   }
-  ASSERT_EQ(run("export --db " + path("a.db") + " --csv " + path("a.csv")).exit_code, 0);
+  ASSERT_EQ(test::run_cli("export --db " + path("a.db") + " --csv " + path("a.csv")).exit_code, 0);
   EXPECT_EQ(fs::exists(path("a.csv")), true);
 }
 
 TEST_F(DbCli, BadInputsExitTwoAndWriteNothing) {
-  EXPECT_EQ(run("batch --recipe nope --trials 2 --db " + path("b.db")).exit_code, 2);
+  EXPECT_EQ(test::run_cli("batch --recipe nope --trials 2 --db " + path("b.db")).exit_code, 2);
   EXPECT_FALSE(fs::exists(path("b.db")));
-  EXPECT_EQ(run("stats --db " + path("missing.db")).exit_code, 2);
-  EXPECT_EQ(run("stats --db " + path("x.db") + " --group-by colour").exit_code, 2);
+  EXPECT_EQ(test::run_cli("stats --db " + path("missing.db")).exit_code, 2);
+  EXPECT_EQ(test::run_cli("stats --db " + path("x.db") + " --group-by colour").exit_code, 2);
   std::ofstream(path("junk.db")) << std::string(4096, 'x');
-  const CliRun junk = run("stats --db " + path("junk.db"));
+  const CliRun junk = test::run_cli("stats --db " + path("junk.db"));
   EXPECT_EQ(junk.exit_code, 2);
   EXPECT_THAT(junk.output, HasSubstr("cannot open"));
 }
@@ -123,7 +123,7 @@ TEST_F(DbCli, KilledBatchesLoseNoCompletedTrial) {
                   .getInt(),
               0);
   }
-  const CliRun stats = run("stats --db " + db + " --json");
+  const CliRun stats = test::run_cli("stats --db " + db + " --json");
   ASSERT_EQ(stats.exit_code, 0);
   SQLite::Database raw(db);
   EXPECT_EQ(raw.execAndGet("SELECT count(*) FROM trials WHERE state = 'running'").getInt(), 0);

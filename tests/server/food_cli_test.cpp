@@ -9,15 +9,16 @@
 
 #include "cli_run.hpp"
 #include "core/food/food_images.hpp"
+#include "food_test_constants.hpp"
 #include "pickcell/drivers/file/grey_image_file.hpp"
 #include "temp_dir_test.hpp"
 
 namespace pickcell {
 namespace {
 
+using pickcell::test::kDeg;
 using test::CliRun;
 using ::testing::HasSubstr;
-constexpr double kDeg = M_PI / 180.0;
 
 class VisionCli : public test::TempDirTest {};
 

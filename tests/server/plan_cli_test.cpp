@@ -21,8 +21,6 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 using test::CliRun;
-CliRun run(const std::string& args) { return test::run_cli(args); }
-
 std::string sample(const std::string& name) {
   return (fs::path(PICKCELL_SOURCE_DIR) / "data" / "samples" / name).string();
 }
@@ -33,7 +31,8 @@ class PlanCli : public test::TempDirTest {
 };
 
 TEST_F(PlanCli, JsonHasTheDocumentedFields) {
-  const CliRun r = run("plan --cloud " + sample("belly.pcd") + " --strategy rolling --json");
+  const CliRun r =
+      test::run_cli("plan --cloud " + sample("belly.pcd") + " --strategy rolling --json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto j = nlohmann::json::parse(r.output);
   EXPECT_EQ(j["strategy"], "rolling");
@@ -56,8 +55,8 @@ TEST_F(PlanCli, JsonHasTheDocumentedFields) {
 }
 
 TEST_F(PlanCli, FlatOnPlyWithSvgAndHumanOutput) {
-  const CliRun r =
-      run("plan --cloud " + sample("l-piece.ply") + " --strategy flat --svg " + path("top.svg"));
+  const CliRun r = test::run_cli("plan --cloud " + sample("l-piece.ply") +
+                                 " --strategy flat --svg " + path("top.svg"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("grasp"));
   EXPECT_THAT(r.output, HasSubstr(" mm"));
@@ -68,7 +67,7 @@ TEST_F(PlanCli, FlatOnPlyWithSvgAndHumanOutput) {
 
 TEST_F(PlanCli, PclEdgeModelOnAsciiPcd) {
   const CliRun r =
-      run("plan --cloud " + sample("loin.pcd") + " --strategy rolling --edge pcl --json");
+      test::run_cli("plan --cloud " + sample("loin.pcd") + " --strategy rolling --edge pcl --json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(nlohmann::json::parse(r.output)["points_used"], 8000);
 }
@@ -98,7 +97,7 @@ TEST_F(PlanCli, BadInputsExitTwoWithAMessage) {
       {"plan", "--cloud is required"},
   };
   for (const auto& c : cases) {
-    const CliRun r = run(c.args);
+    const CliRun r = test::run_cli(c.args);
     EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.output;
     EXPECT_THAT(r.output, HasSubstr(c.message)) << c.args;
     EXPECT_THAT(r.output, ::testing::Not(HasSubstr("internal error"))) << c.args;

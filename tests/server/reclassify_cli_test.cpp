@@ -18,8 +18,6 @@ namespace {
 
 using test::CliRun;
 using ::testing::HasSubstr;
-CliRun run(const std::string& args) { return test::run_cli(args); }
-
 class ReclassifyCli : public test::TempDirTest {
  protected:
   std::string path(const std::string& name) const { return file(name).string(); }
@@ -51,7 +49,8 @@ void expect_counts_match_trials(const std::string& db) {
 
 TEST_F(ReclassifyCli, RestoresTamperedVerdictsInOneWriteAndReportsWhatChanged) {
   const std::string db = path("r.db");
-  ASSERT_EQ(run("batch --recipe belly-flat --trials 30 --db " + db + " --seed 2").exit_code, 0);
+  ASSERT_EQ(
+      test::run_cli("batch --recipe belly-flat --trials 30 --db " + db + " --seed 2").exit_code, 0);
   const auto original = outcomes(db);
   ASSERT_EQ(original.size(), 30u);
   {
@@ -64,7 +63,7 @@ TEST_F(ReclassifyCli, RestoresTamperedVerdictsInOneWriteAndReportsWhatChanged) {
   }
   const auto tampered = outcomes(db);
 
-  const CliRun dry = run("reclassify --db " + db + " --dry-run");
+  const CliRun dry = test::run_cli("reclassify --db " + db + " --dry-run");
   ASSERT_EQ(dry.exit_code, 0) << dry.output;
   EXPECT_THAT(dry.output, HasSubstr("30 trials read"));
   EXPECT_THAT(dry.output, HasSubstr("2 with a new outcome"));
@@ -72,7 +71,7 @@ TEST_F(ReclassifyCli, RestoresTamperedVerdictsInOneWriteAndReportsWhatChanged) {
   EXPECT_THAT(dry.output, HasSubstr("nothing written"));
   EXPECT_EQ(outcomes(db), tampered);
 
-  const CliRun real = run("reclassify --db " + db + " --verbose");
+  const CliRun real = test::run_cli("reclassify --db " + db + " --verbose");
   ASSERT_EQ(real.exit_code, 0) << real.output;
   EXPECT_THAT(real.output, HasSubstr("trial 2 ("));
   EXPECT_THAT(real.output, HasSubstr("trial 5 ("));
@@ -83,7 +82,7 @@ TEST_F(ReclassifyCli, RestoresTamperedVerdictsInOneWriteAndReportsWhatChanged) {
   expect_counts_match_trials(db);
 
   // Nothing left to change.
-  const CliRun again = run("reclassify --db " + db);
+  const CliRun again = test::run_cli("reclassify --db " + db);
   ASSERT_EQ(again.exit_code, 0);
   EXPECT_THAT(again.output, HasSubstr("0 with a new outcome"));
 }
@@ -144,7 +143,7 @@ TEST_F(ReclassifyCli, CorrectsStoredPcbTrialsFromTheirAttemptsChambersAndPayload
   const auto before = outcomes(db);
   ASSERT_EQ(before.size(), 4u);
 
-  const CliRun r = run("reclassify --db " + db + " --verbose");
+  const CliRun r = test::run_cli("reclassify --db " + db + " --verbose");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("4 trials read, 1 unchanged, 3 with a new outcome"));
   EXPECT_THAT(r.output, HasSubstr("FL      -> S"));
@@ -163,7 +162,7 @@ TEST_F(ReclassifyCli, CorrectsStoredPcbTrialsFromTheirAttemptsChambersAndPayload
     SQLite::Database raw(db, SQLite::OPEN_READWRITE);
     raw.exec("UPDATE trials SET outcome = 'FML' WHERE id = " + std::to_string(id(3)));
   }
-  const CliRun again = run("reclassify --db " + db);
+  const CliRun again = test::run_cli("reclassify --db " + db);
   ASSERT_EQ(again.exit_code, 0) << again.output;
   EXPECT_THAT(again.output, HasSubstr("0 with a new outcome"));
   EXPECT_THAT(again.output, HasSubstr("1 left as they were"));
@@ -172,25 +171,28 @@ TEST_F(ReclassifyCli, CorrectsStoredPcbTrialsFromTheirAttemptsChambersAndPayload
 
 TEST_F(ReclassifyCli, FiltersByRecipeAndDay) {
   const std::string db = path("f.db");
-  ASSERT_EQ(run("batch --recipe belly-rolling --trials 5 --db " + db + " --seed 4").exit_code, 0);
-  EXPECT_THAT(run("reclassify --db " + db + " --recipe belly-flat").output,
+  ASSERT_EQ(
+      test::run_cli("batch --recipe belly-rolling --trials 5 --db " + db + " --seed 4").exit_code,
+      0);
+  EXPECT_THAT(test::run_cli("reclassify --db " + db + " --recipe belly-flat").output,
               HasSubstr("0 trials read"));
-  EXPECT_THAT(run("reclassify --db " + db + " --recipe belly-rolling").output,
+  EXPECT_THAT(test::run_cli("reclassify --db " + db + " --recipe belly-rolling").output,
               HasSubstr("5 trials read"));
-  EXPECT_THAT(run("reclassify --db " + db + " --to 2000-01-01").output, HasSubstr("0 trials read"));
-  EXPECT_THAT(run("reclassify --db " + db + " --from 2000-01-01 --to 2999-12-31").output,
+  EXPECT_THAT(test::run_cli("reclassify --db " + db + " --to 2000-01-01").output,
+              HasSubstr("0 trials read"));
+  EXPECT_THAT(test::run_cli("reclassify --db " + db + " --from 2000-01-01 --to 2999-12-31").output,
               HasSubstr("5 trials read"));
 }
 
 TEST_F(ReclassifyCli, BadInputIsExitTwoWithAMessage) {
   const std::string db = path("b.db");
-  ASSERT_EQ(run("batch --recipe belly-flat --trials 2 --db " + db).exit_code, 0);
+  ASSERT_EQ(test::run_cli("batch --recipe belly-flat --trials 2 --db " + db).exit_code, 0);
   for (const std::string& args :
        {"reclassify --db " + path("missing.db"), "reclassify --db " + db + " --from 2026-13-01",
         "reclassify --db " + db + " --from yesterday",
         "reclassify --db " + db + " --from 2026-12-14 --to 2026-12-01",
         std::string("reclassify")}) {
-    const CliRun r = run(args);
+    const CliRun r = test::run_cli(args);
     EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
     EXPECT_FALSE(r.output.empty()) << args;
   }
@@ -198,7 +200,7 @@ TEST_F(ReclassifyCli, BadInputIsExitTwoWithAMessage) {
 
 TEST(SimClassify, JsonGivesTheClassifiedCountsAndTheConfusion) {
   const CliRun r =
-      run("sim --recipe belly-flat --trials 40 --seed 5 --speed max --json --classify");
+      test::run_cli("sim --recipe belly-flat --trials 40 --seed 5 --speed max --json --classify");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto j = nlohmann::json::parse(r.output);
   int classified = 0;
@@ -220,8 +222,8 @@ TEST(SimClassify, JsonGivesTheClassifiedCountsAndTheConfusion) {
   }
   for (const auto& [verdict, n] : columns) EXPECT_EQ(n, j["classified"][verdict].get<int>());
   // Without the flag, the object is as before.
-  const auto plain =
-      nlohmann::json::parse(run("sim --recipe belly-flat --trials 3 --seed 5 --json").output);
+  const auto plain = nlohmann::json::parse(
+      test::run_cli("sim --recipe belly-flat --trials 3 --seed 5 --json").output);
   EXPECT_FALSE(plain.contains("classified"));
 }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "pickcell/core/errors.hpp"
+#include "pickcell/core/food/grey_threshold.hpp"
 
 namespace pickcell::food {
 namespace {
@@ -71,11 +72,6 @@ double median(std::vector<double> x) {
   const auto mid = x.begin() + static_cast<std::ptrdiff_t>(x.size() / 2);
   std::nth_element(x.begin(), mid, x.end());
   return *mid;
-}
-
-void check_grey(const cv::Mat& grey) {
-  if (grey.empty() || grey.type() != CV_8UC1)
-    throw InvalidInput("the image must be a non-empty 8-bit grey image");
 }
 
 }  // namespace

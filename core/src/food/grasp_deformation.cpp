@@ -7,12 +7,10 @@
 #include <optional>
 
 #include "pickcell/core/errors.hpp"
+#include "pickcell/core/plane_vectors.hpp"
 
 namespace pickcell::food {
 namespace {
-
-Vec2 unit(double angle_rad) { return {std::cos(angle_rad), std::sin(angle_rad)}; }
-double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 void require(bool ok, const char* field, const std::string& message) {
   if (!ok) throw InvalidInput(std::string(field) + " " + message, field);
@@ -130,7 +128,7 @@ GraspDeformation simulate_grasp(const Polygon2& outline, const PlanarVector& gra
   std::array<Vec2, 3> axis{};
   for (int i = 0; i < 3; ++i) {
     FingerContact& f = out.fingers[i];
-    axis[i] = unit(grasp.angle_rad + i * 2.0 * M_PI / 3.0);
+    axis[i] = unit_at(grasp.angle_rad + i * 2.0 * M_PI / 3.0);
     const auto hit = ray_hit(outline, c, axis[i]);
     if (!hit) {
       out.infeasible = "finger " + std::to_string(i + 1) + " meets no edge";

@@ -6,19 +6,16 @@
 
 #include "pickcell/core/errors.hpp"
 #include "pickcell/core/food/food_product.hpp"
+#include "pickcell/core/plane_vectors.hpp"
 
 namespace pickcell::food {
 namespace {
-
-Vec2 unit(double angle_rad) { return {std::cos(angle_rad), std::sin(angle_rad)}; }
-
-double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 /// The three fingers' reach from `centre` (infinite when a ray misses).
 std::array<double, 3> reaches(const Polygon2& outline, const Vec2& centre, double angle_rad) {
   std::array<double, 3> r{};
   for (int k = 0; k < 3; ++k) {
-    const auto d = ray_exit(outline, centre, unit(angle_rad + k * 2.0 * M_PI / 3.0));
+    const auto d = ray_exit(outline, centre, unit_at(angle_rad + k * 2.0 * M_PI / 3.0));
     r[k] = d ? *d : std::numeric_limits<double>::infinity();
   }
   return r;

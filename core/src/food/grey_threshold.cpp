@@ -11,11 +11,6 @@
 namespace pickcell::food {
 namespace {
 
-void check_grey(const cv::Mat& grey) {
-  if (grey.empty() || grey.type() != CV_8UC1)
-    throw InvalidInput("the image must be a non-empty 8-bit grey image");
-}
-
 /// Three passes of a 5-bin box: about a Gaussian of 2.5 grey levels, enough
 /// to merge the comb of a textured product's histogram into one mode, not
 /// so much that it fills the valley to a belt lit unevenly.
@@ -71,6 +66,11 @@ int valley_between(const GreyHistogram& h, int a, int b) {
 }
 
 }  // namespace
+
+void check_grey(const cv::Mat& grey) {
+  if (grey.empty() || grey.type() != CV_8UC1)
+    throw InvalidInput("the image must be a non-empty 8-bit grey image");
+}
 
 cv::Mat binarize(const cv::Mat& grey, GreyBounds bounds) {
   check_grey(grey);

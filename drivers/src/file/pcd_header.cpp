@@ -6,19 +6,13 @@
 #include <sstream>
 #include <vector>
 
+#include "header_words.hpp"
 #include "pickcell/core/errors.hpp"
 
 namespace pickcell::file::detail {
 namespace {
 
-constexpr std::size_t kMaxHeaderLines = 64;
-
-std::vector<std::string> words(const std::string& line) {
-  std::istringstream in(line);
-  std::vector<std::string> out;
-  for (std::string w; in >> w;) out.push_back(w);
-  return out;
-}
+constexpr std::size_t kMaxPcdHeaderLines = 64;
 
 long long to_count(const std::string& text, const std::string& what, const std::string& where) {
   try {
@@ -43,7 +37,7 @@ void check_pcd_header(const std::filesystem::path& path) {
   std::string line;
   std::size_t lines = 0;
   bool has_data = false;
-  while (lines < kMaxHeaderLines && std::getline(in, line)) {
+  while (lines < kMaxPcdHeaderLines && std::getline(in, line)) {
     ++lines;
     const auto w = words(line);
     if (w.empty() || w[0][0] == '#') continue;

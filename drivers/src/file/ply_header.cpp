@@ -7,19 +7,13 @@
 #include <sstream>
 #include <vector>
 
+#include "header_words.hpp"
 #include "pickcell/core/errors.hpp"
 
 namespace pickcell::file::detail {
 namespace {
 
-constexpr std::size_t kMaxHeaderLines = 256;
-
-std::vector<std::string> words(const std::string& line) {
-  std::istringstream in(line);
-  std::vector<std::string> out;
-  for (std::string w; in >> w;) out.push_back(w);
-  return out;
-}
+constexpr std::size_t kMaxPlyHeaderLines = 256;
 
 /// The size in bytes of a PLY scalar type, 0 if it is none.
 int type_bytes(const std::string& type) {
@@ -60,7 +54,7 @@ void check_ply_file(const std::filesystem::path& path) {
   long long element_count = 0;
   long long body_bytes = 0;
   bool variable = false;
-  for (std::size_t lines = 1; lines < kMaxHeaderLines && std::getline(in, line); ++lines) {
+  for (std::size_t lines = 1; lines < kMaxPlyHeaderLines && std::getline(in, line); ++lines) {
     const auto w = words(line);
     if (w.empty()) fail("an empty header line");
     if (w[0] == "comment" || w[0] == "obj_info") continue;

@@ -12,6 +12,7 @@
 #include <optional>
 #include <thread>
 
+#include "../steady_seconds.hpp"
 #include "pickcell/core/errors.hpp"
 
 namespace pickcell::drivers {
@@ -26,8 +27,6 @@ void check_range(double v, double lo, double hi, const char* field) {
     throw InvalidInput(what, field);
   }
 }
-
-double seconds(Steady::duration d) { return std::chrono::duration<double>(d).count(); }
 
 }  // namespace
 

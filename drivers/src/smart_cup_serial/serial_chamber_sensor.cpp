@@ -10,6 +10,7 @@
 #include <optional>
 #include <thread>
 
+#include "../steady_seconds.hpp"
 #include "pickcell/core/errors.hpp"
 #include "pressure_line.hpp"
 #include "serial_port.hpp"
@@ -23,8 +24,6 @@ namespace {
 constexpr char kStartCommand = 's';
 constexpr char kStopCommand = 'i';
 constexpr int kPollMs = 20;
-
-double seconds(Steady::duration d) { return std::chrono::duration<double>(d).count(); }
 
 }  // namespace
 

@@ -9,6 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "../json_numbers.hpp"
 #include "pickcell/core/errors.hpp"
 #include "pickcell/server/api/api.hpp"
 #include "pickcell/server/cell/food_trial_source.hpp"
@@ -22,8 +23,6 @@ namespace {
 
 constexpr double kDeg = 180.0 / M_PI;
 
-json number(double v) { return std::isfinite(v) ? json(v) : json(); }
-json xy(const Vec2& v) { return json::array({number(v.x()), number(v.y())}); }
 /// An angle as the vision command gives it: degrees in [0, 360), image x towards y.
 double degrees(double rad) {
   const double d = std::fmod(rad * kDeg, 360.0);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <regex>
 
+#include "../json_numbers.hpp"
 #include "pickcell/core/errors.hpp"
 #include "pickcell/server/api/api.hpp"
 #include "pickcell/server/display_units.hpp"
@@ -73,8 +74,6 @@ json list_row_json(const db::TrialSummary& t) {
 }
 
 /// JSON has no NaN or infinity: a reading that is not a number shows as null.
-json number(double v) { return std::isfinite(v) ? json(v) : json(); }
-json xy(const Vec2& v) { return json::array({number(v.x()), number(v.y())}); }
 template <typename Array>
 json numbers(const Array& values) {
   json out = json::array();

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "../json_numbers.hpp"
 #include "pickcell/core/errors.hpp"
 #include "pickcell/core/ports/lifecycle.hpp"
 #include "pickcell/drivers/sim/sim_pacer.hpp"
@@ -26,8 +27,6 @@ constexpr double kPxPerM = 1200.0;
 constexpr int kEarlierInFrame = 2;
 
 FoodVector vector_of(const food::PlanarVector& v) { return {v.origin, v.angle_rad}; }
-
-json xy(const Vec2& v) { return json::array({v.x(), v.y()}); }
 
 json vector_json(const food::PlanarVector& v) {
   return {{"origin_m", xy(v.origin)}, {"angle_rad", v.angle_rad}};

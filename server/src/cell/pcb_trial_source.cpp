@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <string>
 
+#include "../json_numbers.hpp"
 #include "pickcell/core/cycle/trial_end_rule.hpp"
 #include "pickcell/core/ports/lifecycle.hpp"
 #include "pickcell/drivers/sim/pcb/pcb_trials.hpp"
@@ -16,8 +17,6 @@ using json = nlohmann::json;
 namespace {
 
 /// How long a held cell waits between looks at its commands (cell time).
-
-json xy(const Vec2& v) { return json::array({v.x(), v.y()}); }
 
 json four(const std::array<double, 4>& p) { return json::array({p[0], p[1], p[2], p[3]}); }
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../../food_test_constants.hpp"
 #include "food_images.hpp"
 #include "pickcell/core/errors.hpp"
 #include "pickcell/core/food/product_finder.hpp"
@@ -9,7 +10,7 @@
 namespace pickcell::food {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+using pickcell::test::kDeg;
 
 Vec2 unit(double a) { return {std::cos(a), std::sin(a)}; }
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../../food_test_constants.hpp"
 #include "food_images.hpp"
 #include "pickcell/core/errors.hpp"
 #include "pickcell/core/food/product_blobs.hpp"
@@ -12,8 +13,8 @@ namespace {
 using test::fill;
 using test::placed;
 
-constexpr double kDeg = M_PI / 180.0;
-constexpr double kPxPerM = 2000.0;
+using pickcell::test::kDeg;
+constexpr double kBlobPxPerM = 2000.0;
 
 /// The difference of two directions, in [0, π].
 double angle_between(double a, double b) {
@@ -24,7 +25,7 @@ double angle_between(double a, double b) {
 /// The one region of a frame with the outline drawn at the pose.
 Blob drawn(const Polygon2& outline, Vec2 at_px, double angle_rad) {
   cv::Mat binary = cv::Mat::zeros(480, 640, CV_8UC1);
-  fill(binary, placed(outline, kPxPerM, at_px, angle_rad), 255);
+  fill(binary, placed(outline, kBlobPxPerM, at_px, angle_rad), 255);
   const auto blobs = find_blobs(binary, 10);
   EXPECT_EQ(blobs.size(), 1u);
   return blobs.at(0);
@@ -49,8 +50,8 @@ TEST(InertiaVector, PointsFromTheCentreOfMassTowardsTheTrapezoidsNarrowEnd) {
     const PlanarVector v = inertia_vector(blob.moments);
     EXPECT_LT(angle_between(v.angle_rad, deg * kDeg), 1.0 * kDeg) << deg;
     const double c = std::cos(deg * kDeg), s = std::sin(deg * kDeg);
-    const Vec2 expected = at + kPxPerM * Vec2(c * model.origin.x() - s * model.origin.y(),
-                                              s * model.origin.x() + c * model.origin.y());
+    const Vec2 expected = at + kBlobPxPerM * Vec2(c * model.origin.x() - s * model.origin.y(),
+                                                  s * model.origin.x() + c * model.origin.y());
     EXPECT_LT((v.origin - expected).norm(), 0.6) << deg;
   }
 }

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <random>
 
+#include "../../food_test_constants.hpp"
 #include "food_images.hpp"
 #include "pickcell/core/errors.hpp"
 #include "pickcell/core/food/product_finder.hpp"
@@ -15,10 +16,8 @@ namespace {
 using test::fill;
 using test::placed;
 
-constexpr double kPxPerM = 1500.0;
-constexpr double kDeg = M_PI / 180.0;
-constexpr FoodProduct kProducts[] = {FoodProduct::kBurger, FoodProduct::kTrapezoid,
-                                     FoodProduct::kFillet, FoodProduct::kChickenBreast};
+constexpr double kSplitPxPerM = 1500.0;
+using pickcell::test::kDeg;
 
 /// The axis difference, whatever the direction, in [0, π/2].
 double axis_error(double a, double b) {
@@ -40,11 +39,12 @@ bool share_pixels(const Polygon2& a, const Polygon2& b, cv::Size size) {
 /// less `overlap_px`: products pressed together.
 Vec2 touching_at(const Polygon2& a_m, Vec2 a_at, double a_angle, const Polygon2& b_m,
                  double b_angle, Vec2 u, double overlap_px, cv::Size size) {
-  const Polygon2 a = placed(a_m, kPxPerM, a_at, a_angle);
+  const Polygon2 a = placed(a_m, kSplitPxPerM, a_at, a_angle);
   double together = 0.0, apart = 400.0;
   while (apart - together > 0.25) {
     const double mid = 0.5 * (together + apart);
-    (share_pixels(a, placed(b_m, kPxPerM, a_at + mid * u, b_angle), size) ? together : apart) = mid;
+    (share_pixels(a, placed(b_m, kSplitPxPerM, a_at + mid * u, b_angle), size) ? together : apart) =
+        mid;
   }
   return a_at + (together - overlap_px) * u;
 }
@@ -52,7 +52,7 @@ Vec2 touching_at(const Polygon2& a_m, Vec2 a_at, double a_angle, const Polygon2&
 VisionSettings settings_for(FoodProduct product) {
   VisionSettings s;
   s.product = product;
-  s.px_per_m = kPxPerM;
+  s.px_per_m = kSplitPxPerM;
   s.bounds = GreyBounds{0, 140};
   return s;
 }
@@ -66,7 +66,7 @@ TEST(ProductSplit, CutsATouchingPairIntoItsTwoProducts) {
   std::uniform_real_distribution<double> turn(0.0, 2 * M_PI), press(1.0, 4.0);
   const cv::Size size(800, 640);
   int pairs = 0, split = 0;
-  for (FoodProduct product : kProducts) {
+  for (FoodProduct product : pickcell::test::kFoodProducts) {
     const Polygon2 outline = product_outline(product, standard_dims(product));
     const VisionSettings settings = settings_for(product);
     for (int k = 0; k < 12; ++k, ++pairs) {
@@ -74,8 +74,8 @@ TEST(ProductSplit, CutsATouchingPairIntoItsTwoProducts) {
       const Vec2 a_at(400, 320), u(std::cos(heading), std::sin(heading));
       const Vec2 b_at = touching_at(outline, a_at, a_angle, outline, b_angle, u, press(rng), size);
       cv::Mat grey(size, CV_8UC1, cv::Scalar(215));
-      fill(grey, placed(outline, kPxPerM, a_at, a_angle), 70);
-      fill(grey, placed(outline, kPxPerM, b_at, b_angle), 70);
+      fill(grey, placed(outline, kSplitPxPerM, a_at, a_angle), 70);
+      fill(grey, placed(outline, kSplitPxPerM, b_at, b_angle), 70);
       test::add_noise(grey, 5.0, 3 + k);
       const VisionResult found = find_products(grey, settings, standard_grasp(product));
       if (found.products.empty()) {
@@ -85,13 +85,13 @@ TEST(ProductSplit, CutsATouchingPairIntoItsTwoProducts) {
       ASSERT_EQ(found.products.size(), 2u) << to_string(product) << " " << k;
       ++split;
       for (const auto& [at, angle] : {std::pair{a_at, a_angle}, std::pair{b_at, b_angle}}) {
-        const PlanarVector truth = inertia_vector(placed(outline, kPxPerM, at, angle));
+        const PlanarVector truth = inertia_vector(placed(outline, kSplitPxPerM, at, angle));
         const FoundProduct& p = (found.products[0].inertia_px.origin - truth.origin).norm() <
                                         (found.products[1].inertia_px.origin - truth.origin).norm()
                                     ? found.products[0]
                                     : found.products[1];
         EXPECT_TRUE(p.split);
-        EXPECT_LT((p.inertia_px.origin - truth.origin).norm(), 0.002 * kPxPerM)
+        EXPECT_LT((p.inertia_px.origin - truth.origin).norm(), 0.002 * kSplitPxPerM)
             << to_string(product) << " " << k;
         EXPECT_LT(axis_error(p.inertia_px.angle_rad, truth.angle_rad), 2.0 * kDeg)
             << to_string(product) << " " << k;
@@ -119,7 +119,7 @@ TEST(ProductSplit, CutsAlongTheBoundaryBetweenTheTwoProducts) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> turn(0.0, 2 * M_PI), press(1.0, 4.0);
   const cv::Size size(800, 640);
-  for (FoodProduct product : kProducts) {
+  for (FoodProduct product : pickcell::test::kFoodProducts) {
     const Polygon2 outline = product_outline(product, standard_dims(product));
     int cut = 0;
     double worst = 0.0;
@@ -128,8 +128,8 @@ TEST(ProductSplit, CutsAlongTheBoundaryBetweenTheTwoProducts) {
       const Vec2 a_at(400, 320), u(std::cos(heading), std::sin(heading));
       const Vec2 b_at = touching_at(outline, a_at, a_angle, outline, b_angle, u, press(rng), size);
       cv::Mat grey(size, CV_8UC1, cv::Scalar(215));
-      const Polygon2 a = placed(outline, kPxPerM, a_at, a_angle);
-      const Polygon2 b = placed(outline, kPxPerM, b_at, b_angle);
+      const Polygon2 a = placed(outline, kSplitPxPerM, a_at, a_angle);
+      const Polygon2 b = placed(outline, kSplitPxPerM, b_at, b_angle);
       fill(grey, a, 70);
       fill(grey, b, 70);
       test::add_noise(grey, 5.0, 3 + k);
@@ -171,14 +171,14 @@ TEST(ProductSplit, CutsAlongTheBoundaryBetweenTheTwoProducts) {
 TEST(ProductSplit, NeverCutsASingleProductOfAnyPlausibleSize) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> turn(0.0, 2 * M_PI);
-  for (FoodProduct product : kProducts)
+  for (FoodProduct product : pickcell::test::kFoodProducts)
     for (double scale : {0.8, 1.0, 1.15, 1.25}) {
       FoodDims dims = standard_dims(product);
       dims.length_m *= scale;
       dims.width_m *= scale;
       dims.narrow_m *= scale;
       cv::Mat grey(640, 800, CV_8UC1, cv::Scalar(215));
-      fill(grey, placed(product_outline(product, dims), kPxPerM, {400, 320}, turn(rng)), 70);
+      fill(grey, placed(product_outline(product, dims), kSplitPxPerM, {400, 320}, turn(rng)), 70);
       test::add_noise(grey, 5.0, 2);
       const VisionResult found =
           find_products(grey, settings_for(product), standard_grasp(product));
@@ -194,7 +194,7 @@ TEST(ProductSplit, RefusesAClumpOfThreeAndSaysWhy) {
   cv::Mat grey(480, 640, CV_8UC1, cv::Scalar(215));
   // Three burgers side by side, each pressed 3 px into the next.
   for (double x : {150.0, 150.0 + 165.0, 150.0 + 330.0})
-    fill(grey, placed(burger, kPxPerM, {x, 240}, 0.0), 70);
+    fill(grey, placed(burger, kSplitPxPerM, {x, 240}, 0.0), 70);
   const VisionSettings settings = settings_for(FoodProduct::kBurger);
   const VisionResult found = find_products(grey, settings, standard_grasp(FoodProduct::kBurger));
   EXPECT_TRUE(found.products.empty());
@@ -209,7 +209,7 @@ TEST(ProductSplit, RefusesARegionWithNoNeck) {
   const double area_px =
       2.0 *
       polygon_area(product_outline(FoodProduct::kBurger, standard_dims(FoodProduct::kBurger))) *
-      kPxPerM * kPxPerM;
+      kSplitPxPerM * kSplitPxPerM;
   const double w = std::sqrt(area_px / 2.0);
   cv::Mat grey(480, 640, CV_8UC1, cv::Scalar(215));
   cv::rectangle(grey, cv::Rect(100, 150, static_cast<int>(2 * w), static_cast<int>(w)), 70,
@@ -223,8 +223,8 @@ TEST(ProductSplit, RefusesARegionWithNoNeck) {
   const Polygon2 burger =
       product_outline(FoodProduct::kBurger, standard_dims(FoodProduct::kBurger));
   grey.setTo(215);
-  fill(grey, placed(burger, kPxPerM, {200, 240}, 0.0), 70);
-  fill(grey, placed(burger, kPxPerM, {365, 240}, 0.0), 70);
+  fill(grey, placed(burger, kSplitPxPerM, {200, 240}, 0.0), 70);
+  fill(grey, placed(burger, kSplitPxPerM, {365, 240}, 0.0), 70);
   settings.split_touching = false;
   found = find_products(grey, settings, standard_grasp(FoodProduct::kBurger));
   EXPECT_TRUE(found.products.empty());

@@ -17,7 +17,7 @@
 namespace pickcell {
 namespace {
 
-constexpr double kHold_pa = 40e3;  // CycleSettings::hold_threshold_pa
+constexpr double kCycleHold_pa = 40e3;  // CycleSettings::hold_threshold_pa
 
 /// Runs trials until one takes more than one attempt (at most `limit`).
 std::optional<TrialRecord> first_regrasped(const Recipe& recipe, std::uint64_t seed, int limit) {
@@ -54,7 +54,7 @@ TEST(RegraspCycle, AFailedAttachIsReleasedRecordedAndPlannedAgainFromANewCapture
   for (std::size_t c = 0; c < 3; ++c) {
     const bool failed = std::find(first.failed_cups.begin(), first.failed_cups.end(),
                                   static_cast<int>(c)) != first.failed_cups.end();
-    EXPECT_EQ(failed, first.attach_vacuum_pa[c] < kHold_pa) << "cup " << c;
+    EXPECT_EQ(failed, first.attach_vacuum_pa[c] < kCycleHold_pa) << "cup " << c;
   }
   ASSERT_FALSE(first.vacuum.empty());
   EXPECT_LE(first.vacuum.back().t_s, first.end_s + 1e-9);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../../food_test_constants.hpp"
 #include "pickcell/core/errors.hpp"
 #include "pickcell/core/food/grey_threshold.hpp"
 #include "pickcell/core/food/product_finder.hpp"
@@ -11,7 +12,7 @@ namespace {
 
 using namespace pickcell::food;
 
-constexpr double kDeg = M_PI / 180.0;
+using pickcell::test::kDeg;
 
 double angle_between(double a, double b) {
   const double d = wrap_angle(a - b);

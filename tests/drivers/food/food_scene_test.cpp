@@ -4,6 +4,7 @@
 
 #include <cstdio>
 
+#include "../../food_test_constants.hpp"
 #include "food_vision_truth.hpp"
 #include "pickcell/core/errors.hpp"
 #include "pickcell/core/food/product_finder.hpp"
@@ -13,9 +14,7 @@ namespace {
 
 using namespace pickcell::food;
 
-constexpr double kDeg = M_PI / 180.0;
-constexpr FoodProduct kProducts[] = {FoodProduct::kBurger, FoodProduct::kTrapezoid,
-                                     FoodProduct::kFillet, FoodProduct::kChickenBreast};
+using pickcell::test::kDeg;
 
 TEST(FoodScene, PlacesTheTouchingShareInPairsAndTheRestApart) {
   const CameraView view;
@@ -86,7 +85,7 @@ TEST(FoodScene, TheVisionSplitsRenderedTouchingPairs) {
   int pairs = 0, split = 0, singles = 0, singles_split = 0;
   double worst_centroid_m = 0.0, worst_axis_rad = 0.0;
   for (Lighting lighting : {Lighting::kLightTable, Lighting::kFluorescentBelt}) {
-    for (FoodProduct product : kProducts) {
+    for (FoodProduct product : pickcell::test::kFoodProducts) {
       FoodSceneSpec spec;
       spec.product = product;
       spec.products = 3;

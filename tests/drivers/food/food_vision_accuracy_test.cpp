@@ -31,6 +31,7 @@
 #include <cstdio>
 #include <string>
 
+#include "../../food_test_constants.hpp"
 #include "food_vision_truth.hpp"
 #include "pickcell/drivers/sim/food/food_batch.hpp"
 #include "pickcell/drivers/sim/food/food_scene.hpp"
@@ -40,9 +41,7 @@ namespace {
 
 using namespace pickcell::food;
 
-constexpr double kDeg = M_PI / 180.0;
-constexpr FoodProduct kProducts[] = {FoodProduct::kBurger, FoodProduct::kTrapezoid,
-                                     FoodProduct::kFillet, FoodProduct::kChickenBreast};
+using pickcell::test::kDeg;
 /// How far the budget may lie above what is measured.
 constexpr double kSlack = 5.0;
 
@@ -123,7 +122,7 @@ TEST(FoodVisionAccuracy, TheBatchsErrorBudgetCoversTheVisionOnRenderedProducts) 
   const FoodPlacementErrors budget;  // the batch's defaults
   for (Lighting lighting : {Lighting::kLightTable, Lighting::kFluorescentBelt}) {
     Measured all;
-    for (FoodProduct product : kProducts) {
+    for (FoodProduct product : pickcell::test::kFoodProducts) {
       Measured one;
       measure(product, lighting, 0.0, 20, 3, one, 7 + static_cast<int>(product));
       print((std::string(to_string(lighting)) + " " + std::string(to_string(product))).c_str(), one,
@@ -152,7 +151,7 @@ TEST(FoodVisionAccuracy, SplitProductsAreMeasuredLessExactly) {
   const FoodPlacementErrors budget;
   for (Lighting lighting : {Lighting::kLightTable, Lighting::kFluorescentBelt}) {
     Measured all;
-    for (FoodProduct product : kProducts) {
+    for (FoodProduct product : pickcell::test::kFoodProducts) {
       Measured one;
       measure(product, lighting, 1.0, 5, 2, one, 70 + static_cast<int>(product));
       all.centroid_m.sum += one.centroid_m.sum, all.centroid_m.sum2 += one.centroid_m.sum2;
@@ -208,7 +207,7 @@ TEST(FoodVisionAccuracy, WithProductsCutByTheBorderTheWholeOnesAreMeasured) {
   int cut_found = 0;
   for (Lighting lighting : {Lighting::kLightTable, Lighting::kFluorescentBelt}) {
     Measured whole;
-    for (FoodProduct product : kProducts) {
+    for (FoodProduct product : pickcell::test::kFoodProducts) {
       FoodSceneSpec spec;
       spec.product = product;
       spec.products = 3;

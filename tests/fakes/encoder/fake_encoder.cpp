@@ -5,15 +5,9 @@
 #include <chrono>
 #include <cmath>
 
+#include "fakes/fake_clock.hpp"
+
 namespace pickcell::fakes {
-namespace {
-
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-}  // namespace
-
 FakeEncoder::FakeEncoder(int count_register)
     : register_(count_register), server_(modbus_mapping_new(0, 0, count_register + 2, 0)) {
   last_s_ = now_s();

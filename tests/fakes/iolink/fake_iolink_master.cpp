@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "../../../drivers/src/iolink_modbus/scpsi_process_data.hpp"
+#include "fakes/fake_clock.hpp"
 
 namespace pickcell::fakes {
 namespace {
@@ -16,10 +17,6 @@ constexpr double kEvacuationTauS = 0.03;  // a compact ejector on a small cup
 constexpr double kReleaseTauS = 0.05;
 constexpr double kH2Pa = 55000.0;  // SCPSi defaults: H2 550 mbar, H1 750 mbar
 constexpr double kH1Pa = 75000.0;
-
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 }  // namespace
 

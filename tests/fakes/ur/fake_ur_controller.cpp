@@ -16,6 +16,7 @@
 #include <stdexcept>
 
 #include "../../../drivers/src/ur/rtde_protocol.hpp"
+#include "fakes/fake_clock.hpp"
 
 namespace pickcell::fakes {
 namespace {
@@ -24,10 +25,6 @@ namespace rtde = drivers::ur::rtde;
 using rtde::VarType;
 
 enum Kind { kRtde, kDashboard, kScript };
-
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 int listen_loopback(int& port) {
   const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);

@@ -5,11 +5,10 @@
 #include <limits>
 
 #include "pickcell/core/errors.hpp"
+#include "pickcell/core/plane_vectors.hpp"
 
 namespace pickcell::sim::food {
 namespace {
-
-double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 bool segments_cross(const Vec2& p, const Vec2& p2, const Vec2& q, const Vec2& q2) {
   const Vec2 r = p2 - p, s = q2 - q;

@@ -7,6 +7,7 @@
 
 #include "pickcell/core/food/food_product.hpp"
 #include "pickcell/core/food/inertia_vector.hpp"
+#include "pickcell/core/plane_vectors.hpp"
 
 namespace pickcell::sim::food {
 namespace {
@@ -14,7 +15,6 @@ namespace {
 constexpr double kGravity_m_per_s2 = 9.81;
 
 Vec2 perp(const Vec2& v) { return {-v.y(), v.x()}; }
-double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 /// A wrench row for a unit direction `u` acting at `p` (from the centre of mass).
 Eigen::Vector3d row(const Vec2& u, const Vec2& p) { return {u.x(), u.y(), cross(p, u)}; }

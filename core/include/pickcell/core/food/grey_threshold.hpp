@@ -21,6 +21,10 @@ struct GreyBounds {
 /// 0 <= lower <= upper <= 255.
 cv::Mat binarize(const cv::Mat& grey, GreyBounds bounds);
 
+/// Throws InvalidInput unless `grey` is a non-empty 8-bit one-channel image
+/// (what every grey-image step here takes).
+void check_grey(const cv::Mat& grey);
+
 /// A 256-bin grey-level histogram.
 using GreyHistogram = std::array<double, 256>;
 
