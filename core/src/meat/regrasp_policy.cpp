@@ -11,13 +11,13 @@ namespace {
 /// not validate.
 constexpr double kMaxMargin_m = 0.10;
 
-std::string kpa(double pa) {
+std::string whole_kpa(double pa) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.0f kPa", pa / 1000.0);
   return buffer;
 }
 
-std::string mm(double m) {
+std::string whole_mm(double m) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.0f mm", m * 1000.0);
   return buffer;
@@ -34,10 +34,10 @@ RegraspDecision decide_regrasp(const std::vector<float>& latest_vacuum_pa, doubl
   if (decision.failed_cups.empty()) return decision;
   for (std::size_t i = 0; i < decision.failed_cups.size(); ++i) {
     const auto c = static_cast<std::size_t>(decision.failed_cups[i]);
-    decision.reason +=
-        (i == 0 ? "cup " : ", cup ") + std::to_string(c + 1) + " at " + kpa(latest_vacuum_pa[c]);
+    decision.reason += (i == 0 ? "cup " : ", cup ") + std::to_string(c + 1) + " at " +
+                       whole_kpa(latest_vacuum_pa[c]);
   }
-  decision.reason += " below the " + kpa(hold_pa) + " hold level at the end of the attach";
+  decision.reason += " below the " + whole_kpa(hold_pa) + " hold level at the end of the attach";
   decision.regrasp = !stop_requested && attempt < params.max_attempts;
   return decision;
 }
@@ -61,7 +61,7 @@ std::string describe_attempt_change(const Recipe& recipe, int attempt) {
   }
   if (next.strategy == Strategy::kRolling && next.rolling.margin_m != recipe.rolling.margin_m) {
     change += (change.empty() ? "" : "; ") + std::string("edge margin ") +
-              mm(recipe.rolling.margin_m) + " -> " + mm(next.rolling.margin_m) +
+              whole_mm(recipe.rolling.margin_m) + " -> " + whole_mm(next.rolling.margin_m) +
               " (cups moved inward)";
   }
   return change;

@@ -250,12 +250,12 @@ std::vector<Finding> check_devices(const drivers::DeviceSettings& s) {
   return out;
 }
 
-struct CheckOptions {
+struct DriversCheckOptions {
   std::string config;
   bool json = false;
 };
 
-int run_check(const CheckOptions& options) {
+int run_check(const DriversCheckOptions& options) {
   drivers::DeviceSettings settings;
   try {
     const nlohmann::json root = read_json_file(options.config, "the config file");
@@ -287,7 +287,7 @@ int run_check(const CheckOptions& options) {
 }  // namespace
 
 CommandRunner add_drivers_command(CLI::App& app) {
-  auto options = std::make_shared<CheckOptions>();
+  auto options = std::make_shared<DriversCheckOptions>();
   CLI::App* drivers = app.add_subcommand("drivers", "Commission the cell's devices");
   drivers->require_subcommand(1);
   CLI::App* check = drivers->add_subcommand(

@@ -12,7 +12,7 @@ namespace {
 
 using json = nlohmann::json;
 
-std::string text(const json& v, const std::string& at) {
+std::string string_at(const json& v, const std::string& at) {
   if (!v.is_string()) throw InvalidInput(at + ": must be a string", at);
   return v.get<std::string>();
 }
@@ -35,12 +35,12 @@ MqttConfig mqtt_config(const json& object, const std::string& pointer) {
   for (const auto& [key, v] : object.items()) {
     const std::string at = pointer + "/" + key;
     if (!known.count(key)) throw InvalidInput(at + ": unknown setting", at);
-    if (key == "uri") c.uri = text(v, at);
-    if (key == "client_id") c.client_id = text(v, at);
-    if (key == "username") c.username = text(v, at);
-    if (key == "password_file") c.password_file = text(v, at);
-    if (key == "ca_file") c.ca_file = text(v, at);
-    if (key == "path") path = text(v, at);
+    if (key == "uri") c.uri = string_at(v, at);
+    if (key == "client_id") c.client_id = string_at(v, at);
+    if (key == "username") c.username = string_at(v, at);
+    if (key == "password_file") c.password_file = string_at(v, at);
+    if (key == "ca_file") c.ca_file = string_at(v, at);
+    if (key == "path") path = string_at(v, at);
     if (key == "outbox_max_rows") {
       if (!v.is_number_integer() || v.get<std::int64_t>() < 1 || v.get<std::int64_t>() > 100000000)
         throw InvalidInput(at + ": must be a whole number from 1 to 100000000", at);
@@ -112,7 +112,7 @@ std::vector<plant::Shift> shifts_config(const json& list, const std::string& poi
       const std::string field = at + "/" + key;
       if (key != "name" && key != "start" && key != "end")
         throw InvalidInput(field + ": unknown setting", field);
-      const std::string value = text(v, field);
+      const std::string value = string_at(v, field);
       if (key == "name") {
         shift.name = value;
         continue;

@@ -23,7 +23,7 @@ namespace {
 using fakes::FakeUrController;
 using namespace std::chrono_literals;
 
-UrArmConfig config_for(const FakeUrController& fake) {
+UrArmConfig arm_config(const FakeUrController& fake) {
   UrArmConfig c = fakes::arm_config_for(fake);
   c.gripper_mass_kg = 0.5;
   return c;
@@ -55,7 +55,7 @@ TEST(UrRobotArm, PosesRoundTripThroughAxisAngle) {
 TEST(UrRobotArm, MovesThroughWaypointsAndEstimatesThePayload) {
   FakeUrController fake;
   fake.set_tcp_force({0.0, 0.0, -(0.5 + 1.2) * 9.80665, 0.0, 0.0, 0.0});
-  UrRobotArm arm(config_for(fake));
+  UrRobotArm arm(arm_config(fake));
   arm.configure();
   arm.activate();
   ASSERT_EQ(fake.scripts().size(), 1u);
@@ -82,7 +82,7 @@ TEST(UrRobotArm, MovesThroughWaypointsAndEstimatesThePayload) {
 TEST(UrRobotArm, AnArmNotReadyIsRefusedWithWhatToDoAtThePendant) {
   FakeUrController fake;
   fake.set_robot_mode(3);  // POWER_OFF
-  UrRobotArm off(config_for(fake));
+  UrRobotArm off(arm_config(fake));
   EXPECT_THROW(off.configure(), IoError);
   EXPECT_EQ(off.state(), LifecycleState::kError);
   EXPECT_NE(off.status().message.find("power it on and release the brakes at the teach pendant"),
@@ -90,12 +90,12 @@ TEST(UrRobotArm, AnArmNotReadyIsRefusedWithWhatToDoAtThePendant) {
       << off.status().message;
   fake.set_robot_mode(7);
   fake.inject_protective_stop();
-  UrRobotArm stopped(config_for(fake));
+  UrRobotArm stopped(arm_config(fake));
   EXPECT_THROW(stopped.configure(), IoError);
   EXPECT_NE(stopped.status().message.find("protective stop"), std::string::npos);
   fake.clear_protective_stop();
   fake.set_remote_control(false);
-  UrRobotArm local(config_for(fake));
+  UrRobotArm local(arm_config(fake));
   EXPECT_THROW(local.configure(), IoError);
   EXPECT_NE(local.status().message.find("local control"), std::string::npos);
   EXPECT_FALSE(sent_forbidden(fake));
@@ -103,7 +103,7 @@ TEST(UrRobotArm, AnArmNotReadyIsRefusedWithWhatToDoAtThePendant) {
 
 TEST(UrRobotArm, AProtectiveStopMidMoveEndsItWithThatStatus) {
   FakeUrController fake;
-  UrRobotArm arm(config_for(fake));
+  UrRobotArm arm(arm_config(fake));
   arm.configure();
   arm.activate();
   MotionLimits slow;
@@ -128,7 +128,7 @@ TEST(UrRobotArm, AProtectiveStopMidMoveEndsItWithThatStatus) {
 
 TEST(UrRobotArm, ALostLinkMidMoveIsAFaultAndErrorWithTheReason) {
   FakeUrController fake;
-  UrRobotArm arm(config_for(fake));
+  UrRobotArm arm(arm_config(fake));
   arm.configure();
   arm.activate();
   MotionLimits slow;
@@ -154,7 +154,7 @@ TEST(UrRobotArm, ALostLinkMidMoveIsAFaultAndErrorWithTheReason) {
 
 TEST(UrRobotArm, ConfigureAgainAfterAFailedActivate) {
   FakeUrController fake;
-  UrArmConfig c = config_for(fake);
+  UrArmConfig c = arm_config(fake);
   c.script.port = 1;  // nothing listens: activate fails, the RTDE link stays open
   UrRobotArm arm(c);
   arm.configure();
@@ -166,7 +166,7 @@ TEST(UrRobotArm, ConfigureAgainAfterAFailedActivate) {
 
 TEST(UrRobotArm, DeactivateAndActivateAgainStreamsAndMoves) {
   FakeUrController fake;
-  UrRobotArm arm(config_for(fake));
+  UrRobotArm arm(arm_config(fake));
   arm.configure();
   arm.activate();
   arm.deactivate();
@@ -181,7 +181,7 @@ TEST(UrRobotArm, DeactivateAndActivateAgainStreamsAndMoves) {
 
 TEST(UrRobotArm, StopEndsAMoveAndHoldsThePose) {
   FakeUrController fake;
-  UrRobotArm arm(config_for(fake));
+  UrRobotArm arm(arm_config(fake));
   arm.configure();
   arm.activate();
   MotionLimits slow;
@@ -203,7 +203,7 @@ TEST(UrRobotArm, StopEndsAMoveAndHoldsThePose) {
 TEST(UrRobotArm, TheWatchdogStopsTheScriptWhenPickcellGoesAway) {
   FakeUrController fake;
   {
-    UrRobotArm arm(config_for(fake));
+    UrRobotArm arm(arm_config(fake));
     arm.configure();
     arm.activate();
     MotionLimits fast;
@@ -220,7 +220,7 @@ TEST(UrRobotArm, TheWatchdogStopsTheScriptWhenPickcellGoesAway) {
 
 TEST(UrRobotArm, OnePickIsOneCommandTheScriptRunsWithItsVacuumOutput) {
   FakeUrController fake;
-  UrRobotArm arm(config_for(fake));
+  UrRobotArm arm(arm_config(fake));
   arm.configure();
   arm.activate();
   ASSERT_NE(fake.scripts()[0].find("set_configurable_digital_out(n - 8, on)"), std::string::npos);
@@ -276,7 +276,7 @@ TEST(UrRobotArm, OnePickIsOneCommandTheScriptRunsWithItsVacuumOutput) {
 
 TEST(UrRobotArm, APickDwellsAtTheGraspWithTheVacuumOnBeforeTheLift) {
   FakeUrController fake;
-  UrRobotArm arm(config_for(fake));
+  UrRobotArm arm(arm_config(fake));
   arm.configure();
   arm.activate();
   ASSERT_NE(fake.scripts()[0].find("sleep(reg(44))"), std::string::npos);
@@ -326,7 +326,7 @@ TEST(UrRobotArm, APickDwellsAtTheGraspWithTheVacuumOnBeforeTheLift) {
 
 TEST(UrRobotArm, AProtectiveStopMidPickEndsItWithThatStatus) {
   FakeUrController fake;
-  UrRobotArm arm(config_for(fake));
+  UrRobotArm arm(arm_config(fake));
   arm.configure();
   arm.activate();
   UrPickCommand pick;

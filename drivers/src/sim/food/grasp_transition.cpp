@@ -8,11 +8,10 @@
 #include "pickcell/core/food/food_product.hpp"
 #include "pickcell/core/food/inertia_vector.hpp"
 #include "pickcell/core/plane_vectors.hpp"
+#include "pickcell/drivers/sim/gravity.hpp"
 
 namespace pickcell::sim::food {
 namespace {
-
-constexpr double kGravity_m_per_s2 = 9.81;
 
 Vec2 perp(const Vec2& v) { return {-v.y(), v.x()}; }
 

@@ -3,10 +3,11 @@
 #include <cmath>
 #include <numbers>
 
+#include "pickcell/drivers/sim/gravity.hpp"
+
 namespace pickcell::sim::pcb {
 
 namespace {
-constexpr double kGravity = 9.81;
 
 Vec2 rotate(const Vec2& v, double a) {
   const double c = std::cos(a), s = std::sin(a);
@@ -38,7 +39,7 @@ BoardPose drag_step(const BoardPose& pose, const PcbBoard& board, const ChamberS
     return next;
   }
   const double grip = drag.cup_board_friction * (push + suction_force_n(seal.vacuum_pa, cup));
-  const double pull = drag.belt_board_friction * (board.mass_kg * kGravity + push);
+  const double pull = drag.belt_board_friction * (board.mass_kg * kGravity_m_per_s2 + push);
   if (grip < pull) {
     next.xy_m += belt_velocity * dt_s;  // the board rides on, the cup slides over it
     return next;

@@ -5,10 +5,11 @@
 #include <numbers>
 #include <opencv2/imgproc.hpp>
 
+#include "pickcell/drivers/sim/gravity.hpp"
+
 namespace pickcell::sim::pcb {
 
 namespace {
-constexpr double kGravity = 9.81;
 constexpr int kImageWidth = 640;
 constexpr int kImageHeight = 480;
 constexpr double kHangingTiltRad = 0.3;
@@ -160,7 +161,7 @@ std::array<double, 4> PcbWorld::lift(double duration_s) {
       // squeezes out of the lip (the lift's vertical acceleration presses the
       // loose board down as much as it pulls it along, so it changes nothing).
       const Vec2 second_com = second_->on_first.to_base(second_->board.centroid_m());
-      const double moment = board_.mass_kg * kGravity * hanging_lever_m_;
+      const double moment = board_.mass_kg * kGravity_m_per_s2 * hanging_lever_m_;
       const double resisted = std::max(hold, 1e-9) * config_.cup.lip_radius_m;
       const double tilt_rad = std::atan(config_.cup.lip_compliance_m / config_.cup.lip_radius_m) *
                               std::min(1.0, moment / resisted);
@@ -202,8 +203,8 @@ std::array<double, 4> PcbWorld::lift(double duration_s) {
   }
   // The arm's next move: a loose board riding along slides off when the
   // move's acceleration beats its friction (it falls clear of the station).
-  if (second_up_ &&
-      config_.next_move_acceleration_m_per_s2 > config_.board_on_board_friction * kGravity) {
+  if (second_up_ && config_.next_move_acceleration_m_per_s2 >
+                        config_.board_on_board_friction * kGravity_m_per_s2) {
     second_.reset();
     second_up_ = false;
     hanging_kg_ = board_.mass_kg;
@@ -221,7 +222,7 @@ std::array<double, 4> PcbWorld::lift(double duration_s) {
 }
 
 double PcbWorld::hold_needed_n(double acceleration_m_per_s2) const {
-  return hanging_kg_ * (kGravity + acceleration_m_per_s2) *
+  return hanging_kg_ * (kGravity_m_per_s2 + acceleration_m_per_s2) *
          (1.0 + config_.peel_factor * hanging_lever_m_ / config_.cup.lip_radius_m);
 }
 

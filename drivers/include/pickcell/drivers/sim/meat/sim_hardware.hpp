@@ -2,9 +2,9 @@
 // Physical constants of the simulated meat cell's hardware: the ejectors, the
 // cups and their lips, the air under the pieces, the sensors.
 
-namespace pickcell::sim {
+#include "pickcell/drivers/sim/gravity.hpp"
 
-inline constexpr double kGravity_m_per_s2 = 9.81;
+namespace pickcell::sim {
 
 /// Physical constants of the simulated hardware.
 struct SimHardware {
