@@ -123,10 +123,12 @@ void TrialStore::queue_outbox(std::int64_t trial_id) {
   // Counting the unsent rows reads all of them (about 10 ms at 100 000), so
   // it is done once and then only when the bound says full and the
   // publisher may have marked rows sent since.
-  if (!outbox_bound_ ||
-      (*outbox_bound_ >= limits_.outbox_max_rows && data_version() != outbox_counted_at_)) {
-    outbox_counted_at_ = data_version();
-    outbox_bound_ = outbox_pending_count();
+  if (!outbox_bound_ || *outbox_bound_ >= limits_.outbox_max_rows) {
+    const std::int64_t version = data_version();
+    if (!outbox_bound_ || version != outbox_counted_at_) {
+      outbox_counted_at_ = version;
+      outbox_bound_ = outbox_pending_count();
+    }
   }
   if (*outbox_bound_ >= limits_.outbox_max_rows) {
     ++outbox_refused_;
