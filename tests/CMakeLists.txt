@@ -253,6 +253,7 @@ add_executable(plant_core_tests
 target_link_libraries(plant_core_tests PRIVATE pickcell_core pickcell_warnings GTest::gtest_main)
 gtest_discover_tests(plant_core_tests DISCOVERY_TIMEOUT 60)
 pickcell_test(plant_tests
+  plant/mosquitto_connection_test.cpp
   plant/mqtt_publish_test.cpp
   plant/oee_api_test.cpp
   plant/plant_config_test.cpp

@@ -1,6 +1,7 @@
 #include "mosquitto_connection.hpp"
 
 #include <mosquitto.h>
+#include <poll.h>
 
 #include <cerrno>
 #include <cstring>
@@ -162,10 +163,32 @@ int MosquittoConnection::publish(const std::string& topic, const std::string& pa
 
 bool MosquittoConnection::loop(std::chrono::milliseconds timeout) {
   if (!connected_) return false;
-  // Several packets a call: a window of PUBACKs comes at once.
-  const int rc = mosquitto_loop(mosq_, static_cast<int>(timeout.count()), 64);
-  if (rc != MOSQ_ERR_SUCCESS) connected_ = false;
+  if (service(timeout) != MOSQ_ERR_SUCCESS) connected_ = false;
   return connected_;
+}
+
+int MosquittoConnection::service(std::chrono::milliseconds timeout) {
+  // Not mosquitto_loop: it also waits on a socket pair that every publish
+  // writes a byte to (to wake a loop on another thread) and reads one byte a
+  // call, so after N publishes its next N calls returned at once, and the
+  // publisher turned its whole loop once a trial. This thread publishes and
+  // loops itself, so it polls the broker's socket alone, the use
+  // libmosquitto documents for mosquitto_loop_read/_write/_misc. (The pair's
+  // bytes are never read: once its buffer is full, a publish's wake-up byte
+  // is refused and ignored by the library.)
+  const int fd = mosquitto_socket(mosq_);
+  if (fd < 0) return MOSQ_ERR_NO_CONN;
+  pollfd watch{fd, static_cast<short>(POLLIN | (mosquitto_want_write(mosq_) ? POLLOUT : 0)), 0};
+  const int ready = ::poll(&watch, 1, static_cast<int>(timeout.count()));
+  if (ready < 0) return errno == EINTR ? MOSQ_ERR_SUCCESS : MOSQ_ERR_ERRNO;
+  int rc = MOSQ_ERR_SUCCESS;
+  // Every packet that came (the library reads as many as it has in flight).
+  if (ready > 0 && (watch.revents & (POLLIN | POLLERR | POLLHUP)) != 0)
+    rc = mosquitto_loop_read(mosq_, 1);
+  if (rc == MOSQ_ERR_SUCCESS && mosquitto_socket(mosq_) >= 0 && mosquitto_want_write(mosq_))
+    rc = mosquitto_loop_write(mosq_, 1);
+  if (rc == MOSQ_ERR_SUCCESS) rc = mosquitto_loop_misc(mosq_);  // the keep-alive
+  return rc;
 }
 
 std::vector<PublishAck> MosquittoConnection::take_acks() {
@@ -178,12 +201,12 @@ void MosquittoConnection::disconnect(std::chrono::milliseconds timeout) {
   if (!connected_) return;
   const auto end = std::chrono::steady_clock::now() + timeout;
   while (mosquitto_want_write(mosq_) && std::chrono::steady_clock::now() < end &&
-         mosquitto_loop(mosq_, 20, 64) == MOSQ_ERR_SUCCESS) {
+         service(std::chrono::milliseconds(20)) == MOSQ_ERR_SUCCESS) {
   }
   mosquitto_disconnect_v5(mosq_, 0, nullptr);
-  // The DISCONNECT goes out on the next write.
+  // The DISCONNECT goes out on the next write; the broker then closes.
   while (std::chrono::steady_clock::now() < end &&
-         mosquitto_loop(mosq_, 20, 1) == MOSQ_ERR_SUCCESS) {
+         service(std::chrono::milliseconds(20)) == MOSQ_ERR_SUCCESS) {
   }
   connected_ = false;
 }

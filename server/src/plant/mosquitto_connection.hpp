@@ -61,6 +61,9 @@ class MosquittoConnection {
   static void on_publish(struct mosquitto*, void* self, int mid, int rc,
                          const mqtt5__property* props);
   static void on_log(struct mosquitto*, void* self, int level, const char* text);
+  /// One turn of the connection: waits up to `timeout` for the broker's
+  /// socket, reads what came, writes what is queued; a MOSQ_ERR code.
+  int service(std::chrono::milliseconds timeout);
 
   struct mosquitto* mosq_ = nullptr;
   BrokerAddress address_;
