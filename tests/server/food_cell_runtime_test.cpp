@@ -144,9 +144,9 @@ TEST_F(FoodCellRuntime, PickedProductsAreTrialsEqualToTheSimsRecord) {
   EXPECT_GE(with_bounds, 1);
 }
 
-// A cell nobody watches (sim-plant's) renders its first product's frame only:
-// only that one carries the finder's bounds.
-TEST_F(FoodCellRuntime, AnInfiniteFramePeriodRendersTheFirstFrameOnly) {
+// A cell nobody watches (sim-plant's) renders no frame: no trial carries the
+// finder's bounds, and the trials are those of a watched cell.
+TEST_F(FoodCellRuntime, AnInfiniteFramePeriodRendersNoFrame) {
   const Recipe recipe = *food::food_recipe("burger-belt-one");
   constexpr int kTrials = 8;
   server::CellRuntimeOptions o = options();
@@ -159,20 +159,16 @@ TEST_F(FoodCellRuntime, AnInfiniteFramePeriodRendersTheFirstFrameOnly) {
     cell.start_cycle(1, 1, recipe, kTrials);
     ASSERT_TRUE(wait_for(cell, PackmlState::kComplete));
     cell.shutdown(2.0);
-    const auto frame = cell.food_live()->latest();
-    ASSERT_TRUE(frame);
-    EXPECT_EQ(frame->product, 0u);
+    EXPECT_FALSE(cell.food_live()->latest());
   }
   db::TrialStore store(file("cell.db"));
   const db::TrialPage page = store.list_trials({}, std::nullopt, 1000);
   ASSERT_EQ(page.trials.size(), static_cast<std::size_t>(kTrials));
-  int with_bounds = 0;
   for (const db::TrialSummary& summary : page.trials) {
     const auto detail = store.trial(summary.id, db::TrialTraces::kSkip);
     ASSERT_TRUE(detail && detail->food);
-    with_bounds += detail->food->threshold_lower.has_value();
+    EXPECT_FALSE(detail->food->threshold_lower.has_value()) << "trial " << summary.id;
   }
-  EXPECT_LE(with_bounds, 1);
 }
 
 TEST_F(FoodCellRuntime, TheCountsAndTheProductStreamSurviveARestart) {

@@ -124,6 +124,10 @@ const sim::food::FoodTrial& FoodTrialSource::next_product(const Recipe& recipe) 
 
 std::shared_ptr<FoodFrame> FoodTrialSource::capture(const Recipe& recipe,
                                                     const sim::food::FoodTrial& product) {
+  // A cell nobody watches renders none: a frame (about 20 ms of CPU) costs
+  // as much as some 70 products' sims, and 50 sim-plant cells' first frames
+  // came in the plant's busiest second.
+  if (std::isinf(frame_period_s_)) return nullptr;
   const auto now = std::chrono::steady_clock::now();
   if (last_frame_ && std::chrono::duration<double>(now - *last_frame_).count() < frame_period_s_)
     return nullptr;

@@ -119,8 +119,10 @@ SimPlant::SimPlant(SimPlantOptions options) : options_(std::move(options)) {
     runtime.events = 64;
     // Nor the food cells' camera pictures: rendered five times a second by
     // each of 50 cells, they took most of the CPU the sims and the transport
-    // share. The trials do not depend on them (the sim measures from the
-    // outlines); only the threshold bounds a frame's finder adds are left out.
+    // share, and even a first frame a cell (about 20 ms of CPU each) cost the
+    // plant's busiest second 1 s of CPU. The trials do not depend on them
+    // (the sim measures from the outlines); only the threshold bounds a
+    // frame's finder adds are left out.
     runtime.food_frame_period_s = std::numeric_limits<double>::infinity();
     cell->runtime = std::make_unique<CellRuntime>(runtime);
     cell->stored_before = cell->runtime->counters().trials;

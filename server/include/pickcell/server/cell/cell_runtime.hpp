@@ -53,8 +53,8 @@ struct CellRuntimeOptions {
   std::int64_t outbox_max_rows = 0;
   /// A food cell's least wall time between two rendered camera frames (the
   /// console's live picture; a frame costs tens of ms); none: the source's
-  /// own (FoodTrialSource::kFramePeriod_s). Infinity: the first product's
-  /// frame only, for cells nobody watches.
+  /// own (FoodTrialSource::kFramePeriod_s). Infinity: none, for cells
+  /// nobody watches.
   std::optional<double> food_frame_period_s;
 };
 

@@ -80,7 +80,8 @@ class FoodTrialSource final : public SimTrialControls {
   static constexpr double kFramePeriod_s = 0.2;
 
   using Unpicked = std::function<void(db::FoodUnpicked)>;
-  /// `frame_period_s`: the least wall time between two rendered frames (0: every product).
+  /// `frame_period_s`: the least wall time between two rendered frames (0:
+  /// every product; infinity: none, for a cell nobody watches).
   FoodTrialSource(std::uint64_t seed, double speed, BoundedQueue<StreamEvent>& events,
                   std::shared_ptr<FoodLiveView> live, Unpicked on_unpicked,
                   double frame_period_s = kFramePeriod_s)
