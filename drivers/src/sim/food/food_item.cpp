@@ -1,6 +1,7 @@
 #include "pickcell/drivers/sim/food/food_item.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace pickcell::sim::food {
@@ -32,21 +33,38 @@ FoodItem make_food_item(FoodProduct product, const FoodSpread& spread, std::mt19
   // few low harmonics (lumps of a minced or cut edge) and a finer jitter.
   if (spread.edge_roughness_m > 0.0) {
     std::uniform_real_distribution<double> phase(0.0, 2.0 * M_PI);
+    // Orders 3 to 9, each as its amplitude and its phase's unit vector.
+    constexpr int kFirstOrder = 3, kLastOrder = 9;
     struct Harmonic {
-      int order;
       double amplitude_m;
-      double phase;
+      double cos_phase, sin_phase;
     };
-    std::vector<Harmonic> harmonics;
-    for (int h = 3; h <= 9; ++h)
-      harmonics.push_back(
-          {h, spread.edge_roughness_m * unit(rng) / std::sqrt(h - 2.0), phase(rng)});
+    std::array<Harmonic, kLastOrder - kFirstOrder + 1> harmonics;
+    for (int h = kFirstOrder; h <= kLastOrder; ++h) {
+      const double amplitude_m = spread.edge_roughness_m * unit(rng) / std::sqrt(h - 2.0);
+      const double phi = phase(rng);
+      harmonics[h - kFirstOrder] = {amplitude_m, std::cos(phi), std::sin(phi)};
+    }
     for (Vec2& p : item.outline_m) {
       const double r = p.norm();
       if (r < 1e-9) continue;
-      const double a = std::atan2(p.y(), p.x());
       double dr = 0.25 * spread.edge_roughness_m * std::clamp(unit(rng), -3.0, 3.0);
-      for (const Harmonic& h : harmonics) dr += h.amplitude_m * std::cos(h.order * a + h.phase);
+      // Σ a_h·cos(h·θ + φ_h) over the point's direction θ, with cos and sin
+      // of h·θ by turning (cos θ, sin θ) = p / r on: 7 cos and an atan2 a
+      // point had been a sixth of the food sim's time.
+      const double c1 = p.x() / r, s1 = p.y() / r;
+      double c = c1, s = s1;  // of h·θ, from h = 1
+      for (int h = 1; h < kFirstOrder; ++h) {
+        const double next_c = c * c1 - s * s1;
+        s = s * c1 + c * s1;
+        c = next_c;
+      }
+      for (const Harmonic& h : harmonics) {
+        dr += h.amplitude_m * (c * h.cos_phase - s * h.sin_phase);
+        const double next_c = c * c1 - s * s1;
+        s = s * c1 + c * s1;
+        c = next_c;
+      }
       p *= std::max(0.5, (r + dr) / r);
     }
   }
