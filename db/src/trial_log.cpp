@@ -273,7 +273,13 @@ void TrialStore::write_completed_trial(std::int64_t trial_id, const TrialRecord&
   update.bind(7, record.duration_s());
   update.bind(8, record.expected_mass_kg);
   update.bind(9, record.plan ? plan_to_json(*record.plan).dump() : std::string("null"));
-  update.bind(10, analytics_json(analytics).dump());
+  // The analytics are the piston cups' traces': a pcb or food trial has none,
+  // and three cups of zeros ("<67 mbar/s") would read as tight seals.
+  if (record.kind == CellKind::kMeat) {
+    update.bind(10, analytics_json(analytics).dump());
+  } else {
+    update.bind(10);
+  }
   std::vector<float> preview;
   preview.reserve(record.cloud_preview.size() * 3);
   for (const Eigen::Vector3f& p : record.cloud_preview)

@@ -180,7 +180,8 @@ TrialWriter::Written TrialWriter::write_job(TrialStore& store, Cursor& cursor, J
     } else if (auto* complete = std::get_if<CompleteTrial>(&job)) {
       const TrialRecord& record = complete->record;
       const Classification verdict = classify_for_store(record, cursor.recipe);
-      // The cup analytics are the piston cups' (a pcb trial has no cup traces).
+      // The cup analytics are the piston cups' (a pcb or food trial has no
+      // cup traces, and the store keeps none for it).
       const TrialAnalytics analytics = record.kind != CellKind::kMeat
                                            ? TrialAnalytics{}
                                            : analyse_traces(record, cursor.recipe.signals);

@@ -73,6 +73,8 @@ TEST_F(FoodTrialStoreTest, AFoodTrialRoundTripsEveryField) {
   const auto detail = store.trial(id);
   ASSERT_TRUE(detail && detail->food);
   EXPECT_EQ(detail->summary.kind, "food");
+  // No piston cups, so no cup analytics (not three cups of zeros).
+  EXPECT_EQ(detail->analytics_json, "null");
   const FoodTrialRecord& r = *detail->food;
   const FoodTrialRecord& w = *written.food;
   EXPECT_EQ(r.product, w.product);

@@ -179,7 +179,7 @@ json traces_json(const std::vector<db::StoredTrace>& stored) {
 }
 
 json parse_or_null(const std::string& text) {
-  if (text.empty()) return nullptr;
+  if (text.empty() || text == "null") return nullptr;  // a pcb or food trial's plan and analytics
   return json::parse(text, nullptr, /*allow_exceptions=*/false);
 }
 
