@@ -1,17 +1,22 @@
 // What a cell's publisher spends on one plant record: a stored meat trial read
 // back and made into its JSON document (GET /trials/{id} without traces),
-// against the full read with traces in the same process.
+// against the full read with traces in the same process; and a food trial's
+// (sim-plant's cells are food cells), read alone and made into its document.
 
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <filesystem>
+#include <thread>
 
+#include "pickcell/core/food/food_recipes.hpp"
 #include "pickcell/core/meat/trace_analytics.hpp"
 #include "pickcell/core/meat/trial_classifier.hpp"
 #include "pickcell/core/recipe_library.hpp"
 #include "pickcell/db/trial_store.hpp"
 #include "pickcell/drivers/sim/meat/sim_rig.hpp"
 #include "pickcell/server/api/api.hpp"
+#include "pickcell/server/cell/cell_runtime.hpp"
 
 namespace {
 
@@ -44,11 +49,49 @@ StoredTrials& stored() {
   return s;
 }
 
-void run(benchmark::State& state, db::TrialTraces traces, bool read_only) {
-  db::TrialStore store(stored().path);
+/// A store of food trials as a sim-plant cell writes them (burger-belt-one,
+/// seeded), written once per process.
+struct StoredFoodTrials {
+  fs::path path = fs::temp_directory_path() / "pickcell-bench-food-record.db";
+  std::vector<std::int64_t> ids;
+  StoredFoodTrials() {
+    for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(path.string() + suffix);
+    const Recipe recipe = *food::food_recipe("burger-belt-one");
+    {
+      server::CellRuntimeOptions o;
+      o.db = path;
+      o.speed = 0.0;
+      o.seed = 7;
+      o.tool = recipe.tool;
+      o.station = recipe.station;
+      o.food_frame_period_s = std::numeric_limits<double>::infinity();  // as sim-plant's
+      server::CellRuntime cell(o);
+      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+      while (cell.state() != PackmlState::kIdle && std::chrono::steady_clock::now() < deadline)
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      cell.start_cycle(1, 1, recipe, 40);
+      while (cell.state() != PackmlState::kComplete && std::chrono::steady_clock::now() < deadline)
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      cell.shutdown(2.0);
+    }
+    db::TrialStore store(path);
+    for (const db::TrialSummary& t : store.list_trials({}, std::nullopt, 1000).trials)
+      ids.push_back(t.id);
+    if (ids.empty()) throw std::runtime_error("the food cell stored no trial");
+  }
+};
+
+StoredFoodTrials& stored_food() {
+  static StoredFoodTrials s;
+  return s;
+}
+
+void run(benchmark::State& state, const fs::path& path, const std::vector<std::int64_t>& ids,
+         db::TrialTraces traces, bool read_only) {
+  db::TrialStore store(path);
   std::size_t k = 0, bytes = 0, n = 0;
   for (auto _ : state) {
-    const auto detail = store.trial(stored().ids[k++ % stored().ids.size()], traces);
+    const auto detail = store.trial(ids[k++ % ids.size()], traces);
     if (!read_only) {
       const std::string text =
           server::trial_detail_json(*detail, traces == db::TrialTraces::kRead).dump();
@@ -60,14 +103,30 @@ void run(benchmark::State& state, db::TrialTraces traces, bool read_only) {
   if (n) state.counters["bytes"] = static_cast<double>(bytes) / static_cast<double>(n);
 }
 
-void BM_ReadWithTraces(benchmark::State& s) { run(s, db::TrialTraces::kRead, true); }
-void BM_ReadWithoutTraces(benchmark::State& s) { run(s, db::TrialTraces::kSkip, true); }
-void BM_RecordWithTraces(benchmark::State& s) { run(s, db::TrialTraces::kRead, false); }
-void BM_PlantRecord(benchmark::State& s) { run(s, db::TrialTraces::kSkip, false); }
+void BM_ReadWithTraces(benchmark::State& s) {
+  run(s, stored().path, stored().ids, db::TrialTraces::kRead, true);
+}
+void BM_ReadWithoutTraces(benchmark::State& s) {
+  run(s, stored().path, stored().ids, db::TrialTraces::kSkip, true);
+}
+void BM_RecordWithTraces(benchmark::State& s) {
+  run(s, stored().path, stored().ids, db::TrialTraces::kRead, false);
+}
+void BM_PlantRecord(benchmark::State& s) {
+  run(s, stored().path, stored().ids, db::TrialTraces::kSkip, false);
+}
+void BM_FoodRead(benchmark::State& s) {
+  run(s, stored_food().path, stored_food().ids, db::TrialTraces::kSkip, true);
+}
+void BM_FoodPlantRecord(benchmark::State& s) {
+  run(s, stored_food().path, stored_food().ids, db::TrialTraces::kSkip, false);
+}
 BENCHMARK(BM_ReadWithTraces)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ReadWithoutTraces)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RecordWithTraces)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PlantRecord)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FoodRead)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FoodPlantRecord)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
