@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <utility>
+#include <vector>
 
 #include "pickcell/core/errors.hpp"
 
@@ -40,6 +41,22 @@ Polygon2 spindle(double length, double width, double sharpness, double taper, in
     outline.emplace_back((t - 0.5) * length, 0.5 * width * w[i] / widest);
   }
   return outline;
+}
+
+/// cos and sin of 2πi/points for i = 0 .. points − 1: every sim product's
+/// ellipse has the same angles, and their sincos had been a twelfth of the
+/// food sim's time. Kept per thread (the cells run in threads of their own).
+const std::vector<std::pair<double, double>>& unit_circle(int points) {
+  thread_local std::vector<std::pair<double, double>> circle;
+  if (static_cast<int>(circle.size()) != points) {
+    circle.clear();
+    circle.reserve(static_cast<std::size_t>(points));
+    for (int i = 0; i < points; ++i) {
+      const double a = 2.0 * M_PI * i / points;
+      circle.emplace_back(std::cos(a), std::sin(a));
+    }
+  }
+  return circle;
 }
 
 }  // namespace
@@ -97,11 +114,11 @@ Polygon2 product_outline(FoodProduct product, const FoodDims& d, int points) {
   if (points < 16 || points > 4096) throw InvalidInput("an outline has 16 to 4096 points");
   switch (product) {
     case FoodProduct::kBurger: {
+      const std::vector<std::pair<double, double>>& circle = unit_circle(points);
       Polygon2 outline;
-      for (int i = 0; i < points; ++i) {
-        const double a = 2.0 * M_PI * i / points;
-        outline.emplace_back(0.5 * d.length_m * std::cos(a), 0.5 * d.width_m * std::sin(a));
-      }
+      outline.reserve(circle.size());
+      for (const auto& [c, s] : circle)
+        outline.emplace_back(0.5 * d.length_m * c, 0.5 * d.width_m * s);
       return outline;
     }
     case FoodProduct::kTrapezoid: {

@@ -189,12 +189,13 @@ FoodBatchRun run_food_batch_trials(const FoodCellParams& params, const FoodBatch
     TransitionBody body;
     body.mass_kg = at_pick.mass_kg;
     body.belt_friction = at_pick.belt_friction;
-    const GraspDeformation contact =
-        simulate_grasp(outline, executed, params.gripper, params.mechanics);
+    GraspDeformation contact = simulate_grasp(outline, executed, params.gripper, params.mechanics);
     for (int f = 0; f < 3; ++f)
       body.contact_friction[f] =
           params.gripper.friction * at_pick.friction_factor_at(contact.fingers[f].point);
-    a.transition = simulate_transition(outline, executed, params.gripper, params.mechanics, body);
+    // The transition starts from this same grasp (simulated once, not twice).
+    a.transition = simulate_transition(outline, executed, params.gripper, params.mechanics, body,
+                                       std::move(contact));
     const TransitionResult& r = a.transition;
     span_sum += pick.span_m;
     imbalance_sum += r.grasp.force_n.norm();

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "pickcell/core/food/food_product.hpp"
 #include "pickcell/core/food/inertia_vector.hpp"
@@ -72,8 +73,16 @@ TransitionResult simulate_transition(const Polygon2& outline, const PlanarVector
                                      const ThreeFingerGripper& gripper,
                                      const ProductMechanics& mechanics,
                                      const TransitionBody& body) {
+  return simulate_transition(outline, grasp, gripper, mechanics, body,
+                             pickcell::food::simulate_grasp(outline, grasp, gripper, mechanics));
+}
+
+TransitionResult simulate_transition(const Polygon2& outline, const PlanarVector& grasp,
+                                     const ThreeFingerGripper& gripper,
+                                     const ProductMechanics& mechanics, const TransitionBody& body,
+                                     pickcell::food::GraspDeformation grasped) {
   TransitionResult out;
-  out.grasp = pickcell::food::simulate_grasp(outline, grasp, gripper, mechanics);
+  out.grasp = std::move(grasped);
   out.lift_load_n = body.mass_kg * (kGravity_m_per_s2 + body.lift_accel_m_per_s2);
   std::string why;
   if (cannot_hold(out.grasp, why)) {

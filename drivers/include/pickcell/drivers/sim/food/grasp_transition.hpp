@@ -93,5 +93,11 @@ struct TransitionResult {
 TransitionResult simulate_transition(const Polygon2& outline_m, const PlanarVector& grasp,
                                      const ThreeFingerGripper& gripper,
                                      const ProductMechanics& mechanics, const TransitionBody& body);
+/// The same from `grasped`, what pickcell::food::simulate_grasp gave for this
+/// outline, grasp, gripper and mechanics (a caller that has it already).
+TransitionResult simulate_transition(const Polygon2& outline_m, const PlanarVector& grasp,
+                                     const ThreeFingerGripper& gripper,
+                                     const ProductMechanics& mechanics, const TransitionBody& body,
+                                     pickcell::food::GraspDeformation grasped);
 
 }  // namespace pickcell::sim::food
