@@ -376,8 +376,9 @@ int main(int argc, char** argv) {
     o.trials_per_cell = a.live;
     o.speed = a.live_speed;
     o.cycle_trials = static_cast<int>(std::min(a.live, 1000L));
-    const auto cpu_before = cpu_by_thread();
     SimPlant plant(o);
+    // From the start, as the time: the 50 stores' creation is not a trial's.
+    const auto cpu_before = cpu_by_thread();
     const auto t0 = Clock::now();
     plant.start();
     wait_until([&] { return plant.step(); }, 3600s);
