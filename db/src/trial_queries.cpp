@@ -298,7 +298,7 @@ std::optional<TrialDetail> TrialStore::trial(std::int64_t id, TrialTraces with) 
   CachedStatement query(*statements_,
                         std::string("SELECT ") + kSummaryColumns +
                             ", coalesce(plan_json, 'null'), coalesce(analytics_json, 'null'), "
-                            "cloud_preview FROM trials WHERE id = ?");
+                            "cloud_preview, plan_time_s FROM trials WHERE id = ?");
   query.bind(1, id);
   if (!query.executeStep()) return std::nullopt;
   TrialDetail detail;
@@ -325,12 +325,13 @@ std::optional<TrialDetail> TrialStore::trial(std::int64_t id, TrialTraces with) 
     detail.traces = read_traces(traces);
     detail.payload = read_payload(*statements_, id);
   }
-  detail.released_attempts = read_released_attempts(*statements_, id, with);
-  CachedStatement plan_time(*statements_, "SELECT plan_time_s FROM trials WHERE id = ?");
-  plan_time.bind(1, id);
-  if (plan_time.executeStep() && !plan_time.getColumn(0).isNull())
-    detail.plan_time_s = plan_time.getColumn(0).getDouble();
-  detail.smart_cup = read_smart_cup(*statements_, id, with);
+  // Only a trial of more than one attempt has attempts released before its
+  // final one, and only a pcb trial a smart-cup row: the others' reads are
+  // skipped (a plant record is read for every trial a cell makes).
+  if (detail.summary.attempts > 1)
+    detail.released_attempts = read_released_attempts(*statements_, id, with);
+  if (!query.getColumn(18).isNull()) detail.plan_time_s = query.getColumn(18).getDouble();
+  if (detail.summary.kind == "pcb") detail.smart_cup = read_smart_cup(*statements_, id, with);
   if (detail.summary.kind == "food") detail.food = read_food(*statements_, id);
   return detail;
 }
