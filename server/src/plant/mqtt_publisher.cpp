@@ -3,6 +3,7 @@
 #include <pthread.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <deque>
@@ -37,7 +38,11 @@ constexpr int kReadBatch = 128;
 constexpr std::size_t kMarkBatch = 256;
 constexpr auto kMarkDelay = std::chrono::milliseconds(250);
 constexpr auto kIdleMarkDelay = std::chrono::milliseconds(20);  ///< all sent: mark soon
+/// The unsent rows are counted (for the status) this often, and at most 1%
+/// of the time: the count reads every unsent row, 8 to 11 ms at 100 000
+/// after a long outage.
 constexpr auto kPendingCountPeriod = std::chrono::milliseconds(200);
+constexpr int kPendingCountShare = 100;
 /// The wait when nothing is in flight.
 constexpr auto kIdleLoopPeriod = std::chrono::milliseconds(50);
 /// The wait for PUBACKs while trials are in flight: a PUBACK ends it at once
@@ -138,8 +143,11 @@ void MqttPublisher::run() {
     std::lock_guard lock(mutex_);
     return stopping_;
   };
+  Clock::duration pending_count_took{};
   auto count_pending = [&] {
+    const auto t0 = Clock::now();
     const long pending = store.outbox_pending_count();
+    pending_count_took = Clock::now() - t0;
     std::lock_guard lock(mutex_);
     status_.pending = pending;
   };
@@ -351,7 +359,9 @@ void MqttPublisher::run() {
           continue;
         }
         if (last_logged == "unsubscribed" && !acked.empty()) last_logged.clear();
-        if (Clock::now() - pending_counted >= kPendingCountPeriod || (idle && outbox_empty)) {
+        const auto count_period =
+            std::max<Clock::duration>(kPendingCountPeriod, kPendingCountShare * pending_count_took);
+        if (Clock::now() - pending_counted >= count_period || (idle && outbox_empty)) {
           count_pending();
           pending_counted = Clock::now();
         }
