@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -76,6 +77,89 @@ TEST_F(CloudFile, AZeroWidthOrHeightIsInvalidInputNotPclsBusiness) {
       EXPECT_NE(std::string(e.what()).find("WIDTH and HEIGHT must be at least 1"),
                 std::string::npos)
           << e.what();
+    }
+  }
+}
+
+TEST_F(CloudFile, AHeaderLineAfterDataIsInvalidInputNotAReadPastThePoints) {
+  // fuzz_pcd's find: PCL reads header lines on after DATA, and this FIELDS
+  // renamed the fields, so that it copied y and z from past the 14-byte point.
+  const std::string header =
+      "VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 2\nTYPE F F F U\nCOUNT 1 1 1 1\n"
+      "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n";
+  for (const char* after :
+       {"\nFIELDS x# .P y z rgb\nSIC", "# a comment\nWIDTH 2\n0 0 0 1\n", "POINTS 1\n0 0 0 1\n"}) {
+    std::ofstream(dir_ / "after.pcd", std::ios::trunc) << header << after;
+    try {
+      file::read_cloud_file(dir_ / "after.pcd");
+      FAIL() << after;
+    } catch (const InvalidInput& e) {
+      EXPECT_NE(std::string(e.what()).find("a header line after DATA"), std::string::npos)
+          << e.what();
+    }
+  }
+  // The same header with its point after DATA reads as it should.
+  std::ofstream(dir_ / "after.pcd", std::ios::trunc) << header << "0.5 0.25 1 7\n";
+  const Points points = file::read_cloud_file(dir_ / "after.pcd");
+  ASSERT_EQ(points.size(), 1u);
+  EXPECT_FLOAT_EQ(points[0].x(), 0.5f);
+  EXPECT_FLOAT_EQ(points[0].z(), 1.0f);
+}
+
+TEST_F(CloudFile, ALineOfBlanksInTheHeaderIsInvalidInputNotACloudWithoutFields) {
+  // fuzz_pcd's find: PCL ends its header at a line of blanks alone, then
+  // read the points of a cloud without fields through a null pointer.
+  const std::string header =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+      "POINTS 1\nDATA ascii\n0 0 0\n";
+  for (const char* blank : {" \n", "\r\n", "\t \n"}) {
+    std::ofstream(dir_ / "blank.pcd", std::ios::trunc) << blank << header;
+    try {
+      file::read_cloud_file(dir_ / "blank.pcd");
+      FAIL() << "a blank line of " << std::strlen(blank) << " characters";
+    } catch (const InvalidInput& e) {
+      EXPECT_NE(std::string(e.what()).find("a line of blanks only in the header"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  // An empty line is PCL's to skip, and so the file's.
+  std::ofstream(dir_ / "blank.pcd", std::ios::trunc) << "\n" << header;
+  EXPECT_EQ(file::read_cloud_file(dir_ / "blank.pcd").size(), 1u);
+}
+
+TEST_F(CloudFile, AFieldPclHasNoTypeOrNoValuesForIsInvalidInput) {
+  for (const auto& [fields, why] :
+       {std::pair{"SIZE 2 4 4\nTYPE F F F\nCOUNT 1 1 1\n", "a TYPE F field is SIZE 4 or 8, not 2"},
+        std::pair{"SIZE 4 4 4\nTYPE F F F\nCOUNT 0 1 1\n", "COUNT 0 for field x"}}) {
+    std::ofstream(dir_ / "field.pcd", std::ios::trunc)
+        << "VERSION 0.7\nFIELDS x y z\n"
+        << fields << "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n0 0 0\n";
+    try {
+      file::read_cloud_file(dir_ / "field.pcd");
+      FAIL() << why;
+    } catch (const InvalidInput& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST_F(CloudFile, AHeaderAskingForMoreThanItsBodyIsInvalidInputNotAnAllocation) {
+  // fuzz_pcd's find: PCL allocates the cloud from the header first, and a
+  // COUNT of 1.7 billion asked for 2.4 GB.
+  for (const auto& [sides, why] :
+       {std::pair{"COUNT 1 1 1 1666666666\nWIDTH 1\nHEIGHT 1\nPOINTS 1\n",
+                  "1 point(s) of 6666666676 bytes, more than 512 MiB"},
+        std::pair{"COUNT 1 1 1 1\nWIDTH 1000\nHEIGHT 1\nPOINTS 1000\n",
+                  "the ASCII body is shorter than 1000 points of 4 values"}}) {
+    std::ofstream(dir_ / "big.pcd", std::ios::trunc)
+        << "VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F U\n"
+        << sides << "DATA ascii\n1 2 3 4\n";
+    try {
+      file::read_cloud_file(dir_ / "big.pcd");
+      FAIL() << why;
+    } catch (const InvalidInput& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
     }
   }
 }
