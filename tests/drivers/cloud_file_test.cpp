@@ -1,8 +1,8 @@
 #include "pickcell/drivers/file/cloud_file.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -22,6 +22,17 @@ class CloudFile : public test::TempDirTest {
     sim::SyntheticCloudOptions options;
     options.points = 500;
     points_ = sim::generate_synthetic_cloud(options);
+  }
+
+  /// Why read_cloud_file refused `name` in the test's folder (its
+  /// InvalidInput's text), or "accepted".
+  std::string refusal(const std::string& name) const {
+    try {
+      file::read_cloud_file(dir_ / name);
+    } catch (const InvalidInput& e) {
+      return e.what();
+    }
+    return "accepted";
   }
 
   Points points_;
@@ -70,14 +81,8 @@ TEST_F(CloudFile, AZeroWidthOrHeightIsInvalidInputNotPclsBusiness) {
                                         "COUNT 1 1 1\n"
                                      << sides << "VIEWPOINT 0 0 0 1 0 0 0\nDATA ascii\n0 0 0\n"
                                      << "0.1 0 0\n0 0.1 0\n";
-    try {
-      file::read_cloud_file(dir_ / "flat.pcd");
-      FAIL() << sides;
-    } catch (const InvalidInput& e) {
-      EXPECT_NE(std::string(e.what()).find("WIDTH and HEIGHT must be at least 1"),
-                std::string::npos)
-          << e.what();
-    }
+    EXPECT_THAT(refusal("flat.pcd"), testing::HasSubstr("WIDTH and HEIGHT must be at least 1"))
+        << sides;
   }
 }
 
@@ -90,13 +95,7 @@ TEST_F(CloudFile, AHeaderLineAfterDataIsInvalidInputNotAReadPastThePoints) {
   for (const char* after :
        {"\nFIELDS x# .P y z rgb\nSIC", "# a comment\nWIDTH 2\n0 0 0 1\n", "POINTS 1\n0 0 0 1\n"}) {
     std::ofstream(dir_ / "after.pcd", std::ios::trunc) << header << after;
-    try {
-      file::read_cloud_file(dir_ / "after.pcd");
-      FAIL() << after;
-    } catch (const InvalidInput& e) {
-      EXPECT_NE(std::string(e.what()).find("a header line after DATA"), std::string::npos)
-          << e.what();
-    }
+    EXPECT_THAT(refusal("after.pcd"), testing::HasSubstr("a header line after DATA")) << after;
   }
   // The same header with its point after DATA reads as it should.
   std::ofstream(dir_ / "after.pcd", std::ios::trunc) << header << "0.5 0.25 1 7\n";
@@ -114,14 +113,7 @@ TEST_F(CloudFile, ALineOfBlanksInTheHeaderIsInvalidInputNotACloudWithoutFields) 
       "POINTS 1\nDATA ascii\n0 0 0\n";
   for (const char* blank : {" \n", "\r\n", "\t \n"}) {
     std::ofstream(dir_ / "blank.pcd", std::ios::trunc) << blank << header;
-    try {
-      file::read_cloud_file(dir_ / "blank.pcd");
-      FAIL() << "a blank line of " << std::strlen(blank) << " characters";
-    } catch (const InvalidInput& e) {
-      EXPECT_NE(std::string(e.what()).find("a line of blanks only in the header"),
-                std::string::npos)
-          << e.what();
-    }
+    EXPECT_THAT(refusal("blank.pcd"), testing::HasSubstr("a line of blanks only in the header"));
   }
   // An empty line is PCL's to skip, and so the file's.
   std::ofstream(dir_ / "blank.pcd", std::ios::trunc) << "\n" << header;
@@ -135,12 +127,7 @@ TEST_F(CloudFile, AFieldPclHasNoTypeOrNoValuesForIsInvalidInput) {
     std::ofstream(dir_ / "field.pcd", std::ios::trunc)
         << "VERSION 0.7\nFIELDS x y z\n"
         << fields << "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n0 0 0\n";
-    try {
-      file::read_cloud_file(dir_ / "field.pcd");
-      FAIL() << why;
-    } catch (const InvalidInput& e) {
-      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
-    }
+    EXPECT_THAT(refusal("field.pcd"), testing::HasSubstr(why));
   }
 }
 
@@ -155,12 +142,7 @@ TEST_F(CloudFile, AHeaderAskingForMoreThanItsBodyIsInvalidInputNotAnAllocation) 
     std::ofstream(dir_ / "big.pcd", std::ios::trunc)
         << "VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F U\n"
         << sides << "DATA ascii\n1 2 3 4\n";
-    try {
-      file::read_cloud_file(dir_ / "big.pcd");
-      FAIL() << why;
-    } catch (const InvalidInput& e) {
-      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
-    }
+    EXPECT_THAT(refusal("big.pcd"), testing::HasSubstr(why));
   }
 }
 
