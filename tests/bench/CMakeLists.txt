@@ -77,5 +77,5 @@ add_test(NAME bench_smoke_plant_sim
 # without its traces and made into its JSON, against the read with traces.
 add_executable(plant_record_bench plant_record_bench.cpp)
 target_link_libraries(plant_record_bench PRIVATE pickcell_server pickcell_drivers benchmark::benchmark
-                                                 pickcell_warnings)
+                                                 pickcell_test_support pickcell_warnings)
 add_test(NAME bench_smoke_plant_record COMMAND plant_record_bench --benchmark_min_time=0.01)
