@@ -53,17 +53,16 @@ FoodItem make_food_item(FoodProduct product, const FoodSpread& spread, std::mt19
       // of h·θ by turning (cos θ, sin θ) = p / r on: 7 cos and an atan2 a
       // point had been a sixth of the food sim's time.
       const double c1 = p.x() / r, s1 = p.y() / r;
-      double c = c1, s = s1;  // of h·θ, from h = 1
-      for (int h = 1; h < kFirstOrder; ++h) {
+      double c = c1, s = s1;         // of h·θ, from h = 1
+      const auto next_order = [&] {  // h·θ to (h + 1)·θ
         const double next_c = c * c1 - s * s1;
         s = s * c1 + c * s1;
         c = next_c;
-      }
+      };
+      for (int h = 1; h < kFirstOrder; ++h) next_order();
       for (const Harmonic& h : harmonics) {
         dr += h.amplitude_m * (c * h.cos_phase - s * h.sin_phase);
-        const double next_c = c * c1 - s * s1;
-        s = s * c1 + c * s1;
-        c = next_c;
+        next_order();
       }
       p *= std::max(0.5, (r + dr) / r);
     }
