@@ -1,9 +1,11 @@
 #include "pcd_header.hpp"
 
 #include <algorithm>
+#include <array>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <string_view>
 #include <vector>
 
 #include "header_words.hpp"
@@ -13,6 +15,17 @@ namespace pickcell::file::detail {
 namespace {
 
 constexpr std::size_t kMaxPcdHeaderLines = 64;
+/// The header's line words, as this check accepts them (PCL also takes
+/// COLUMNS for FIELDS, and any word that starts with one of them).
+constexpr std::array<std::string_view, 10> kHeaderWords = {
+    "VERSION", "FIELDS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+
+/// Whether PCL's reader takes a line whose first word is `word` as a header line.
+bool pcl_reads_as_header(const std::string& word) {
+  if (word.rfind("COLUMNS", 0) == 0) return true;
+  return std::any_of(kHeaderWords.begin(), kHeaderWords.end(),
+                     [&](std::string_view key) { return word.rfind(key, 0) == 0; });
+}
 /// The largest cloud a header may ask for: 512 MiB, some 33 million points
 /// of x, y, z and a colour (a scan of a bin has a few hundred thousand).
 constexpr long long kMaxCloudBytes = 512LL << 20;
@@ -49,9 +62,7 @@ void check_pcd_header(const std::filesystem::path& path) {
     const auto w = words(line);
     if (w.empty()) fail("a line of blanks only in the header");
     if (w[0][0] == '#') continue;
-    static const char* kKeys[] = {"VERSION", "FIELDS", "SIZE",      "TYPE",   "COUNT",
-                                  "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
-    if (std::find(std::begin(kKeys), std::end(kKeys), w[0]) == std::end(kKeys)) {
+    if (std::find(kHeaderWords.begin(), kHeaderWords.end(), w[0]) == kHeaderWords.end()) {
       fail("unexpected header line \"" + line.substr(0, 40) + "\"");
     }
     header[w[0]] = std::vector<std::string>(w.begin() + 1, w.end());
@@ -74,11 +85,8 @@ void check_pcd_header(const std::filesystem::path& path) {
     const auto w = words(line);
     if (w.empty()) break;  // PCL stops at a blank line that is not empty
     if (w[0][0] == '#') continue;
-    static const char* kPclWords[] = {"VERSION", "FIELDS", "COLUMNS",   "SIZE",   "TYPE", "COUNT",
-                                      "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
-    for (const char* word : kPclWords)
-      if (w[0].rfind(word, 0) == 0)
-        fail("a header line after DATA (\"" + line.substr(0, 40) + "\")");
+    if (pcl_reads_as_header(w[0]))
+      fail("a header line after DATA (\"" + line.substr(0, 40) + "\")");
     break;
   }
 
