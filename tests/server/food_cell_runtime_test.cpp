@@ -144,8 +144,8 @@ TEST_F(FoodCellRuntime, PickedProductsAreTrialsEqualToTheSimsRecord) {
   EXPECT_GE(with_bounds, 1);
 }
 
-// A cell nobody watches (sim-plant's) renders no frame: no trial carries the
-// finder's bounds, and the trials are those of a watched cell.
+// A cell nobody watches (sim-plant's) renders no frame, so no trial carries
+// the finder's bounds.
 TEST_F(FoodCellRuntime, AnInfiniteFramePeriodRendersNoFrame) {
   const Recipe recipe = *food::food_recipe("burger-belt-one");
   constexpr int kTrials = 8;
